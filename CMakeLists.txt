@@ -1,0 +1,104 @@
+cmake_minimum_required(VERSION 3.25)
+project(bodyspace VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the caller asks otherwise: the registration and the readers are only
+# usable optimised, and the tests exercise the same build a user runs.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BODYSPACE_BUILD_TESTS "Build the Catch2 tests" ON)
+option(BODYSPACE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(BODYSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(BODYSPACE_WERROR "Treat warnings as errors" OFF)
+
+# Where the MakeHuman assets are expected by default (../shared/data/makehuman beside
+# the checkout); the library also looks at --data and BODYSPACE_MAKEHUMAN_DATA first.
+set(BODYSPACE_DEFAULT_MAKEHUMAN_DATA "${CMAKE_SOURCE_DIR}/../shared/data/makehuman"
+    CACHE PATH "Default location of the MakeHuman data folder")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(BODYSPACE_WERROR)
+  list(APPEND BODYSPACE_WARNINGS -Werror)
+endif()
+
+# Project data compiled into the library (the landmark set and its derivation rules), so
+# that the program never depends on the working directory to find its own files.
+function(bodyspace_embed_text out_cpp symbol file)
+  file(READ "${file}" content)
+  set(BODYSPACE_EMBED_SYMBOL "${symbol}")
+  set(BODYSPACE_EMBED_CONTENT "${content}")
+  configure_file("${CMAKE_SOURCE_DIR}/src/common/embedded.cpp.in" "${out_cpp}" @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${file}")
+endfunction()
+bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" landmarks_csv
+                     "${CMAKE_SOURCE_DIR}/data/landmarks.csv")
+bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp" landmark_rules_csv
+                     "${CMAKE_SOURCE_DIR}/data/landmark_rules.csv")
+
+file(GLOB_RECURSE BODYSPACE_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/*.cpp")
+add_library(bodyspace_core STATIC
+  ${BODYSPACE_CORE_SOURCES}
+  "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp"
+  "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")
+target_include_directories(bodyspace_core PUBLIC "${CMAKE_SOURCE_DIR}/src")
+target_compile_options(bodyspace_core PRIVATE ${BODYSPACE_WARNINGS})
+target_compile_definitions(bodyspace_core PRIVATE
+  BODYSPACE_VERSION="${PROJECT_VERSION}"
+  BODYSPACE_DEFAULT_MAKEHUMAN_DATA="${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}"
+  _USE_MATH_DEFINES)
+target_link_libraries(bodyspace_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads)
+
+file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
+add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})
+target_compile_options(bodyspace PRIVATE ${BODYSPACE_WARNINGS})
+target_link_libraries(bodyspace PRIVATE bodyspace_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(BODYSPACE_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  file(GLOB_RECURSE BODYSPACE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/*.cpp")
+  add_executable(bodyspace_tests ${BODYSPACE_TEST_SOURCES})
+  target_compile_options(bodyspace_tests PRIVATE ${BODYSPACE_WARNINGS})
+  target_compile_definitions(bodyspace_tests PRIVATE
+    BODYSPACE_CLI_PATH="$<TARGET_FILE:bodyspace>"
+    BODYSPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(bodyspace_tests PRIVATE bodyspace_core Catch2::Catch2 nlohmann_json::nlohmann_json)
+  add_dependencies(bodyspace_tests bodyspace)
+  catch_discover_tests(bodyspace_tests)
+endif()
+
+if(BODYSPACE_BUILD_BENCH)
+  file(GLOB BODYSPACE_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/bench/*.cpp")
+  foreach(src ${BODYSPACE_BENCH_SOURCES})
+    get_filename_component(name "${src}" NAME_WE)
+    add_executable(${name} "${src}")
+    target_compile_options(${name} PRIVATE ${BODYSPACE_WARNINGS})
+    target_link_libraries(${name} PRIVATE bodyspace_core)
+  endforeach()
+endif()
+
+if(BODYSPACE_BUILD_FUZZ)
+  file(GLOB BODYSPACE_FUZZ_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/fuzz/*.cpp")
+  foreach(src ${BODYSPACE_FUZZ_SOURCES})
+    get_filename_component(name "${src}" NAME_WE)
+    add_executable(${name} "${src}")
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE bodyspace_core)
+  endforeach()
+endif()

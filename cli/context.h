@@ -1,0 +1,37 @@
+// What every subcommand shares: the global options and the lazily loaded body model.
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "body/makehuman.h"
+
+namespace bodyspace::cli {
+
+struct Context {
+  std::optional<std::filesystem::path> data;  ///< --data
+  bool quiet = false;                         ///< --quiet: no progress display
+
+  /// The MakeHuman model from --data / $BODYSPACE_MAKEHUMAN_DATA / the default.
+  body::MakeHuman& model();
+
+ private:
+  std::unique_ptr<body::MakeHuman> model_;
+};
+
+/// A subcommand: its name, one line of help, and the function that adds its options and
+/// handler to the parent app.
+struct Command {
+  const char* name;
+  const char* help;
+  void (*attach)(CLI::App& sub, Context& ctx);
+};
+
+void attach_template(CLI::App& sub, Context& ctx);
+void attach_makehuman(CLI::App& sub, Context& ctx);
+void attach_mesh(CLI::App& sub, Context& ctx);
+
+}  // namespace bodyspace::cli

@@ -1,0 +1,65 @@
+// bodyspace: the command-line program. The library does the work; this file holds the
+// table of subcommands and turns errors into messages and exit codes.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "common/errors.h"
+#include "common/version.h"
+#include "context.h"
+
+namespace bodyspace::cli {
+
+body::MakeHuman& Context::model() {
+  if (!model_) model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(data));
+  return *model_;
+}
+
+namespace {
+const Command kCommands[] = {
+    {"template", "The template body: counts, bounding box, landmarks, where the data was found", attach_template},
+    {"makehuman", "Generate a seeded population of MakeHuman bodies with demographics", attach_makehuman},
+    {"mesh", "Inspect, convert and decimate PLY/OBJ meshes", attach_mesh},
+};
+}  // namespace
+
+int run(int argc, char** argv) {
+  CLI::App app{"bodyspace: build and query a statistical space of human body shapes\n"
+               "(after Allen, Curless & Popovic, SIGGRAPH 2003)",
+               "bodyspace"};
+  app.set_version_flag("--version", std::string("bodyspace ") + std::string(version()));
+  app.require_subcommand(1);
+  Context ctx;
+  app.add_option("--data", ctx.data, "MakeHuman data folder (default: $BODYSPACE_MAKEHUMAN_DATA, then ../shared/data/makehuman)")
+      ->check(CLI::ExistingDirectory);
+  app.add_flag("-q,--quiet", ctx.quiet, "No progress display");
+  for (const Command& c : kCommands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.help);
+    sub->fallthrough();
+    c.attach(*sub, ctx);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "bodyspace: error: " << e.what() << "\nRun 'bodyspace --help' for usage.\n";
+    return 2;
+  } catch (const Error& e) {
+    std::cerr << "bodyspace: error: " << e.what() << "\n";
+    return exit_code(e.kind());
+  } catch (const std::exception& e) {
+    std::cerr << "bodyspace: error: internal: " << e.what() << "\n";
+    return 70;
+  }
+  return 0;
+}
+
+}  // namespace bodyspace::cli
+
+int main(int argc, char** argv) { return bodyspace::cli::run(argc, argv); }

@@ -1,0 +1,32 @@
+#include "body/data_dir.h"
+
+#include <cstdlib>
+#include <vector>
+
+#include "common/errors.h"
+
+namespace bodyspace::body {
+
+DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& explicit_path) {
+  std::vector<std::pair<std::filesystem::path, std::string>> candidates;
+  if (explicit_path) {
+    candidates.emplace_back(*explicit_path, "--data");
+  } else {
+    if (const char* env = std::getenv(kDataEnvVar); env && *env) candidates.emplace_back(env, std::string("$") + kDataEnvVar);
+    candidates.emplace_back(BODYSPACE_DEFAULT_MAKEHUMAN_DATA, "default");
+    candidates.emplace_back("../shared/data/makehuman", "default");
+  }
+  std::string tried;
+  for (const auto& [path, how] : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path / "base.obj", ec)) {
+      return {std::filesystem::weakly_canonical(path, ec), how};
+    }
+    tried += "\n  " + path.string() + " (" + how + ")";
+  }
+  throw_data("MakeHuman data folder not found (no base.obj in any of:" + tried +
+             ")\n  get it from a clone of makehumancommunity/makehuman, folder makehuman/data, and pass --data DIR or set " +
+             kDataEnvVar);
+}
+
+}  // namespace bodyspace::body

@@ -1,0 +1,225 @@
+#include "body/population.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "common/random.h"
+#include "mesh/ply_io.h"
+
+namespace bodyspace::body {
+namespace {
+
+double clamp(double v, double lo, double hi) { return std::min(hi, std::max(lo, v)); }
+
+// Joints that a small pose change moves (both sides where paired).
+const std::vector<std::string>& posed_bones() {
+  static const std::vector<std::string> bones = {
+      "spine03",       "neck01",        "upperarm01.L", "upperarm01.R", "lowerarm01.L", "lowerarm01.R",
+      "upperleg01.L",  "upperleg01.R",  "lowerleg01.L", "lowerleg01.R", "foot.L",       "foot.R"};
+  return bones;
+}
+
+std::string format_number(double v, int digits = 6) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+void PopulationOptions::validate() const {
+  if (count < 1 || count > 100000) throw_usage("--count must be between 1 and 100000, got " + std::to_string(count));
+  if (!(age_min >= 18 && age_max <= 90 && age_min <= age_max))
+    throw_usage("--age must be MIN,MAX with 18 <= MIN <= MAX <= 90, got " + format_number(age_min, 1) + "," + format_number(age_max, 1));
+  if (!(pose_deg >= 0 && pose_deg <= 30)) throw_usage("--pose-deg must lie in [0, 30], got " + format_number(pose_deg, 2));
+  if (threads < 0) throw_usage("threads must be >= 0");
+}
+
+const std::vector<std::string>& population_modifiers() {
+  // Measures a tailor or an anthropometrist varies between people of the same macro
+  // shape, each a MakeHuman decr/incr modifier.
+  static const std::vector<std::string> mods = {
+      "measure-neck-circ",  "measure-upperarm-circ", "measure-bust-circ",       "measure-waist-circ",
+      "measure-hips-circ",  "measure-thigh-circ",    "measure-calf-circ",       "measure-shoulder-dist",
+      "measure-upperleg-height", "measure-lowerleg-height", "stomach-pregnant", "buttocks-volume",
+      "torso-scale-depth",  "hip-scale-horiz"};
+  return mods;
+}
+
+Person draw_person(const PopulationOptions& options, int index) {
+  Random rng = Random::stream(options.seed, static_cast<std::uint64_t>(index));
+  Person p;
+  char id[64];
+  std::snprintf(id, sizeof(id), "mh%llu_%04d", static_cast<unsigned long long>(options.seed), index + 1);
+  p.id = id;
+  const bool female = options.sex == SexChoice::female || (options.sex == SexChoice::mixed && rng.uniform() < 0.5);
+  p.sex = female ? 'F' : 'M';
+  // MakeHuman's gender is a blend; real people sit near the ends with some spread.
+  const double g = clamp(std::abs(rng.normal(0.0, 0.06)), 0.0, 0.25);
+  p.macro.gender = female ? g : 1.0 - g;
+  p.age_years = rng.uniform(options.age_min, options.age_max);
+  p.macro.age = age_parameter_from_years(p.age_years);
+  p.macro.muscle = clamp(rng.normal(0.5, 0.13), 0.1, 0.9);
+  // Weight drifts up with age (a mild trend in every anthropometric survey).
+  p.macro.weight = clamp(rng.normal(0.45 + 0.1 * (p.age_years - 18.0) / 62.0, 0.15), 0.05, 0.95);
+  p.macro.height = clamp(rng.normal(0.5, 0.17), 0.02, 0.98);
+  p.macro.proportions = clamp(rng.normal(0.6, 0.15), 0.1, 1.0);
+  // Ethnic shares: a softmax of normal draws, so most people have one dominant share.
+  double e[3];
+  double sum = 0;
+  for (double& v : e) sum += (v = std::exp(1.5 * rng.normal()));
+  p.macro.african = e[0] / sum;
+  p.macro.asian = e[1] / sum;
+  p.macro.caucasian = 1.0 - p.macro.african - p.macro.asian;
+  p.macro.caucasian = std::max(0.0, p.macro.caucasian);
+  for (size_t k = 0; k < population_modifiers().size(); ++k)
+    p.modifier_values.push_back(clamp(rng.normal(0.0, 0.22), -0.6, 0.6));
+  if (options.pose_deg > 0)
+    for (const std::string& bone : posed_bones()) {
+      Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+      if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitX();
+      p.pose.push_back({bone, axis.normalized(), rng.uniform(-options.pose_deg, options.pose_deg)});
+    }
+  return p;
+}
+
+mesh::Points realise_person(MakeHuman& model, Person& person) {
+  std::vector<LocalTarget> locals;
+  const auto& mods = population_modifiers();
+  for (size_t k = 0; k < mods.size(); ++k) {
+    const Modifier* m = model.find_modifier(mods[k]);
+    if (!m) throw_data("the MakeHuman data has no modifier '" + mods[k] + "'");
+    for (const LocalTarget& t : m->targets_for(person.modifier_values[k])) locals.push_back(t);
+  }
+  ComposedBody body = model.compose(person.macro, locals);
+  mesh::Points positions;
+  if (!person.pose.empty()) {
+    const Skeleton& sk = model.skeleton();
+    std::vector<Eigen::Matrix3d> rot(sk.bones.size(), Eigen::Matrix3d::Identity());
+    for (const Person::PoseChange& change : person.pose) {
+      const int b = sk.bone_index(change.bone);
+      if (b < 0) throw_data("the skeleton has no bone '" + change.bone + "'");
+      rot[static_cast<size_t>(b)] = Eigen::AngleAxisd(change.degrees * M_PI / 180.0, change.axis).toRotationMatrix();
+    }
+    positions = model.body_positions(skin(sk, model.skin_weights(), body.bones, rot, body.full));
+  } else {
+    positions = model.body_positions(body.full);
+  }
+  person.measured = measure(positions, model.body_template().mesh.triangles);
+  return positions;
+}
+
+std::vector<SexSummary> summarise(const std::vector<Person>& people) {
+  std::vector<SexSummary> out;
+  for (char sex : {'F', 'M'}) {
+    std::vector<double> stature, weight;
+    for (const Person& p : people)
+      if (p.sex == sex) {
+        stature.push_back(p.measured.stature_m);
+        weight.push_back(p.measured.mosteller_weight_kg);
+      }
+    if (stature.empty()) continue;
+    auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      const size_t n = v.size();
+      return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    SexSummary s;
+    s.sex = sex;
+    s.count = static_cast<int>(stature.size());
+    s.stature_min = *std::min_element(stature.begin(), stature.end());
+    s.stature_max = *std::max_element(stature.begin(), stature.end());
+    s.stature_median = median(stature);
+    s.weight_min = *std::min_element(weight.begin(), weight.end());
+    s.weight_max = *std::max_element(weight.begin(), weight.end());
+    s.weight_median = median(weight);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string demographics_csv(const std::vector<Person>& people) {
+  std::string out = "id,sex,age_years,height_m,weight_kg,african,asian,caucasian,gender,age,muscle,weight,height,proportions";
+  for (const std::string& m : population_modifiers()) out += "," + m;
+  out += ",pose_deg,surface_area_m2,volume_m3\n";
+  for (const Person& p : people) {
+    double pose_max = 0;
+    for (const Person::PoseChange& change : p.pose) pose_max = std::max(pose_max, std::abs(change.degrees));
+    out += p.id + "," + p.sex + "," + format_number(p.age_years, 2) + "," + format_number(p.measured.stature_m, 4) + "," +
+           format_number(p.measured.mosteller_weight_kg, 2);
+    for (double v : {p.macro.african, p.macro.asian, p.macro.caucasian, p.macro.gender, p.macro.age, p.macro.muscle,
+                     p.macro.weight, p.macro.height, p.macro.proportions})
+      out += "," + format_number(v);
+    for (double v : p.modifier_values) out += "," + format_number(v);
+    out += "," + format_number(pose_max, 3) + "," + format_number(p.measured.surface_area_m2, 4) + "," +
+           format_number(p.measured.volume_m3, 5) + "\n";
+  }
+  return out;
+}
+
+std::vector<Person> generate_population(MakeHuman& model, const PopulationOptions& options,
+                                        const std::filesystem::path& out_dir, const std::function<void()>& on_body) {
+  options.validate();
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) throw_usage(out_dir.string() + ": exists and is not a directory");
+  fs::create_directories(out_dir / "bodies", ec);
+  if (ec) throw_input(out_dir.string() + ": cannot create: " + ec.message());
+
+  std::vector<Person> people(static_cast<size_t>(options.count));
+  for (int i = 0; i < options.count; ++i) people[static_cast<size_t>(i)] = draw_person(options, i);
+
+  mesh::Mesh body;
+  body.triangles = model.body_template().mesh.triangles;
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const int threads = std::min(options.count, options.threads > 0 ? options.threads : static_cast<int>(hw));
+  std::atomic<int> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    mesh::Mesh m;
+    m.triangles = body.triangles;
+    for (int i; (i = next.fetch_add(1)) < options.count;) {
+      try {
+        Person& p = people[static_cast<size_t>(i)];
+        m.positions = realise_person(model, p);
+        mesh::write_ply(m, out_dir / "bodies" / (p.id + ".ply"), {mesh::PlyFormat::binary_little_endian, false, "bodyspace makehuman " + p.id});
+        if (on_body) on_body();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = options.count;  // stop the others early
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+
+  nlohmann::ordered_json meta;
+  meta["generator"] = "bodyspace makehuman";
+  meta["count"] = options.count;
+  meta["seed"] = options.seed;
+  meta["sex"] = options.sex == SexChoice::female ? "F" : options.sex == SexChoice::male ? "M" : "mixed";
+  meta["age_min"] = options.age_min;
+  meta["age_max"] = options.age_max;
+  meta["pose_deg"] = options.pose_deg;
+  meta["template_vertices"] = model.body_template().vertex_count();
+  meta["modifiers"] = population_modifiers();
+  write_file_atomic(out_dir / "population.json", meta.dump(2) + "\n");
+  write_file_atomic(out_dir / "demographics.csv", demographics_csv(people));
+  return people;
+}
+
+}  // namespace bodyspace::body

@@ -1,0 +1,77 @@
+// A seeded population of MakeHuman adults: demographics drawn from plausible
+// distributions, local targets for individual detail, optional small pose changes.
+// The project's source of realistic test bodies; the same seed gives the same bytes.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "body/macro.h"
+#include "body/makehuman.h"
+#include "body/measurements.h"
+
+namespace bodyspace::body {
+
+enum class SexChoice { female, male, mixed };
+
+struct PopulationOptions {
+  int count = 20;               ///< bodies to make (1..100000)
+  std::uint64_t seed = 1;       ///< same seed, same people, same bytes
+  SexChoice sex = SexChoice::mixed;  ///< mixed: each body female or male with p = 1/2
+  double age_min = 18;          ///< years, adults only: 18 <= min <= max <= 90
+  double age_max = 80;
+  double pose_deg = 0;          ///< max rotation of each posed joint, degrees (0..30); 0 = rest pose
+  int threads = 0;              ///< 0: one per core
+
+  /// \throw Error(usage) naming the bad field.
+  void validate() const;
+};
+
+/// The local modifiers every generated body sets (one column each in demographics.csv).
+const std::vector<std::string>& population_modifiers();
+
+/// One generated person: what was drawn, and what the body measures.
+struct Person {
+  std::string id;
+  char sex = 'F';
+  double age_years = 0;
+  MacroParameters macro;
+  std::vector<double> modifier_values;  ///< parallel to population_modifiers(), in [-1,1]
+  struct PoseChange {
+    std::string bone;
+    Eigen::Vector3d axis;  ///< unit, world axes of the rest pose
+    double degrees = 0;
+  };
+  std::vector<PoseChange> pose;  ///< empty: rest pose
+  Measurements measured;
+};
+
+/// Draws the parameters of person `index` (no geometry): deterministic in (seed, index).
+Person draw_person(const PopulationOptions& options, int index);
+
+/// Makes the body of a drawn person in template topology (posed when person.pose is set)
+/// and fills person.measured.
+mesh::Points realise_person(MakeHuman& model, Person& person);
+
+/// Generates the population into `out_dir`: bodies/<id>.ply (binary PLY, template
+/// topology), demographics.csv and population.json (the options). Files are written
+/// atomically; demographics.csv last. `on_body` is called once per finished body.
+std::vector<Person> generate_population(MakeHuman& model, const PopulationOptions& options,
+                                        const std::filesystem::path& out_dir,
+                                        const std::function<void()>& on_body = {});
+
+/// Min, median and max of measured stature and weight, per sex.
+struct SexSummary {
+  char sex = 'F';
+  int count = 0;
+  double stature_min = 0, stature_median = 0, stature_max = 0;
+  double weight_min = 0, weight_median = 0, weight_max = 0;
+};
+std::vector<SexSummary> summarise(const std::vector<Person>& people);
+
+/// The demographics table as CSV (header + one row per person).
+std::string demographics_csv(const std::vector<Person>& people);
+
+}  // namespace bodyspace::body

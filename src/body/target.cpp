@@ -1,0 +1,68 @@
+#include "body/target.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+
+namespace bodyspace::body {
+
+Target parse_target(std::string_view text, std::string_view source, int vertex_count) {
+  const std::string src(source);
+  std::vector<int> ids;
+  std::vector<double> offs;
+  size_t at = 0;
+  int line_no = 0;
+  while (at < text.size()) {
+    size_t end = text.find('\n', at);
+    if (end == std::string_view::npos) end = text.size();
+    const char* p = text.data() + at;
+    const char* e = text.data() + end;
+    at = end + 1;
+    ++line_no;
+    auto skip = [&] {
+      while (p < e && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+    };
+    skip();
+    if (p == e || *p == '#') continue;
+    auto fail = [&](const std::string& what) { throw_input(src + ":" + std::to_string(line_no) + ": " + what); };
+    long long id = 0;
+    auto r = std::from_chars(p, e, id);
+    if (r.ec != std::errc()) fail("expected a vertex id");
+    if (id < 0 || id >= vertex_count)
+      fail("vertex id " + std::to_string(id) + " does not exist (the base mesh has " + std::to_string(vertex_count) +
+           " vertices)");
+    p = r.ptr;
+    double d[3];
+    for (double& v : d) {
+      skip();
+      // MakeHuman writes offsets like ".002" and "-.013"; from_chars takes both.
+      r = std::from_chars(p, e, v);
+      if (r.ec != std::errc() || p == r.ptr) fail("expected three offsets after the vertex id");
+      if (!std::isfinite(v)) fail("offset is not finite");
+      p = r.ptr;
+    }
+    skip();
+    if (p != e) fail("unexpected text after the offsets");
+    ids.push_back(static_cast<int>(id));
+    for (double v : d) offs.push_back(v * kMakeHumanUnit);
+  }
+  Target t;
+  t.vertices = std::move(ids);
+  t.offsets.resize(static_cast<Eigen::Index>(t.vertices.size()), 3);
+  for (size_t i = 0; i < offs.size(); ++i) t.offsets(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = offs[i];
+  return t;
+}
+
+Target read_target(const std::filesystem::path& path, int vertex_count) {
+  return parse_target(read_file(path), path.string(), vertex_count);
+}
+
+void apply_target(const Target& target, double weight, mesh::Points& positions) {
+  if (weight == 0.0) return;
+  for (size_t k = 0; k < target.vertices.size(); ++k)
+    positions.row(target.vertices[k]) += weight * target.offsets.row(static_cast<Eigen::Index>(k));
+}
+
+}  // namespace bodyspace::body

@@ -1,0 +1,10 @@
+// Text files from the project's data/ folder, compiled into the library.
+#pragma once
+#include <string_view>
+
+namespace bodyspace::embedded {
+/// data/landmarks.csv: the template's landmark set (name,vertex,description).
+std::string_view landmarks_csv();
+/// data/landmark_rules.csv: the rules that derive data/landmarks.csv from the template.
+std::string_view landmark_rules_csv();
+}  // namespace bodyspace::embedded

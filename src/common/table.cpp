@@ -1,0 +1,43 @@
+#include "common/table.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace bodyspace {
+
+std::string fixed(double value, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, value);
+  return buf;
+}
+
+std::string TextTable::render() const {
+  std::vector<size_t> width(header_.size(), 0);
+  for (size_t c = 0; c < header_.size(); ++c) width[c] = header_[c].size();
+  for (const auto& row : rows_)
+    for (size_t c = 0; c < row.size() && c < width.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  auto numeric = [](const std::string& s) {
+    return !s.empty() && ((s[0] >= '0' && s[0] <= '9') || s[0] == '-' || s[0] == '.');
+  };
+  std::string out;
+  auto emit = [&](const std::vector<std::string>& row, bool is_header) {
+    for (size_t c = 0; c < width.size(); ++c) {
+      const std::string cell = c < row.size() ? row[c] : "";
+      const std::string pad(width[c] - std::min(width[c], cell.size()), ' ');
+      if (c) out += "  ";
+      if (!is_header && numeric(cell)) out += pad + cell;
+      else out += cell + (c + 1 < width.size() ? pad : "");
+    }
+    out += '\n';
+  };
+  emit(header_, true);
+  for (size_t c = 0; c < width.size(); ++c) {
+    if (c) out += "  ";
+    out += std::string(width[c], '-');
+  }
+  out += '\n';
+  for (const auto& row : rows_) emit(row, false);
+  return out;
+}
+
+}  // namespace bodyspace

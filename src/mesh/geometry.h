@@ -1,0 +1,45 @@
+// Differential and integral geometry of a triangle mesh: normals, areas, enclosed volume,
+// bounding boxes, and the closest point on a triangle (the kernel of every closest-point query).
+#pragma once
+#include <Eigen/Core>
+
+#include "mesh/mesh.h"
+
+namespace bodyspace::mesh {
+
+/// Unit face normals (f x 3); degenerate triangles get a zero normal.
+Points face_normals(const Points& positions, const Triangles& triangles);
+
+/// Area-weighted unit vertex normals (n x 3); isolated vertices get a zero normal.
+Points vertex_normals(const Points& positions, const Triangles& triangles);
+
+/// Total area of the triangles, in square units of the positions (m^2 for metres).
+double surface_area(const Points& positions, const Triangles& triangles);
+
+/// Per-vertex area: a third of the area of every incident triangle (sums to the total).
+Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles);
+
+/// Volume enclosed by the surface, with every boundary loop capped by a fan around its
+/// centroid first (so a body open at the eyes and mouth, or a scan with holes, still has
+/// a volume). Positive for outward-oriented surfaces.
+double enclosed_volume(const Points& positions, const Triangles& triangles);
+
+struct BoundingBox {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+  Eigen::Vector3d extent() const { return max - min; }
+};
+
+/// Axis-aligned bounding box of the positions (zero box when empty).
+BoundingBox bounding_box(const Points& positions);
+
+/// The closest point to `p` on triangle (a, b, c), with its barycentric coordinates
+/// (weights of a, b, c; they sum to 1 and are all >= 0).
+struct TrianglePoint {
+  Eigen::Vector3d point;
+  Eigen::Vector3d barycentric;
+};
+TrianglePoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                        const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+
+}  // namespace bodyspace::mesh

@@ -1,0 +1,282 @@
+#include "mesh/obj_io.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+
+namespace bodyspace::mesh {
+namespace {
+
+class LineParser {
+ public:
+  LineParser(std::string_view line, const std::string& src, int line_no) : s_(line), src_(src), line_no_(line_no) {}
+
+  bool at_end() {
+    skip_space();
+    return pos_ >= s_.size();
+  }
+  std::string_view word() {
+    skip_space();
+    const size_t start = pos_;
+    while (pos_ < s_.size() && s_[pos_] != ' ' && s_[pos_] != '\t') ++pos_;
+    return s_.substr(start, pos_ - start);
+  }
+  double number(const char* what) {
+    std::string_view w = word();
+    if (w.empty()) fail(std::string("missing ") + what);
+    if (w.size() > 1 && w[0] == '+') w.remove_prefix(1);
+    double v = 0;
+    const auto [p, ec] = std::from_chars(w.data(), w.data() + w.size(), v);
+    if (ec != std::errc() || p != w.data() + w.size())
+      fail(std::string("expected a number for ") + what + ", found '" + std::string(w) + "'");
+    if (!std::isfinite(v)) fail(std::string(what) + " is not finite");
+    return v;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw_input(src_ + ":" + std::to_string(line_no_) + ": " + what);
+  }
+
+ private:
+  void skip_space() {
+    while (pos_ < s_.size() && (s_[pos_] == ' ' || s_[pos_] == '\t')) ++pos_;
+  }
+  std::string_view s_;
+  size_t pos_ = 0;
+  const std::string& src_;
+  int line_no_;
+};
+
+// Resolves a 1-based (or negative, relative) OBJ index against a table of `count` rows.
+int resolve_index(std::string_view text, long long count, const char* table, const LineParser& lp) {
+  long long idx = 0;
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), idx);
+  if (ec != std::errc() || p != text.data() + text.size())
+    lp.fail(std::string("malformed ") + table + " index '" + std::string(text) + "'");
+  const long long resolved = idx > 0 ? idx - 1 : count + idx;
+  if (idx == 0 || resolved < 0 || resolved >= count)
+    lp.fail(std::string(table) + " index " + std::to_string(idx) + " is out of range (" + std::to_string(count) +
+            " defined so far)");
+  return static_cast<int>(resolved);
+}
+
+}  // namespace
+
+int ObjFile::find_group(std::string_view name) const {
+  for (size_t i = 0; i < group_names.size(); ++i)
+    if (group_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+ObjFile parse_obj(std::string_view bytes, std::string_view source) {
+  const std::string src(source);
+  std::vector<double> pos, uv, nrm;
+  std::vector<std::uint8_t> col;
+  std::vector<int> tri, tri_uv;
+  ObjFile obj;
+  int current_group = -1;
+  int polygon_count = 0;
+  bool any_color = false;
+  std::vector<int> poly_v, poly_t;
+
+  auto group_index = [&](std::string_view name) {
+    int g = obj.find_group(name);
+    if (g < 0) {
+      obj.group_names.emplace_back(name);
+      g = static_cast<int>(obj.group_names.size()) - 1;
+    }
+    return g;
+  };
+
+  size_t at = 0;
+  int line_no = 0;
+  while (at < bytes.size()) {
+    size_t end = bytes.find('\n', at);
+    if (end == std::string_view::npos) end = bytes.size();
+    std::string_view line = bytes.substr(at, end - at);
+    at = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    LineParser lp(line, src, line_no);
+    const std::string_view key = lp.word();
+    if (key.empty() || key[0] == '#') continue;
+    if (key == "v") {
+      for (const char* c : {"x", "y", "z"}) pos.push_back(lp.number(c));
+      // Optional: w (ignored) or an r g b colour extension.
+      std::vector<double> extra;
+      while (!lp.at_end()) extra.push_back(lp.number("extra vertex value"));
+      if (extra.size() >= 3) {
+        any_color = true;
+        for (int k = 0; k < 3; ++k) {
+          const double c = extra[static_cast<size_t>(k)];
+          col.push_back(static_cast<std::uint8_t>(std::lround(std::clamp(c <= 1.0 ? c * 255.0 : c, 0.0, 255.0))));
+        }
+      } else {
+        col.insert(col.end(), {0, 0, 0});
+      }
+    } else if (key == "vt") {
+      uv.push_back(lp.number("u"));
+      uv.push_back(lp.at_end() ? 0.0 : lp.number("v"));
+    } else if (key == "vn") {
+      for (const char* c : {"nx", "ny", "nz"}) nrm.push_back(lp.number(c));
+    } else if (key == "f") {
+      poly_v.clear();
+      poly_t.clear();
+      const auto nv = static_cast<long long>(pos.size() / 3);
+      const auto nt = static_cast<long long>(uv.size() / 2);
+      const auto nn = static_cast<long long>(nrm.size() / 3);
+      while (!lp.at_end()) {
+        const std::string_view corner = lp.word();
+        const size_t s1 = corner.find('/');
+        const std::string_view vtext = corner.substr(0, s1);
+        poly_v.push_back(resolve_index(vtext, nv, "vertex", lp));
+        int t = -1;
+        if (s1 != std::string_view::npos) {
+          const std::string_view rest = corner.substr(s1 + 1);
+          const size_t s2 = rest.find('/');
+          const std::string_view ttext = rest.substr(0, s2);
+          if (!ttext.empty()) t = resolve_index(ttext, nt, "texture coordinate", lp);
+          if (s2 != std::string_view::npos && s2 + 1 < rest.size())
+            (void)resolve_index(rest.substr(s2 + 1), nn, "normal", lp);
+        }
+        poly_t.push_back(t);
+      }
+      if (poly_v.size() < 3)
+        lp.fail("a face needs at least 3 corners, this one has " + std::to_string(poly_v.size()));
+      if (current_group < 0) current_group = group_index("");
+      for (size_t k = 1; k + 1 < poly_v.size(); ++k) {
+        tri.insert(tri.end(), {poly_v[0], poly_v[k], poly_v[k + 1]});
+        tri_uv.insert(tri_uv.end(), {poly_t[0], poly_t[k], poly_t[k + 1]});
+        obj.triangle_group.push_back(current_group);
+        obj.triangle_polygon.push_back(polygon_count);
+      }
+      ++polygon_count;
+    } else if (key == "g" || key == "o") {
+      const std::string_view name = lp.word();
+      current_group = group_index(name);
+    }
+    // usemtl, mtllib, s, l, p and others carry nothing the mesh keeps.
+  }
+
+  const auto n = static_cast<Eigen::Index>(pos.size() / 3);
+  obj.mesh.positions.resize(n, 3);
+  if (n) std::memcpy(obj.mesh.positions.data(), pos.data(), pos.size() * sizeof(double));
+  if (any_color) {
+    obj.mesh.colors.resize(n, 3);
+    std::memcpy(obj.mesh.colors.data(), col.data(), col.size());
+  }
+  const auto f = static_cast<Eigen::Index>(tri.size() / 3);
+  obj.mesh.triangles.resize(f, 3);
+  obj.corner_texcoords.resize(f, 3);
+  if (f) {
+    std::memcpy(obj.mesh.triangles.data(), tri.data(), tri.size() * sizeof(int));
+    std::memcpy(obj.corner_texcoords.data(), tri_uv.data(), tri_uv.size() * sizeof(int));
+  }
+  obj.texcoords.resize(static_cast<Eigen::Index>(uv.size() / 2), 2);
+  if (!uv.empty()) std::memcpy(obj.texcoords.data(), uv.data(), uv.size() * sizeof(double));
+  if (!uv.empty()) {
+    // One UV per vertex: the first one it is used with (seams keep the other sides' UVs
+    // in corner_texcoords).
+    obj.mesh.uvs.setZero(n, 2);
+    std::vector<char> seen(static_cast<size_t>(n), 0);
+    for (Eigen::Index t = 0; t < f; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const int v = obj.mesh.triangles(t, k), c = obj.corner_texcoords(t, k);
+        if (c >= 0 && !seen[static_cast<size_t>(v)]) {
+          seen[static_cast<size_t>(v)] = 1;
+          obj.mesh.uvs.row(v) = obj.texcoords.row(c);
+        }
+      }
+  }
+  return obj;
+}
+
+ObjFile read_obj(const std::filesystem::path& path) { return parse_obj(read_file(path), path.string()); }
+
+Mesh select_group(const ObjFile& obj, std::string_view group, std::vector<int>* vertex_map) {
+  const int g = obj.find_group(group);
+  if (g < 0) throw_input("OBJ has no group named '" + std::string(group) + "'");
+  const Mesh& all = obj.mesh;
+  std::vector<int> new_id(static_cast<size_t>(all.vertex_count()), -1);
+  int used = 0;
+  for (int t = 0; t < all.triangle_count(); ++t)
+    if (obj.triangle_group[static_cast<size_t>(t)] == g)
+      for (int k = 0; k < 3; ++k) new_id[static_cast<size_t>(all.triangles(t, k))] = 0;
+  std::vector<int> old_id;
+  for (int v = 0; v < all.vertex_count(); ++v)
+    if (new_id[static_cast<size_t>(v)] == 0) {
+      new_id[static_cast<size_t>(v)] = used++;
+      old_id.push_back(v);
+    }
+  Mesh out;
+  out.positions.resize(used, 3);
+  if (all.has_uvs()) out.uvs.resize(used, 2);
+  if (all.has_colors()) out.colors.resize(used, 3);
+  if (all.has_normals()) out.normals.resize(used, 3);
+  for (int i = 0; i < used; ++i) {
+    const int v = old_id[static_cast<size_t>(i)];
+    out.positions.row(i) = all.positions.row(v);
+    if (all.has_uvs()) out.uvs.row(i) = all.uvs.row(v);
+    if (all.has_colors()) out.colors.row(i) = all.colors.row(v);
+    if (all.has_normals()) out.normals.row(i) = all.normals.row(v);
+  }
+  int count = 0;
+  for (int t = 0; t < all.triangle_count(); ++t) count += obj.triangle_group[static_cast<size_t>(t)] == g;
+  out.triangles.resize(count, 3);
+  int row = 0;
+  for (int t = 0; t < all.triangle_count(); ++t)
+    if (obj.triangle_group[static_cast<size_t>(t)] == g) {
+      for (int k = 0; k < 3; ++k) out.triangles(row, k) = new_id[static_cast<size_t>(all.triangles(t, k))];
+      ++row;
+    }
+  if (vertex_map) *vertex_map = std::move(old_id);
+  return out;
+}
+
+std::string serialize_obj(const Mesh& mesh) {
+  mesh.validate("mesh to write");
+  std::string out = "# written by bodyspace\n";
+  out.reserve(static_cast<size_t>(mesh.vertex_count()) * 80 + static_cast<size_t>(mesh.triangle_count()) * 40);
+  char buf[64];
+  auto put = [&](double v) {
+    const auto [p, ec] = std::to_chars(buf, buf + sizeof(buf), v);
+    out += ' ';
+    out.append(buf, static_cast<size_t>(p - buf));
+  };
+  for (int i = 0; i < mesh.vertex_count(); ++i) {
+    out += 'v';
+    for (int k = 0; k < 3; ++k) put(mesh.positions(i, k));
+    out += '\n';
+  }
+  for (int i = 0; i < (mesh.has_uvs() ? mesh.vertex_count() : 0); ++i) {
+    out += "vt";
+    for (int k = 0; k < 2; ++k) put(mesh.uvs(i, k));
+    out += '\n';
+  }
+  for (int i = 0; i < (mesh.has_normals() ? mesh.vertex_count() : 0); ++i) {
+    out += "vn";
+    for (int k = 0; k < 3; ++k) put(mesh.normals(i, k));
+    out += '\n';
+  }
+  for (int t = 0; t < mesh.triangle_count(); ++t) {
+    out += 'f';
+    for (int k = 0; k < 3; ++k) {
+      const std::string id = std::to_string(mesh.triangles(t, k) + 1);
+      out += ' ';
+      out += id;
+      if (mesh.has_uvs() || mesh.has_normals()) {
+        out += '/';
+        if (mesh.has_uvs()) out += id;
+        if (mesh.has_normals()) out += '/' + id;
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_obj(const Mesh& mesh, const std::filesystem::path& path) { write_file_atomic(path, serialize_obj(mesh)); }
+
+}  // namespace bodyspace::mesh

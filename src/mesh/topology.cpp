@@ -1,0 +1,130 @@
+#include "mesh/topology.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <unordered_map>
+
+namespace bodyspace::mesh {
+namespace {
+
+std::uint64_t edge_key(int a, int b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
+}
+
+// Every directed half-edge (a -> b) tagged with its undirected key, sorted by key so that
+// the uses of one edge are adjacent.
+struct HalfEdge {
+  std::uint64_t key;
+  int from, to;
+};
+std::vector<HalfEdge> sorted_half_edges(const Triangles& triangles) {
+  std::vector<HalfEdge> he;
+  he.reserve(static_cast<size_t>(triangles.rows()) * 3);
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = triangles(f, k), b = triangles(f, (k + 1) % 3);
+      he.push_back({edge_key(a, b), a, b});
+    }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
+  return he;
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> unique_edges(const Triangles& triangles) {
+  std::vector<std::pair<int, int>> edges;
+  const auto he = sorted_half_edges(triangles);
+  for (size_t i = 0; i < he.size(); ++i)
+    if (i == 0 || he[i].key != he[i - 1].key)
+      edges.emplace_back(std::min(he[i].from, he[i].to), std::max(he[i].from, he[i].to));
+  return edges;
+}
+
+std::vector<std::pair<int, int>> boundary_edges(const Triangles& triangles) {
+  std::vector<std::pair<int, int>> edges;
+  const auto he = sorted_half_edges(triangles);
+  for (size_t i = 0; i < he.size();) {
+    size_t j = i + 1;
+    while (j < he.size() && he[j].key == he[i].key) ++j;
+    if (j - i == 1) edges.emplace_back(he[i].from, he[i].to);
+    i = j;
+  }
+  std::sort(edges.begin(), edges.end());
+  return edges;
+}
+
+std::vector<bool> boundary_vertices(const Triangles& triangles, int vertex_count) {
+  std::vector<bool> on(static_cast<size_t>(vertex_count), false);
+  for (const auto& [a, b] : boundary_edges(triangles)) {
+    on[static_cast<size_t>(a)] = true;
+    on[static_cast<size_t>(b)] = true;
+  }
+  return on;
+}
+
+std::vector<std::vector<int>> boundary_loops(const Triangles& triangles, int vertex_count) {
+  const auto edges = boundary_edges(triangles);  // sorted by `from`
+  std::vector<char> used(edges.size(), 0);
+  // First outgoing boundary edge of each vertex (edges are sorted by source).
+  std::vector<int> first(static_cast<size_t>(vertex_count) + 1, -1);
+  for (size_t i = edges.size(); i-- > 0;) first[static_cast<size_t>(edges[i].first)] = static_cast<int>(i);
+  auto next_unused = [&](int v) -> int {
+    int i = first[static_cast<size_t>(v)];
+    if (i < 0) return -1;
+    for (; static_cast<size_t>(i) < edges.size() && edges[static_cast<size_t>(i)].first == v; ++i)
+      if (!used[static_cast<size_t>(i)]) return i;
+    return -1;
+  };
+  std::vector<std::vector<int>> loops;
+  for (size_t start = 0; start < edges.size(); ++start) {
+    if (used[start]) continue;
+    std::vector<int> loop;
+    int e = static_cast<int>(start);
+    while (e >= 0) {
+      used[static_cast<size_t>(e)] = 1;
+      loop.push_back(edges[static_cast<size_t>(e)].first);
+      const int to = edges[static_cast<size_t>(e)].second;
+      if (to == edges[start].first) break;
+      e = next_unused(to);
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+namespace {
+Adjacency compress(std::vector<std::pair<int, int>>& pairs, int vertex_count, bool dedupe) {
+  std::sort(pairs.begin(), pairs.end());
+  if (dedupe) pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  Adjacency adj;
+  adj.offsets.assign(static_cast<size_t>(vertex_count) + 1, 0);
+  for (const auto& p : pairs) ++adj.offsets[static_cast<size_t>(p.first) + 1];
+  for (size_t v = 0; v < static_cast<size_t>(vertex_count); ++v) adj.offsets[v + 1] += adj.offsets[v];
+  adj.neighbors.reserve(pairs.size());
+  for (const auto& p : pairs) adj.neighbors.push_back(p.second);
+  return adj;
+}
+}  // namespace
+
+Adjacency vertex_adjacency(const Triangles& triangles, int vertex_count) {
+  std::vector<std::pair<int, int>> pairs;
+  pairs.reserve(static_cast<size_t>(triangles.rows()) * 6);
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = triangles(f, k), b = triangles(f, (k + 1) % 3);
+      pairs.emplace_back(a, b);
+      pairs.emplace_back(b, a);
+    }
+  return compress(pairs, vertex_count, true);
+}
+
+Adjacency vertex_triangles(const Triangles& triangles, int vertex_count) {
+  std::vector<std::pair<int, int>> pairs;
+  pairs.reserve(static_cast<size_t>(triangles.rows()) * 3);
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k) pairs.emplace_back(triangles(f, k), static_cast<int>(f));
+  return compress(pairs, vertex_count, true);
+}
+
+}  // namespace bodyspace::mesh

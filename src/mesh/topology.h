@@ -1,0 +1,36 @@
+// Connectivity facts of a triangle mesh: edges, boundary edges and vertices, boundary loops,
+// vertex neighbourhoods. Computed from the triangle list alone (no half-edge structure).
+#pragma once
+#include <utility>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace bodyspace::mesh {
+
+/// Each undirected edge once, as (smaller id, larger id), sorted.
+std::vector<std::pair<int, int>> unique_edges(const Triangles& triangles);
+
+/// Edges used by exactly one triangle, oriented as in that triangle (a -> b), sorted.
+std::vector<std::pair<int, int>> boundary_edges(const Triangles& triangles);
+
+/// Per vertex: true when it lies on a boundary edge.
+std::vector<bool> boundary_vertices(const Triangles& triangles, int vertex_count);
+
+/// Closed loops of boundary vertices, each in the direction of its boundary edges.
+/// Where boundaries touch at a vertex (non-manifold), the walk still ends with every
+/// boundary edge in exactly one loop.
+std::vector<std::vector<int>> boundary_loops(const Triangles& triangles, int vertex_count);
+
+/// Vertex-to-vertex adjacency in compressed form: neighbours of v are
+/// `neighbors[offsets[v] .. offsets[v+1])`, sorted.
+struct Adjacency {
+  std::vector<int> offsets;
+  std::vector<int> neighbors;
+};
+Adjacency vertex_adjacency(const Triangles& triangles, int vertex_count);
+
+/// Vertex-to-triangle incidence in the same compressed form.
+Adjacency vertex_triangles(const Triangles& triangles, int vertex_count);
+
+}  // namespace bodyspace::mesh
