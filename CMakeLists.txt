@@ -28,7 +28,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
+set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
 if(BODYSPACE_WERROR)
   list(APPEND BODYSPACE_WARNINGS -Werror)
 endif()
@@ -77,6 +78,7 @@ if(BODYSPACE_BUILD_TESTS)
   target_compile_definitions(bodyspace_tests PRIVATE
     BODYSPACE_CLI_PATH="$<TARGET_FILE:bodyspace>"
     BODYSPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_include_directories(bodyspace_tests PRIVATE "${CMAKE_SOURCE_DIR}/tests")
   target_link_libraries(bodyspace_tests PRIVATE bodyspace_core Catch2::Catch2 nlohmann_json::nlohmann_json)
   add_dependencies(bodyspace_tests bodyspace)
   catch_discover_tests(bodyspace_tests)

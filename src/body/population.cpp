@@ -69,9 +69,6 @@ Person draw_person(const PopulationOptions& options, int index) {
   p.age_years = rng.uniform(options.age_min, options.age_max);
   p.macro.age = age_parameter_from_years(p.age_years);
   p.macro.muscle = clamp(rng.normal(0.5, 0.13), 0.1, 0.9);
-  // Weight drifts up with age (a mild trend in every anthropometric survey).
-  p.macro.weight = clamp(rng.normal(0.45 + 0.1 * (p.age_years - 18.0) / 62.0, 0.15), 0.05, 0.95);
-  p.macro.height = clamp(rng.normal(0.5, 0.17), 0.02, 0.98);
   p.macro.proportions = clamp(rng.normal(0.6, 0.15), 0.1, 1.0);
   // Ethnic shares: a softmax of normal draws, so most people have one dominant share.
   double e[3];
@@ -81,6 +78,16 @@ Person draw_person(const PopulationOptions& options, int index) {
   p.macro.asian = e[1] / sum;
   p.macro.caucasian = 1.0 - p.macro.african - p.macro.asian;
   p.macro.caucasian = std::max(0.0, p.macro.caucasian);
+  // Stature and BMI as adult surveys report them (CAESAR, NHANES-like figures): women
+  // 1.63 +- 0.07 m, men 1.77 +- 0.075 m, a few cm less for a larger Asian share, and a
+  // slow loss of stature after 50; BMI rises through middle age.
+  const double mean_stature = (female ? 1.63 : 1.77) - 0.05 * p.macro.asian + 0.01 * p.macro.african -
+                              0.0005 * std::max(0.0, p.age_years - 50.0);
+  p.target_stature_m = clamp(rng.normal(mean_stature, female ? 0.07 : 0.075), mean_stature - 0.25, mean_stature + 0.25);
+  const double mean_bmi = 23.0 + 4.0 * std::min(1.0, (p.age_years - 18.0) / 40.0);
+  p.target_bmi = clamp(mean_bmi * std::exp(rng.normal(0.0, 0.15)), 17.0, 42.0);
+  p.macro.height = 0.5;
+  p.macro.weight = 0.5;
   for (size_t k = 0; k < population_modifiers().size(); ++k)
     p.modifier_values.push_back(clamp(rng.normal(0.0, 0.22), -0.6, 0.6));
   if (options.pose_deg > 0)
@@ -100,7 +107,29 @@ mesh::Points realise_person(MakeHuman& model, Person& person) {
     if (!m) throw_data("the MakeHuman data has no modifier '" + mods[k] + "'");
     for (const LocalTarget& t : m->targets_for(person.modifier_values[k])) locals.push_back(t);
   }
+  const mesh::Triangles& triangles = model.body_template().mesh.triangles;
+  // One parameter at a time: measure at 0.5 and at the end towards the target, then
+  // interpolate linearly in the measure (sqrt of weight, which grows like surface area).
+  auto solve = [&](double MacroParameters::*param, double target, auto&& measure_fn) {
+    person.macro.*param = 0.5;
+    const double mid = measure_fn(model.compose(person.macro, locals));
+    const double end_value = target >= mid ? 1.0 : 0.0;
+    person.macro.*param = end_value;
+    const double end = measure_fn(model.compose(person.macro, locals));
+    const double t = std::abs(end - mid) > 1e-12 ? (target - mid) / (end - mid) : 0.0;
+    person.macro.*param = clamp(0.5 + (end_value - 0.5) * t, 0.0, 1.0);
+  };
+  auto stature = [&](const ComposedBody& b) { return measure(model.body_positions(b.full), triangles).stature_m; };
+  solve(&MacroParameters::height, person.target_stature_m, stature);
+  // Weight moves stature a little; the stature target is met again after it.
+  const double target_weight = person.target_bmi * person.target_stature_m * person.target_stature_m;
+  auto root_weight = [&](const ComposedBody& b) {
+    return std::sqrt(measure(model.body_positions(b.full), triangles).mosteller_weight_kg);
+  };
+  solve(&MacroParameters::weight, std::sqrt(target_weight), root_weight);
+  solve(&MacroParameters::height, person.target_stature_m, stature);
   ComposedBody body = model.compose(person.macro, locals);
+  person.measured = measure(model.body_positions(body.full), triangles);
   mesh::Points positions;
   if (!person.pose.empty()) {
     const Skeleton& sk = model.skeleton();
@@ -114,7 +143,6 @@ mesh::Points realise_person(MakeHuman& model, Person& person) {
   } else {
     positions = model.body_positions(body.full);
   }
-  person.measured = measure(positions, model.body_template().mesh.triangles);
   return positions;
 }
 

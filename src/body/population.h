@@ -37,7 +37,9 @@ struct Person {
   std::string id;
   char sex = 'F';
   double age_years = 0;
-  MacroParameters macro;
+  double target_stature_m = 0;  ///< drawn; realise_person solves macro.height to meet it
+  double target_bmi = 0;        ///< drawn; realise_person solves macro.weight to meet it
+  MacroParameters macro;        ///< height and weight are final only after realise_person
   std::vector<double> modifier_values;  ///< parallel to population_modifiers(), in [-1,1]
   struct PoseChange {
     std::string bone;
@@ -51,8 +53,10 @@ struct Person {
 /// Draws the parameters of person `index` (no geometry): deterministic in (seed, index).
 Person draw_person(const PopulationOptions& options, int index);
 
-/// Makes the body of a drawn person in template topology (posed when person.pose is set)
-/// and fills person.measured.
+/// Makes the body of a drawn person in template topology (posed when person.pose is set):
+/// solves macro.height and macro.weight so that the rest-pose body meets the drawn stature
+/// and BMI (MakeHuman's targets are piecewise linear in each parameter, so a secant step
+/// per side of 0.5 lands within millimetres), and fills person.measured from the rest pose.
 mesh::Points realise_person(MakeHuman& model, Person& person);
 
 /// Generates the population into `out_dir`: bodies/<id>.ply (binary PLY, template

@@ -1,0 +1,98 @@
+#include "helpers.h"
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sys/wait.h>
+
+#include "body/data_dir.h"
+
+namespace bodyspace::test {
+
+mesh::Mesh unit_cube() {
+  mesh::Mesh m;
+  m.positions.resize(8, 3);
+  for (int i = 0; i < 8; ++i) m.positions.row(i) << (i & 1), (i >> 1) & 1, (i >> 2) & 1;
+  m.triangles.resize(12, 3);
+  // Two triangles a face, counter-clockwise seen from outside.
+  m.triangles << 0, 2, 1, 1, 2, 3,   // z = 0
+      4, 5, 6, 5, 7, 6,              // z = 1
+      0, 1, 4, 1, 5, 4,              // y = 0
+      2, 6, 3, 3, 6, 7,              // y = 1
+      0, 4, 2, 2, 4, 6,              // x = 0
+      1, 3, 5, 3, 7, 5;              // x = 1
+  return m;
+}
+
+mesh::Mesh icosphere(int levels, double radius) {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (auto& p : v) p.normalize();
+  for (int l = 0; l < levels; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back((v[static_cast<size_t>(a)] + v[static_cast<size_t>(b)]).normalized());
+      return mid[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> g;
+    for (const auto& tri : f) {
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      g.push_back({tri[0], a, c});
+      g.push_back({tri[1], b, a});
+      g.push_back({tri[2], c, b});
+      g.push_back({a, b, c});
+    }
+    f.swap(g);
+  }
+  mesh::Mesh m;
+  m.positions.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) m.positions.row(static_cast<Eigen::Index>(i)) = radius * v[i].transpose();
+  m.triangles.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t i = 0; i < f.size(); ++i) m.triangles.row(static_cast<Eigen::Index>(i)) << f[i][0], f[i][1], f[i][2];
+  return m;
+}
+
+TempDir::TempDir() {
+  static std::mt19937_64 rng{std::random_device{}()};
+  path_ = std::filesystem::temp_directory_path() / ("bodyspace-test-" + std::to_string(rng()));
+  std::filesystem::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+body::MakeHuman& makehuman() {
+  static body::MakeHuman model(body::find_makehuman_data());
+  return model;
+}
+
+CliResult run_cli(const std::string& args) {
+  const std::string cmd = std::string(BODYSPACE_CLI_PATH) + " " + args + " 2>&1";
+  CliResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace bodyspace::test
