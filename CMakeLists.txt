@@ -22,6 +22,12 @@ option(BODYSPACE_WERROR "Treat warnings as errors" OFF)
 set(BODYSPACE_DEFAULT_MAKEHUMAN_DATA "${CMAKE_SOURCE_DIR}/../shared/data/makehuman"
     CACHE PATH "Default location of the MakeHuman data folder")
 
+if(BODYSPACE_BUILD_FUZZ)
+  # The whole library is instrumented, so that libFuzzer sees coverage inside the readers.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -99,8 +105,7 @@ if(BODYSPACE_BUILD_FUZZ)
   foreach(src ${BODYSPACE_FUZZ_SOURCES})
     get_filename_component(name "${src}" NAME_WE)
     add_executable(${name} "${src}")
-    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${name} PRIVATE bodyspace_core)
   endforeach()
 endif()

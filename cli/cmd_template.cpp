@@ -1,5 +1,6 @@
 // bodyspace template info | landmarks
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -8,7 +9,10 @@
 #include "common/embedded.h"
 #include "common/table.h"
 #include "context.h"
+#include "common/file_util.h"
 #include "mesh/geometry.h"
+#include "mesh/mesh_file.h"
+#include "mesh/obj_io.h"
 #include "mesh/topology.h"
 
 namespace bodyspace::cli {
@@ -57,6 +61,18 @@ void attach_template(CLI::App& sub, Context& ctx) {
               << "skeleton          " << model.skeleton().bones.size() << " bones\n"
               << "modifiers         " << model.modifiers().size() << "\n"
               << "load time         " << fixed(load_s, 3) << " s\n";
+  });
+
+  CLI::App* ex = sub.add_subcommand("export", "Write the neutral template: .obj with seam-exact UVs, or .ply with one UV per vertex");
+  static std::string export_path;
+  ex->add_option("OUT", export_path, "Output .obj or .ply")->required();
+  ex->callback([&ctx] {
+    const body::Template& t = ctx.model().body_template();
+    if (std::filesystem::path(export_path).extension() == ".obj")
+      write_file_atomic(export_path, mesh::serialize_obj(t.mesh, t.texcoords, t.corner_texcoords));
+    else
+      mesh::write_mesh(t.mesh, export_path);
+    std::cout << "wrote " << export_path << " (" << t.vertex_count() << " vertices, " << t.mesh.triangle_count() << " triangles)\n";
   });
 
   CLI::App* lm = sub.add_subcommand("landmarks", "Print the landmark set (name,vertex,description) as CSV");

@@ -235,46 +235,63 @@ Mesh select_group(const ObjFile& obj, std::string_view group, std::vector<int>* 
   return out;
 }
 
-std::string serialize_obj(const Mesh& mesh) {
+namespace {
+void append_numbers(std::string& out, const char* key, const double* values, int count) {
+  char buf[64];
+  out += key;
+  for (int k = 0; k < count; ++k) {
+    const auto [p, ec] = std::to_chars(buf, buf + sizeof(buf), values[k]);
+    out += ' ';
+    out.append(buf, static_cast<size_t>(p - buf));
+  }
+  out += '\n';
+}
+
+// v, vn and vt lines, then faces; `corner_uv(t, k)` gives the 0-based vt index of a
+// corner or -1 when the file has no texture coordinates.
+template <typename CornerUv>
+std::string write_obj_text(const Mesh& mesh, const Uvs& texcoords, CornerUv&& corner_uv) {
   mesh.validate("mesh to write");
   std::string out = "# written by bodyspace\n";
   out.reserve(static_cast<size_t>(mesh.vertex_count()) * 80 + static_cast<size_t>(mesh.triangle_count()) * 40);
-  char buf[64];
-  auto put = [&](double v) {
-    const auto [p, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-    out += ' ';
-    out.append(buf, static_cast<size_t>(p - buf));
-  };
   for (int i = 0; i < mesh.vertex_count(); ++i) {
-    out += 'v';
-    for (int k = 0; k < 3; ++k) put(mesh.positions(i, k));
-    out += '\n';
-  }
-  for (int i = 0; i < (mesh.has_uvs() ? mesh.vertex_count() : 0); ++i) {
-    out += "vt";
-    for (int k = 0; k < 2; ++k) put(mesh.uvs(i, k));
-    out += '\n';
+    const Eigen::RowVector3d p = mesh.positions.row(i);
+    append_numbers(out, "v", p.data(), 3);
   }
   for (int i = 0; i < (mesh.has_normals() ? mesh.vertex_count() : 0); ++i) {
-    out += "vn";
-    for (int k = 0; k < 3; ++k) put(mesh.normals(i, k));
-    out += '\n';
+    const Eigen::RowVector3d n = mesh.normals.row(i);
+    append_numbers(out, "vn", n.data(), 3);
+  }
+  for (Eigen::Index i = 0; i < texcoords.rows(); ++i) {
+    const Eigen::RowVector2d uv = texcoords.row(i);
+    append_numbers(out, "vt", uv.data(), 2);
   }
   for (int t = 0; t < mesh.triangle_count(); ++t) {
     out += 'f';
     for (int k = 0; k < 3; ++k) {
       const std::string id = std::to_string(mesh.triangles(t, k) + 1);
-      out += ' ';
-      out += id;
-      if (mesh.has_uvs() || mesh.has_normals()) {
-        out += '/';
-        if (mesh.has_uvs()) out += id;
-        if (mesh.has_normals()) out += '/' + id;
-      }
+      const int c = corner_uv(t, k);
+      out += ' ' + id;
+      if (c >= 0 || mesh.has_normals()) out += '/' + (c >= 0 ? std::to_string(c + 1) : std::string());
+      if (mesh.has_normals()) out += '/' + id;
     }
     out += '\n';
   }
   return out;
+}
+}  // namespace
+
+std::string serialize_obj(const Mesh& mesh) {
+  const bool uvs = mesh.has_uvs();
+  return write_obj_text(mesh, uvs ? mesh.uvs : Uvs(0, 2), [&](int t, int k) { return uvs ? mesh.triangles(t, k) : -1; });
+}
+
+std::string serialize_obj(const Mesh& mesh, const Uvs& texcoords, const Triangles& corner_texcoords) {
+  if (corner_texcoords.rows() != mesh.triangles.rows())
+    throw_internal("serialize_obj: one row of corner texture coordinates per triangle is needed");
+  if (corner_texcoords.size() && (corner_texcoords.minCoeff() < 0 || corner_texcoords.maxCoeff() >= texcoords.rows()))
+    throw_internal("serialize_obj: texture coordinate index out of range");
+  return write_obj_text(mesh, texcoords, [&](int t, int k) { return corner_texcoords(t, k); });
 }
 
 void write_obj(const Mesh& mesh, const std::filesystem::path& path) { write_file_atomic(path, serialize_obj(mesh)); }

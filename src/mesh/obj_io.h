@@ -43,6 +43,10 @@ Mesh select_group(const ObjFile& obj, std::string_view group, std::vector<int>* 
 /// The OBJ encoding of `mesh`: v (and vn, vt when present, one per vertex) and f lines.
 std::string serialize_obj(const Mesh& mesh);
 
+/// The same with seam-exact texture coordinates: a `vt` table and, per triangle corner,
+/// an index into it (as the template keeps them), instead of one UV per vertex.
+std::string serialize_obj(const Mesh& mesh, const Uvs& texcoords, const Triangles& corner_texcoords);
+
 /// Writes `mesh` as OBJ atomically.
 void write_obj(const Mesh& mesh, const std::filesystem::path& path);
 

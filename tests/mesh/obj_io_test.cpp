@@ -58,3 +58,15 @@ TEST_CASE("OBJ writer round-trips positions, UVs and triangles", "[mesh][obj]") 
   CHECK(back.mesh.triangles == m.triangles);
   CHECK(back.mesh.uvs == m.uvs);
 }
+
+TEST_CASE("OBJ writer keeps seam-exact corner texture coordinates", "[mesh][obj]") {
+  mesh::Mesh m = test::unit_cube();
+  mesh::Uvs table(3, 2);
+  table << 0, 0, 1, 0, 0.5, 1;
+  mesh::Triangles corners(m.triangle_count(), 3);
+  for (int t = 0; t < m.triangle_count(); ++t) corners.row(t) << 0, 1, 2;
+  const mesh::ObjFile back = mesh::parse_obj(mesh::serialize_obj(m, table, corners), "seam.obj");
+  CHECK(back.texcoords == table);
+  CHECK(back.corner_texcoords == corners);
+  CHECK(back.mesh.triangles == m.triangles);
+}
