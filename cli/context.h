@@ -33,5 +33,6 @@ struct Command {
 void attach_template(CLI::App& sub, Context& ctx);
 void attach_makehuman(CLI::App& sub, Context& ctx);
 void attach_mesh(CLI::App& sub, Context& ctx);
+void attach_render(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

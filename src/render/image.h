@@ -1,0 +1,31 @@
+// An 8-bit RGB image and PNG output (libpng).
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace bodyspace::render {
+
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+};
+
+class Image {
+ public:
+  Image(int width, int height, Rgb fill = {255, 255, 255});
+  int width() const { return width_; }
+  int height() const { return height_; }
+  Rgb& at(int x, int y) { return pixels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)]; }
+  const Rgb& at(int x, int y) const { return pixels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)]; }
+  const std::vector<Rgb>& pixels() const { return pixels_; }
+
+ private:
+  int width_, height_;
+  std::vector<Rgb> pixels_;
+};
+
+/// Writes `image` as an 8-bit RGB PNG, atomically.
+/// \throw Error(input) naming the file when it cannot be written.
+void write_png(const Image& image, const std::filesystem::path& path);
+
+}  // namespace bodyspace::render

@@ -1,0 +1,108 @@
+#include "render/shaded_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "common/errors.h"
+#include "mesh/geometry.h"
+
+namespace bodyspace::render {
+namespace {
+
+// Screen axes for a view: image x, image up, and depth towards the viewer.
+struct Axes {
+  Eigen::Vector3d right, up, toward;
+};
+Axes axes_for(View v) {
+  switch (v) {
+    case View::front: return {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};   // looking at the face (+z towards us)
+    case View::side: return {{0, 0, 1}, {0, 1, 0}, {-1, 0, 0}};   // the subject's right side
+    case View::back: return {{-1, 0, 0}, {0, 1, 0}, {0, 0, -1}};
+  }
+  return {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+}
+
+}  // namespace
+
+Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, const ViewOptions& o) {
+  if (bodies.empty()) throw_usage("nothing to render");
+  if (o.views.empty()) throw_usage("no view to render");
+  for (const auto& b : bodies)
+    if (b.rows() != bodies.front().rows()) throw_usage("all bodies must share one topology to be rendered together");
+  // One scale for all: the tallest body fills 90% of the height.
+  double tallest = 0;
+  for (const auto& b : bodies) tallest = std::max(tallest, mesh::bounding_box(b).extent()(1));
+  const double scale = 0.9 * o.height / std::max(tallest, 1e-9);
+  struct Panel {
+    const mesh::Points* body;
+    View view;
+    double centre;  // horizontal centre in model units
+    int width;      // pixels
+  };
+  std::vector<Panel> panels;
+  int total_width = 0;
+  for (const auto& b : bodies)
+    for (View v : o.views) {
+      const Axes a = axes_for(v);
+      const Eigen::VectorXd xs = b * a.right;
+      const double lo = xs.minCoeff(), hi = xs.maxCoeff();
+      const int w = static_cast<int>(std::ceil((hi - lo) * scale)) + 20;
+      panels.push_back({&b, v, 0.5 * (lo + hi), w});
+      total_width += w;
+    }
+  Image img(std::max(total_width, 1), o.height, o.background);
+  std::vector<float> depth(static_cast<size_t>(img.width()) * static_cast<size_t>(img.height()),
+                           -std::numeric_limits<float>::infinity());
+  const Eigen::Vector3d light = Eigen::Vector3d(0.3, 0.5, 1.0).normalized();
+  int x0 = 0;
+  for (const Panel& p : panels) {
+    const Axes a = axes_for(p.view);
+    const mesh::Points& b = *p.body;
+    const mesh::Points normals = mesh::vertex_normals(b, triangles);
+    const auto n = b.rows();
+    const double floor_y = b.col(1).minCoeff();  // each body stands on the common floor line
+    std::vector<Eigen::Vector3d> screen(static_cast<size_t>(n));
+    std::vector<double> shade(static_cast<size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector3d v = b.row(i).transpose();
+      screen[static_cast<size_t>(i)] = {x0 + 0.5 * p.width + (v.dot(a.right) - p.centre) * scale,
+                                        o.height - 0.05 * o.height - (v(1) - floor_y) * scale, v.dot(a.toward)};
+      // Light fixed to the viewer, so every view is lit from the front-top-right.
+      const Eigen::Vector3d nv = normals.row(i).transpose();
+      const Eigen::Vector3d ns(nv.dot(a.right), nv.dot(a.up), nv.dot(a.toward));
+      shade[static_cast<size_t>(i)] = 0.25 + 0.75 * std::max(0.0, ns.dot(light));
+    }
+    for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+      const auto& A = screen[static_cast<size_t>(triangles(f, 0))];
+      const auto& B = screen[static_cast<size_t>(triangles(f, 1))];
+      const auto& C = screen[static_cast<size_t>(triangles(f, 2))];
+      const double area = (B(0) - A(0)) * (C(1) - A(1)) - (B(1) - A(1)) * (C(0) - A(0));
+      if (std::abs(area) < 1e-12) continue;
+      const int xmin = std::max(0, static_cast<int>(std::floor(std::min({A(0), B(0), C(0)}))));
+      const int xmax = std::min(img.width() - 1, static_cast<int>(std::ceil(std::max({A(0), B(0), C(0)}))));
+      const int ymin = std::max(0, static_cast<int>(std::floor(std::min({A(1), B(1), C(1)}))));
+      const int ymax = std::min(img.height() - 1, static_cast<int>(std::ceil(std::max({A(1), B(1), C(1)}))));
+      for (int y = ymin; y <= ymax; ++y)
+        for (int x = xmin; x <= xmax; ++x) {
+          const double px = x + 0.5, py = y + 0.5;
+          const double w0 = ((B(0) - px) * (C(1) - py) - (B(1) - py) * (C(0) - px)) / area;
+          const double w1 = ((C(0) - px) * (A(1) - py) - (C(1) - py) * (A(0) - px)) / area;
+          const double w2 = 1.0 - w0 - w1;
+          if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+          const float z = static_cast<float>(w0 * A(2) + w1 * B(2) + w2 * C(2));
+          float& zb = depth[static_cast<size_t>(y) * static_cast<size_t>(img.width()) + static_cast<size_t>(x)];
+          if (z <= zb) continue;
+          zb = z;
+          const double s = w0 * shade[static_cast<size_t>(triangles(f, 0))] + w1 * shade[static_cast<size_t>(triangles(f, 1))] +
+                           w2 * shade[static_cast<size_t>(triangles(f, 2))];
+          auto channel = [&](std::uint8_t c) { return static_cast<std::uint8_t>(std::min(255.0, c * s)); };
+          img.at(x, y) = {channel(o.color.r), channel(o.color.g), channel(o.color.b)};
+        }
+    }
+    x0 += p.width;
+  }
+  return img;
+}
+
+}  // namespace bodyspace::render

@@ -1,0 +1,26 @@
+// Shaded pictures of bodies: an orthographic z-buffered rasteriser with smooth (Gouraud
+// normal) Lambert shading, for looking at what the pipeline makes.
+#pragma once
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "render/image.h"
+
+namespace bodyspace::render {
+
+enum class View { front, side, back };
+
+struct ViewOptions {
+  int height = 600;                 ///< pixels; the width follows from the bodies shown
+  std::vector<View> views = {View::front, View::side};  ///< one column per view, per body
+  Rgb background = {255, 255, 255};
+  Rgb color = {205, 170, 150};      ///< skin-like base colour
+};
+
+/// Renders each body (positions in the shared triangles' topology) once per view, side by
+/// side, all at the same scale, feet on a common floor line.
+/// \throw Error(usage) when there is no body or a body's row count differs from the others.
+Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles,
+                    const ViewOptions& options = {});
+
+}  // namespace bodyspace::render
