@@ -8,6 +8,7 @@
 
 #include "common/embedded.h"
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace bodyspace::body {
 namespace {
@@ -26,20 +27,12 @@ std::vector<std::string> split_fields(std::string_view line, size_t fields) {
   return out;
 }
 
+// Data lines only: blank lines and '#' comments are skipped.
 template <typename F>
-void for_each_line(std::string_view text, F&& f) {
-  size_t at = 0;
-  int line_no = 0;
-  while (at < text.size()) {
-    size_t end = text.find('\n', at);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(at, end - at);
-    at = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line[0] == '#') continue;
-    f(line, line_no);
-  }
+void for_each_data_line(std::string_view text, F&& f) {
+  for_each_line(text, [&](std::string_view line, int line_no) {
+    if (!line.empty() && line[0] != '#') f(line, line_no);
+  });
 }
 
 std::string mirror_bone(std::string s) {
@@ -65,7 +58,7 @@ std::vector<Landmark> parse_landmarks(std::string_view csv, std::string_view sou
   std::vector<Landmark> out;
   std::set<std::string> names;
   bool header = true;
-  for_each_line(csv, [&](std::string_view line, int line_no) {
+  for_each_data_line(csv, [&](std::string_view line, int line_no) {
     if (header) {
       header = false;
       if (line.rfind("name,vertex", 0) != 0) throw_input(src + ":" + std::to_string(line_no) + ": expected the header 'name,vertex,description'");
@@ -94,7 +87,7 @@ std::vector<LandmarkRule> parse_landmark_rules(std::string_view csv, std::string
   const std::string src(source);
   std::vector<LandmarkRule> rules;
   bool header = true;
-  for_each_line(csv, [&](std::string_view line, int line_no) {
+  for_each_data_line(csv, [&](std::string_view line, int line_no) {
     if (header) {
       header = false;
       return;

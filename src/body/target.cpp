@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "common/text.h"
 
 namespace bodyspace::body {
 
@@ -12,20 +13,14 @@ Target parse_target(std::string_view text, std::string_view source, int vertex_c
   const std::string src(source);
   std::vector<int> ids;
   std::vector<double> offs;
-  size_t at = 0;
-  int line_no = 0;
-  while (at < text.size()) {
-    size_t end = text.find('\n', at);
-    if (end == std::string_view::npos) end = text.size();
-    const char* p = text.data() + at;
-    const char* e = text.data() + end;
-    at = end + 1;
-    ++line_no;
+  for_each_line(text, [&](std::string_view line, int line_no) {
+    const char* p = line.data();
+    const char* e = line.data() + line.size();
     auto skip = [&] {
-      while (p < e && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      while (p < e && (*p == ' ' || *p == '\t')) ++p;
     };
     skip();
-    if (p == e || *p == '#') continue;
+    if (p == e || *p == '#') return;
     auto fail = [&](const std::string& what) { throw_input(src + ":" + std::to_string(line_no) + ": " + what); };
     long long id = 0;
     auto r = std::from_chars(p, e, id);
@@ -47,7 +42,7 @@ Target parse_target(std::string_view text, std::string_view source, int vertex_c
     if (p != e) fail("unexpected text after the offsets");
     ids.push_back(static_cast<int>(id));
     for (double v : d) offs.push_back(v * kMakeHumanUnit);
-  }
+  });
   Target t;
   t.vertices = std::move(ids);
   t.offsets.resize(static_cast<Eigen::Index>(t.vertices.size()), 3);

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "common/text.h"
 
 namespace bodyspace::mesh {
 namespace {
@@ -90,18 +91,10 @@ ObjFile parse_obj(std::string_view bytes, std::string_view source) {
     return g;
   };
 
-  size_t at = 0;
-  int line_no = 0;
-  while (at < bytes.size()) {
-    size_t end = bytes.find('\n', at);
-    if (end == std::string_view::npos) end = bytes.size();
-    std::string_view line = bytes.substr(at, end - at);
-    at = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  for_each_line(bytes, [&](std::string_view line, int line_no) {
     LineParser lp(line, src, line_no);
     const std::string_view key = lp.word();
-    if (key.empty() || key[0] == '#') continue;
+    if (key.empty() || key[0] == '#') return;
     if (key == "v") {
       for (const char* c : {"x", "y", "z"}) pos.push_back(lp.number(c));
       // Optional: w (ignored) or an r g b colour extension.
@@ -158,7 +151,7 @@ ObjFile parse_obj(std::string_view bytes, std::string_view source) {
       current_group = group_index(name);
     }
     // usemtl, mtllib, s, l, p and others carry nothing the mesh keeps.
-  }
+  });
 
   const auto n = static_cast<Eigen::Index>(pos.size() / 3);
   obj.mesh.positions.resize(n, 3);
