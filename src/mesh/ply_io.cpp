@@ -391,10 +391,12 @@ Mesh read_body(Source& in, const Header& header, const std::string& src) {
   std::int64_t vertex_count = -1;
   bool saw_vertex = false;
   for (const Element& e : header.elements) {
-    // Every element takes at least one byte per item; a count beyond what is left is a
-    // lie (truncation or corruption) and must not drive an allocation.
-    const size_t min_bytes = e.properties.empty() ? 0 : 1;
-    if (min_bytes && e.count > in.remaining())
+    // An element without properties holds no bytes, whatever its count says; skip it
+    // rather than loop over a count that may be 2^64.
+    if (e.properties.empty() && e.name != "vertex") continue;
+    // Every other element takes at least one byte per item; a count beyond what is left
+    // is a lie (truncation or corruption) and must not drive an allocation or a loop.
+    if (e.count > in.remaining())
       throw_input(src + ":" + std::to_string(e.header_line) + ": element '" + e.name + "' declares " +
                   std::to_string(e.count) + " items but only " + std::to_string(in.remaining()) +
                   " bytes follow the header (truncated?)");

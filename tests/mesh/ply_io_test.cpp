@@ -155,6 +155,14 @@ TEST_CASE("PLY errors name the file and the place at fault", "[mesh][ply][errors
     const std::string two = header("ascii", kXyz, 3, 1) + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n";
     CHECK_THROWS_WITH(mesh::parse_ply(two, "two.ply"), Contains("face 0") && Contains("at least 3"));
   }
+  SECTION("an element without properties holds nothing, whatever its count") {
+    // Found by fuzzing: such an element once meant a loop of 2^64 - 1 empty reads.
+    const std::string text = "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 18446744073709551615\nelement junk 18446744073709551615\nend_header\n";
+    CHECK(mesh::parse_ply(text, "empty.ply").vertex_count() == 0);
+    const std::string none = "ply\nformat ascii 1.0\nelement vertex 5\nend_header\n0 0 0\n";
+    CHECK_THROWS_WITH(mesh::parse_ply(none, "none.ply"), Contains("lacks one of the properties x, y, z"));
+  }
   SECTION("a missing file") {
     CHECK_THROWS_WITH(mesh::read_ply("/nonexistent/scan.ply"), Contains("/nonexistent/scan.ply") && Contains("cannot open"));
   }
