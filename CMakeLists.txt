@@ -34,6 +34,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+find_package(embree 3 REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
@@ -68,7 +69,7 @@ target_compile_definitions(bodyspace_core PRIVATE
   _USE_MATH_DEFINES)
 target_link_libraries(bodyspace_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG)
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree)
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})

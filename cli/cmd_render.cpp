@@ -30,8 +30,8 @@ void attach_render(CLI::App& sub, Context& /*ctx*/) {
     o.height = height;
     o.views.clear();
     for (const auto& v : views) o.views.push_back(v == "front" ? render::View::front : v == "side" ? render::View::side : render::View::back);
-    const render::Image img = render::render_bodies(bodies, triangles, o);
-    render::write_png(img, out);
+    const Image img = render::render_bodies(bodies, triangles, o);
+    write_png(img, out);
     std::cout << "wrote " << out << " (" << img.width() << "x" << img.height() << ")\n";
   });
 }

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "mesh/mesh.h"
-#include "render/image.h"
+#include "common/image.h"
 
 namespace bodyspace::render {
 

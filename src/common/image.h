@@ -1,10 +1,10 @@
-// An 8-bit RGB image and PNG output (libpng).
+// An 8-bit RGB image with PNG input and output (libpng).
 #pragma once
 #include <cstdint>
 #include <filesystem>
 #include <vector>
 
-namespace bodyspace::render {
+namespace bodyspace {
 
 struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
@@ -18,14 +18,19 @@ class Image {
   Rgb& at(int x, int y) { return pixels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)]; }
   const Rgb& at(int x, int y) const { return pixels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)]; }
   const std::vector<Rgb>& pixels() const { return pixels_; }
+  Rgb* data() { return pixels_.data(); }
 
  private:
   int width_, height_;
   std::vector<Rgb> pixels_;
 };
 
+/// Reads a PNG (any bit depth or colour type; alpha is dropped, grey becomes RGB).
+/// \throw Error(input) naming the file when it is missing, not a PNG, or corrupt.
+Image read_png(const std::filesystem::path& path);
+
 /// Writes `image` as an 8-bit RGB PNG, atomically.
 /// \throw Error(input) naming the file when it cannot be written.
 void write_png(const Image& image, const std::filesystem::path& path);
 
-}  // namespace bodyspace::render
+}  // namespace bodyspace
