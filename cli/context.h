@@ -34,5 +34,6 @@ void attach_template(CLI::App& sub, Context& ctx);
 void attach_makehuman(CLI::App& sub, Context& ctx);
 void attach_mesh(CLI::App& sub, Context& ctx);
 void attach_render(CLI::App& sub, Context& ctx);
+void attach_scan_sim(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

@@ -21,6 +21,7 @@ const Command kCommands[] = {
     {"template", "The template body: counts, bounding box, landmarks, where the data was found", attach_template},
     {"makehuman", "Generate a seeded population of MakeHuman bodies with demographics", attach_makehuman},
     {"mesh", "Inspect, convert and decimate PLY/OBJ meshes", attach_mesh},
+    {"scan-sim", "Virtual whole-body range scan of a body (or a population): scan.ply, markers.csv, meta.json", attach_scan_sim},
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
 };
 }  // namespace

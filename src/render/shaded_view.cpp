@@ -25,7 +25,8 @@ Axes axes_for(View v) {
 
 }  // namespace
 
-Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, const ViewOptions& o) {
+Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, const ViewOptions& o,
+                    const std::vector<mesh::Colors>& colors) {
   if (bodies.empty()) throw_usage("nothing to render");
   if (o.views.empty()) throw_usage("no view to render");
   for (const auto& b : bodies)
@@ -36,19 +37,22 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
   const double scale = 0.9 * o.height / std::max(tallest, 1e-9);
   struct Panel {
     const mesh::Points* body;
+    const mesh::Colors* colors;
     View view;
     double centre;  // horizontal centre in model units
     int width;      // pixels
   };
   std::vector<Panel> panels;
   int total_width = 0;
-  for (const auto& b : bodies)
+  for (size_t bi = 0; bi < bodies.size(); ++bi)
     for (View v : o.views) {
+      const auto& b = bodies[bi];
+      const mesh::Colors* c = bi < colors.size() && colors[bi].rows() == b.rows() ? &colors[bi] : nullptr;
       const Axes a = axes_for(v);
       const Eigen::VectorXd xs = b * a.right;
       const double lo = xs.minCoeff(), hi = xs.maxCoeff();
       const int w = static_cast<int>(std::ceil((hi - lo) * scale)) + 20;
-      panels.push_back({&b, v, 0.5 * (lo + hi), w});
+      panels.push_back({&b, c, v, 0.5 * (lo + hi), w});
       total_width += w;
     }
   Image img(std::max(total_width, 1), o.height, o.background);
@@ -96,8 +100,18 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
           zb = z;
           const double s = w0 * shade[static_cast<size_t>(triangles(f, 0))] + w1 * shade[static_cast<size_t>(triangles(f, 1))] +
                            w2 * shade[static_cast<size_t>(triangles(f, 2))];
-          auto channel = [&](std::uint8_t c) { return static_cast<std::uint8_t>(std::min(255.0, c * s)); };
-          img.at(x, y) = {channel(o.color.r), channel(o.color.g), channel(o.color.b)};
+          auto channel = [&](double c) { return static_cast<std::uint8_t>(std::min(255.0, c * s)); };
+          if (p.colors) {
+            // Colours are blended over the triangle like the shading.
+            Eigen::Vector3d c = Eigen::Vector3d::Zero();
+            for (int k = 0; k < 3; ++k) {
+              const double wk = k == 0 ? w0 : k == 1 ? w1 : w2;
+              c += wk * p.colors->row(triangles(f, k)).cast<double>().transpose();
+            }
+            img.at(x, y) = {channel(c(0)), channel(c(1)), channel(c(2))};
+          } else {
+            img.at(x, y) = {channel(o.color.r), channel(o.color.g), channel(o.color.b)};
+          }
         }
     }
     x0 += p.width;

@@ -20,7 +20,8 @@ struct ViewOptions {
 /// Renders each body (positions in the shared triangles' topology) once per view, side by
 /// side, all at the same scale, feet on a common floor line.
 /// \throw Error(usage) when there is no body or a body's row count differs from the others.
+/// `colors`, when given, holds per-vertex colours for each body (empty entries: the base colour).
 Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles,
-                    const ViewOptions& options = {});
+                    const ViewOptions& options = {}, const std::vector<mesh::Colors>& colors = {});
 
 }  // namespace bodyspace::render

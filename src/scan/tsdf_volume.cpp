@@ -1,0 +1,207 @@
+#include "scan/tsdf_volume.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <unordered_map>
+
+namespace bodyspace::scan {
+
+TsdfVolume::TsdfVolume(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const FusionOptions& options)
+    : options_(options) {
+  const double h = options.voxel_m;
+  const double margin = options.truncation_m + 2 * h;
+  origin_ = lo - Eigen::Vector3d::Constant(margin);
+  const Eigen::Vector3d size = hi - lo + Eigen::Vector3d::Constant(2 * margin);
+  auto blocks = [&](double extent) { return static_cast<int>(std::ceil(extent / h / kBlock)) + 1; };
+  nbx_ = blocks(size(0));
+  nby_ = blocks(size(1));
+  nbz_ = blocks(size(2));
+  index_.assign(static_cast<size_t>(nbx_) * static_cast<size_t>(nby_) * static_cast<size_t>(nbz_), -1);
+}
+
+Eigen::Vector3d TsdfVolume::centre(int i, int j, int k) const {
+  return origin_ + options_.voxel_m * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+}
+
+const TsdfVolume::Block* TsdfVolume::block_of(int i, int j, int k) const {
+  if (i < 0 || j < 0 || k < 0) return nullptr;
+  const int bx = i / kBlock, by = j / kBlock, bz = k / kBlock;
+  if (bx >= nbx_ || by >= nby_ || bz >= nbz_) return nullptr;
+  const int id = index_[(static_cast<size_t>(bz) * static_cast<size_t>(nby_) + static_cast<size_t>(by)) * static_cast<size_t>(nbx_) +
+                        static_cast<size_t>(bx)];
+  return id < 0 ? nullptr : &blocks_[static_cast<size_t>(id)];
+}
+
+bool TsdfVolume::voxel(int i, int j, int k, float& sdf) const {
+  const Block* b = block_of(i, j, k);
+  if (!b) return false;
+  const size_t at = (static_cast<size_t>(k % kBlock) * kBlock + static_cast<size_t>(j % kBlock)) * kBlock + static_cast<size_t>(i % kBlock);
+  if (b->weight[at] < options_.min_weight) return false;
+  sdf = b->sdf[at];
+  return true;
+}
+
+void TsdfVolume::integrate(const std::vector<RangeImage>& heads) {
+  const double h = options_.voxel_m, T = options_.truncation_m;
+  const double block_m = h * kBlock;
+  // 1. Allocate every block within the truncation band of a measured point.
+  for (const RangeImage& head : heads)
+    for (int r = 0; r < head.rows; ++r)
+      for (int c = 0; c < head.cols; ++c) {
+        if (head.at(r, c) < 0) continue;
+        const Eigen::Vector3d p = head.point(r, c) - origin_;
+        std::array<int, 3> lo{}, hi{};
+        for (int a = 0; a < 3; ++a) {
+          lo[static_cast<size_t>(a)] = std::max(0, static_cast<int>(std::floor((p(a) - T) / block_m)));
+          hi[static_cast<size_t>(a)] = static_cast<int>(std::floor((p(a) + T) / block_m));
+        }
+        hi[0] = std::min(hi[0], nbx_ - 1);
+        hi[1] = std::min(hi[1], nby_ - 1);
+        hi[2] = std::min(hi[2], nbz_ - 1);
+        for (int bz = lo[2]; bz <= hi[2]; ++bz)
+          for (int by = lo[1]; by <= hi[1]; ++by)
+            for (int bx = lo[0]; bx <= hi[0]; ++bx) {
+              int& id = index_[(static_cast<size_t>(bz) * static_cast<size_t>(nby_) + static_cast<size_t>(by)) *
+                                   static_cast<size_t>(nbx_) +
+                               static_cast<size_t>(bx)];
+              if (id >= 0) continue;
+              id = static_cast<int>(blocks_.size());
+              constexpr size_t n = kBlock * kBlock * kBlock;
+              blocks_.push_back({bx, by, bz, std::vector<float>(n, 0.0f), std::vector<float>(n, 0.0f)});
+            }
+      }
+  // 2. Update each voxel of each block from each head, in head order (deterministic).
+  const double behind = options_.behind_m;
+  auto update_block = [&](Block& b) {
+    for (int z = 0; z < kBlock; ++z)
+      for (int y = 0; y < kBlock; ++y)
+        for (int x = 0; x < kBlock; ++x) {
+          const Eigen::Vector3d v = centre(b.bx * kBlock + x, b.by * kBlock + y, b.bz * kBlock + z);
+          const size_t at = (static_cast<size_t>(z) * kBlock + static_cast<size_t>(y)) * kBlock + static_cast<size_t>(x);
+          double sum = b.sdf[at] * b.weight[at], weight = b.weight[at];
+          for (const RangeImage& head : heads) {
+            const int row = static_cast<int>(std::lround((v(1) - head.y0) / head.dy));
+            if (row < 0 || row >= head.rows) continue;
+            const double dx = v(0) - head.axis_point(0), dz = v(2) - head.axis_point(2);
+            const double f = dx * head.forward(0) + dz * head.forward(2);
+            if (f <= 0) continue;
+            const double l = dx * head.left(0) + dz * head.left(2);
+            const int col = static_cast<int>(std::lround(std::atan2(l, f) / head.dphi + 0.5 * (head.cols - 1)));
+            if (col < 0 || col >= head.cols) continue;
+            const float range = head.at(row, col);
+            if (range < 0) continue;
+            const double w = head.cosine[static_cast<size_t>(row) * static_cast<size_t>(head.cols) + static_cast<size_t>(col)];
+            // Distance along the ray times the cosine of incidence approximates the distance
+            // along the surface normal, which is what the volume stores.
+            const double sdf = (range - std::sqrt(dx * dx + dz * dz)) * w;
+            if (sdf < -behind) continue;  // hidden behind what the head saw
+            sum += w * std::clamp(sdf / T, -1.0, 1.0);
+            weight += w;
+          }
+          b.weight[at] = static_cast<float>(weight);
+          b.sdf[at] = weight > 0 ? static_cast<float>(sum / weight) : 0.0f;
+        }
+  };
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next.fetch_add(1)) < blocks_.size();) update_block(blocks_[i]);
+  };
+  const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+}
+
+mesh::Mesh TsdfVolume::extract() const {
+  const double h = options_.voxel_m;
+  const int nx = nbx_ * kBlock, ny = nby_ * kBlock;
+  auto key = [&](int i, int j, int k) {
+    return (static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(ny) + static_cast<std::uint64_t>(j)) *
+               static_cast<std::uint64_t>(nx) +
+           static_cast<std::uint64_t>(i);
+  };
+  // Surface-nets vertices: one per cell whose 8 corners are all observed and differ in
+  // sign, at the mean of the zero crossings on its edges. Cells are visited in block
+  // order, so vertex ids are deterministic.
+  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  static constexpr int kEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  std::unordered_map<std::uint64_t, int> cell_vertex;
+  std::vector<double> pos;
+  for (const Block& b : blocks_)
+    for (int z = 0; z < kBlock; ++z)
+      for (int y = 0; y < kBlock; ++y)
+        for (int x = 0; x < kBlock; ++x) {
+          const int i = b.bx * kBlock + x, j = b.by * kBlock + y, k = b.bz * kBlock + z;
+          float s[8];
+          bool ok = true;
+          int negative = 0;
+          for (int c = 0; c < 8 && ok; ++c) {
+            ok = voxel(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2], s[c]);
+            negative += ok && s[c] < 0;
+          }
+          if (!ok || negative == 0 || negative == 8) continue;
+          Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+          int crossings = 0;
+          for (const auto& e : kEdge) {
+            const float a = s[e[0]], bb = s[e[1]];
+            if ((a < 0) == (bb < 0)) continue;
+            const double t = a / (a - bb);
+            for (int d = 0; d < 3; ++d) sum(d) += kCorner[e[0]][d] + t * (kCorner[e[1]][d] - kCorner[e[0]][d]);
+            ++crossings;
+          }
+          const Eigen::Vector3d p = centre(i, j, k) + h * (sum / crossings);
+          cell_vertex.emplace(key(i, j, k), static_cast<int>(pos.size() / 3));
+          pos.insert(pos.end(), {p(0), p(1), p(2)});
+        }
+  // Faces: one quad per lattice edge with a sign change, joining the four cells around it.
+  std::vector<int> tri;
+  auto vertex_at = [&](int i, int j, int k) {
+    const auto it = cell_vertex.find(key(i, j, k));
+    return it == cell_vertex.end() ? -1 : it->second;
+  };
+  auto emit_quad = [&](int q0, int q1, int q2, int q3) {
+    // Split along the shorter diagonal.
+    auto P = [&](int v) { return Eigen::Vector3d(pos[3 * static_cast<size_t>(v)], pos[3 * static_cast<size_t>(v) + 1], pos[3 * static_cast<size_t>(v) + 2]); };
+    if ((P(q0) - P(q2)).squaredNorm() <= (P(q1) - P(q3)).squaredNorm()) {
+      tri.insert(tri.end(), {q0, q1, q2, q0, q2, q3});
+    } else {
+      tri.insert(tri.end(), {q0, q1, q3, q1, q2, q3});
+    }
+  };
+  for (const Block& b : blocks_)
+    for (int z = 0; z < kBlock; ++z)
+      for (int y = 0; y < kBlock; ++y)
+        for (int x = 0; x < kBlock; ++x) {
+          const int i = b.bx * kBlock + x, j = b.by * kBlock + y, k = b.bz * kBlock + z;
+          float sa;
+          if (!voxel(i, j, k, sa)) continue;
+          for (int axis = 0; axis < 3; ++axis) {
+            const int e[3] = {axis == 0, axis == 1, axis == 2};
+            float sb;
+            if (!voxel(i + e[0], j + e[1], k + e[2], sb)) continue;
+            if ((sa < 0) == (sb < 0)) continue;
+            // (axis, u, v) right-handed: the quad's cells in counter-clockwise order about +axis.
+            const int u[3] = {axis == 2, axis == 0, axis == 1};
+            const int v[3] = {axis == 1, axis == 2, axis == 0};
+            const int c0 = vertex_at(i - u[0] - v[0], j - u[1] - v[1], k - u[2] - v[2]);
+            const int c1 = vertex_at(i - v[0], j - v[1], k - v[2]);
+            const int c2 = vertex_at(i, j, k);
+            const int c3 = vertex_at(i - u[0], j - u[1], k - u[2]);
+            if (c0 < 0 || c1 < 0 || c2 < 0 || c3 < 0) continue;
+            if (sa < 0) emit_quad(c0, c1, c2, c3);  // inside at (i,j,k): the surface faces +axis
+            else emit_quad(c3, c2, c1, c0);
+          }
+        }
+  mesh::Mesh out;
+  out.positions.resize(static_cast<Eigen::Index>(pos.size() / 3), 3);
+  for (size_t i = 0; i < pos.size(); ++i) out.positions(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = pos[i];
+  out.triangles.resize(static_cast<Eigen::Index>(tri.size() / 3), 3);
+  for (size_t i = 0; i < tri.size(); ++i) out.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = tri[i];
+  return out;
+}
+
+}  // namespace bodyspace::scan
