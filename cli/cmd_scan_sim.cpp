@@ -15,7 +15,7 @@ namespace bodyspace::cli {
 void attach_scan_sim(CLI::App& sub, Context& ctx) {
   static std::string input, out, texture_path;
   static std::uint64_t seed = 1;
-  static double noise_mm = 1.0, marker_noise_mm = 5.0, voxel_mm = 3.5;
+  static double noise_mm = 1.0, marker_noise_mm = 5.0, voxel_mm = 4.0;
   static int drop = 0;
   static bool bridge = false;
   sub.add_option("BODY", input, "A body in template topology (.ply/.obj), or a population folder (with bodies/*.ply)")->required();

@@ -24,8 +24,11 @@ std::vector<RegionCoverage> region_coverage(const mesh::Points& body, const body
     return i < 0 ? Eigen::Vector3d::Constant(1e9) : Eigen::Vector3d(body.row(tmpl.landmarks[static_cast<size_t>(i)].vertex).transpose());
   };
   const Eigen::Vector3d crotch = landmark("crotch");
-  const Eigen::Vector3d armpit_l = 0.5 * (landmark("axilla_front_l") + landmark("axilla_back_l"));
-  const Eigen::Vector3d armpit_r = 0.5 * (landmark("axilla_front_r") + landmark("axilla_back_r"));
+  // The vault of the armpit lies about 3.5 cm below the folds that the axilla
+  // landmarks mark: between them and lower, where the arm meets the chest wall.
+  const Eigen::Vector3d down(0, -0.035, 0);
+  const Eigen::Vector3d armpit_l = 0.5 * (landmark("axilla_front_l") + landmark("axilla_back_l")) + down;
+  const Eigen::Vector3d armpit_r = 0.5 * (landmark("axilla_front_r") + landmark("axilla_back_r")) + down;
   std::vector<RegionCoverage> out = {{"soles", 0, 0}, {"top_of_head", 0, 0}, {"armpits", 0, 0}, {"inner_thighs", 0, 0}};
   std::vector<int> missed(out.size(), 0);
   for (Eigen::Index v = 0; v < body.rows(); ++v) {
@@ -34,7 +37,7 @@ std::vector<RegionCoverage> region_coverage(const mesh::Points& body, const body
     // Horizontal rays meet surfaces that face straight down or up at more than the
     // grazing limit: those parts of the soles and the crown cannot be seen at all.
     in[0] = p(1) < box.min(1) + 0.02 && nv(1) < -0.98;
-    in[1] = p(1) > box.max(1) - 0.03 && nv(1) > 0.98;
+    in[1] = p(1) > box.max(1) - 0.04 && nv(1) > 0.96;
     in[2] = ((p - armpit_l).norm() < 0.04 || (p - armpit_r).norm() < 0.04) && nv(1) < -0.3;  // the vault of the armpit faces down
     in[3] = p(1) < crotch(1) && p(1) > crotch(1) - 0.12 && std::abs(p(0)) < 0.12 && nv(0) * p(0) < -0.5 * std::abs(p(0));  // faces the other thigh
     for (size_t r = 0; r < out.size(); ++r)

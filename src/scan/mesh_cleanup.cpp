@@ -112,8 +112,11 @@ int remove_small_components(mesh::Mesh& m, int min_triangles) {
 
 CleanupStats clean_scan_mesh(mesh::Mesh& m, const CleanupOptions& o) {
   CleanupStats s;
-  s.non_manifold_triangles = remove_non_manifold(m);
-  s.filled_holes = fill_small_holes(m, o);
+  // Removing triangles opens pinholes and filling can expose new shared edges: two rounds.
+  for (int round = 0; round < 2; ++round) {
+    s.non_manifold_triangles += remove_non_manifold(m);
+    s.filled_holes += fill_small_holes(m, o);
+  }
   s.non_manifold_triangles += remove_non_manifold(m);
   s.removed_components = remove_small_components(m, o.min_component_triangles);
   return s;

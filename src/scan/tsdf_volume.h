@@ -10,9 +10,9 @@
 namespace bodyspace::scan {
 
 struct FusionOptions {
-  double voxel_m = 0.0035;   ///< voxel edge; the surface has about 2 triangles per voxel face it crosses
-  double truncation_m = 0.0105;  ///< signed distances are clamped to +-truncation (3 voxels)
-  double behind_m = 0.007;   ///< how far behind a measured point a voxel still counts as seen
+  double voxel_m = 0.004;    ///< voxel edge; an adult's scan then has about 250k-400k triangles
+  double truncation_m = 0.012;   ///< signed distances are clamped to +-truncation (3 voxels)
+  double behind_m = 0.008;   ///< how far behind a measured point a voxel still counts as seen (2 voxels)
   double min_weight = 0.05;  ///< a voxel with less accumulated weight is unobserved
 };
 

@@ -67,3 +67,40 @@ TEST_CASE("bodyspace mesh convert and decimate", "[cli]") {
   CHECK(bad.code == 2);
   CHECK_THAT(bad.output, Contains("s.stl"));
 }
+
+TEST_CASE("bodyspace scan-sim scans a body and a population folder", "[cli][scan][data]") {
+  test::TempDir dir;
+  const auto pop = test::run_cli("makehuman --count 2 --seed 3 --no-table --out " + (dir / "pop").string());
+  REQUIRE(pop.code == 0);
+  const auto one = test::run_cli("scan-sim " + (dir / "pop/bodies/mh3_0001.ply").string() + " --out " + (dir / "one").string() +
+                                 " --seed 4 --drop-markers 3 --voxel-mm 6");
+  CHECK(one.code == 0);
+  CHECK_THAT(one.output, Contains("mh3_0001"));
+  for (const char* f : {"scan.ply", "markers.csv", "meta.json"}) CHECK(std::filesystem::exists(dir / "one" / f));
+  CHECK_THAT(read_file(dir / "one/meta.json"), Contains("\"drop_markers\": 3") && Contains("\"soles\""));
+  const auto scan = mesh::read_ply(dir / "one/scan.ply");
+  CHECK(scan.has_confidence());
+  CHECK(scan.has_colors());
+  const auto all = test::run_cli("-q scan-sim " + (dir / "pop").string() + " --out " + (dir / "all").string() + " --voxel-mm 8");
+  CHECK(all.code == 0);
+  CHECK(std::filesystem::exists(dir / "all/mh3_0002/scan.ply"));
+}
+
+TEST_CASE("bodyspace scan-sim refuses bodies and options it cannot use", "[cli][scan][errors]") {
+  test::TempDir dir;
+  mesh::write_ply(test::unit_cube(), dir / "cube.ply");
+  const auto cube = test::run_cli("scan-sim " + (dir / "cube.ply").string() + " --out " + (dir / "s").string());
+  CHECK(cube.code == 1);
+  CHECK_THAT(cube.output, Contains("cube.ply") && Contains("not in template topology"));
+  const auto body = test::run_cli("template export " + (dir / "t.ply").string());
+  REQUIRE(body.code == 0);
+  const auto noise = test::run_cli("scan-sim " + (dir / "t.ply").string() + " --out " + (dir / "s").string() + " --noise-mm 50");
+  CHECK(noise.code == 2);
+  CHECK_THAT(noise.output, Contains("--noise-mm"));
+  test::write_text(dir / "bad.png", "nope");
+  const auto tex = test::run_cli("scan-sim " + (dir / "t.ply").string() + " --out " + (dir / "s").string() + " --texture " +
+                                 (dir / "bad.png").string());
+  CHECK(tex.code == 1);
+  CHECK_THAT(tex.output, Contains("bad.png"));
+  CHECK_FALSE(std::filesystem::exists(dir / "s/scan.ply"));
+}
