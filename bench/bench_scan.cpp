@@ -5,7 +5,9 @@
 
 #include "body/data_dir.h"
 #include "body/population.h"
+#include "scan/score.h"
 #include "scan/virtual_scanner.h"
+#include "spatial/triangle_bvh.h"
 
 using namespace bodyspace;
 
@@ -25,6 +27,11 @@ int main() {
     for (const auto& h : s.stats.heads) rays += h.rays, hits += h.measured;
     std::printf("scan %s (%c, %.2f m): %.2f s; %ld rays, %ld measured; %d vertices, %d triangles, %d holes\n", p.id.c_str(), p.sex,
                 p.measured.stature_m, secs, rays, hits, s.stats.vertices, s.stats.triangles, s.stats.boundary_loops);
+    // The baseline any registration must beat: the neutral template taken as the fit.
+    const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
+    const auto base = scan::score_fit(model.body_template().mesh.positions, b, s.observed, scan_bvh);
+    std::printf("  no-fit baseline (neutral template): mean %.1f mm, p95 %.1f mm (seen %.1f, holes %.1f); to scan p95 %.1f mm\n",
+                base.all.mean_mm, base.all.p95_mm, base.seen.mean_mm, base.holes.mean_mm, base.to_scan.p95_mm);
   }
   return 0;
 }

@@ -35,5 +35,6 @@ void attach_makehuman(CLI::App& sub, Context& ctx);
 void attach_mesh(CLI::App& sub, Context& ctx);
 void attach_render(CLI::App& sub, Context& ctx);
 void attach_scan_sim(CLI::App& sub, Context& ctx);
+void attach_score(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

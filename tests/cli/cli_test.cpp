@@ -104,3 +104,18 @@ TEST_CASE("bodyspace scan-sim refuses bodies and options it cannot use", "[cli][
   CHECK_THAT(tex.output, Contains("bad.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "s/scan.ply"));
 }
+
+TEST_CASE("bodyspace score reports the error of a body against its truth", "[cli][score][data]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli("template export " + (dir / "t.ply").string()).code == 0);
+  REQUIRE(test::run_cli("scan-sim " + (dir / "t.ply").string() + " --voxel-mm 8 --out " + (dir / "s").string()).code == 0);
+  const auto self = test::run_cli("score " + (dir / "t.ply").string() + " " + (dir / "t.ply").string() + " --scan " +
+                                  (dir / "s/scan.ply").string() + " --json");
+  CHECK(self.code == 0);
+  CHECK_THAT(self.output, Contains("\"all vertices\"") && Contains("\"max_mm\": 0.0"));
+  mesh::write_ply(test::unit_cube(), dir / "cube.ply");
+  const auto bad = test::run_cli("score " + (dir / "cube.ply").string() + " " + (dir / "t.ply").string() + " --scan " +
+                                 (dir / "s/scan.ply").string());
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("cube.ply") && Contains("template topology"));
+}
