@@ -13,6 +13,7 @@
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/random.h"
+#include "common/table.h"
 #include "mesh/ply_io.h"
 
 namespace bodyspace::body {
@@ -28,19 +29,14 @@ const std::vector<std::string>& posed_bones() {
   return bones;
 }
 
-std::string format_number(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
 
 }  // namespace
 
 void PopulationOptions::validate() const {
   if (count < 1 || count > 100000) throw_usage("--count must be between 1 and 100000, got " + std::to_string(count));
   if (!(age_min >= 18 && age_max <= 90 && age_min <= age_max))
-    throw_usage("--age must be MIN,MAX with 18 <= MIN <= MAX <= 90, got " + format_number(age_min, 1) + "," + format_number(age_max, 1));
-  if (!(pose_deg >= 0 && pose_deg <= 30)) throw_usage("--pose-deg must lie in [0, 30], got " + format_number(pose_deg, 2));
+    throw_usage("--age must be MIN,MAX with 18 <= MIN <= MAX <= 90, got " + fixed(age_min, 1) + "," + fixed(age_max, 1));
+  if (!(pose_deg >= 0 && pose_deg <= 30)) throw_usage("--pose-deg must lie in [0, 30], got " + fixed(pose_deg, 2));
   if (threads < 0) throw_usage("threads must be >= 0");
 }
 
@@ -182,14 +178,14 @@ std::string demographics_csv(const std::vector<Person>& people) {
   for (const Person& p : people) {
     double pose_max = 0;
     for (const Person::PoseChange& change : p.pose) pose_max = std::max(pose_max, std::abs(change.degrees));
-    out += p.id + "," + p.sex + "," + format_number(p.age_years, 2) + "," + format_number(p.measured.stature_m, 4) + "," +
-           format_number(p.measured.mosteller_weight_kg, 2);
+    out += p.id + "," + p.sex + "," + fixed(p.age_years, 2) + "," + fixed(p.measured.stature_m, 4) + "," +
+           fixed(p.measured.mosteller_weight_kg, 2);
     for (double v : {p.macro.african, p.macro.asian, p.macro.caucasian, p.macro.gender, p.macro.age, p.macro.muscle,
                      p.macro.weight, p.macro.height, p.macro.proportions})
-      out += "," + format_number(v);
-    for (double v : p.modifier_values) out += "," + format_number(v);
-    out += "," + format_number(pose_max, 3) + "," + format_number(p.measured.surface_area_m2, 4) + "," +
-           format_number(p.measured.volume_m3, 5) + "\n";
+      out += "," + fixed(v, 6);
+    for (double v : p.modifier_values) out += "," + fixed(v, 6);
+    out += "," + fixed(pose_max, 3) + "," + fixed(p.measured.surface_area_m2, 4) + "," +
+           fixed(p.measured.volume_m3, 5) + "\n";
   }
   return out;
 }
