@@ -103,6 +103,10 @@ TEST_CASE("bodyspace scan-sim refuses bodies and options it cannot use", "[cli][
   CHECK(tex.code == 1);
   CHECK_THAT(tex.output, Contains("bad.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "s/scan.ply"));
+  std::filesystem::create_directories(dir / "empty");
+  const auto folder = test::run_cli("scan-sim " + (dir / "empty").string() + " --out " + (dir / "s").string());
+  CHECK(folder.code == 1);
+  CHECK_THAT(folder.output, Contains("empty") && Contains("bodies/"));
 }
 
 TEST_CASE("bodyspace score reports the error of a body against its truth", "[cli][score][data]") {
