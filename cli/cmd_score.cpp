@@ -1,4 +1,5 @@
 // bodyspace score FITTED.ply TRUTH.ply --scan SCAN.ply [--json]
+#include <algorithm>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,8 @@ void attach_score(CLI::App& sub, Context& /*ctx*/) {
   sub.add_option("--seen-mm", tolerance_mm, "A truth vertex counts as seen when the scan passes this close (and not on a rim)")
       ->capture_default_str();
   sub.add_flag("--json", json, "Print JSON instead of a table");
+  static std::string heatmap;
+  sub.add_option("--heatmap", heatmap, "Also write FITTED coloured by its error (blue 0, green 10 mm, red 20 mm and more) as .ply");
   sub.callback([] {
     const mesh::Mesh fitted = mesh::read_mesh(fitted_path), truth = mesh::read_mesh(truth_path), scan = mesh::read_mesh(scan_path);
     if (fitted.vertex_count() != truth.vertex_count())
@@ -30,6 +33,16 @@ void attach_score(CLI::App& sub, Context& /*ctx*/) {
     const spatial::TriangleBvh bvh(scan.positions, scan.triangles);
     const auto observed = scan::observed_vertices(truth.positions, bvh, tolerance_mm / 1000.0);
     const scan::FitScore s = scan::score_fit(fitted.positions, truth.positions, observed, bvh);
+    if (!heatmap.empty()) {
+      mesh::Mesh m = fitted;
+      m.colors.resize(m.vertex_count(), 3);
+      for (int v = 0; v < m.vertex_count(); ++v) {
+        const double e = std::min(1.0, (fitted.positions.row(v) - truth.positions.row(v)).norm() / 0.02);
+        const double r = std::clamp(2 * e - 1, 0.0, 1.0), b = std::clamp(1 - 2 * e, 0.0, 1.0), g = 1 - r - b;
+        m.colors.row(v) << static_cast<std::uint8_t>(255 * r), static_cast<std::uint8_t>(255 * g), static_cast<std::uint8_t>(255 * b);
+      }
+      mesh::write_mesh(m, heatmap);
+    }
     const std::pair<const char*, const scan::ErrorStats*> rows[] = {
         {"all vertices", &s.all}, {"seen by the scan", &s.seen}, {"in holes", &s.holes}, {"fit to scan surface", &s.to_scan}};
     if (json) {

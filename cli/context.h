@@ -36,5 +36,6 @@ void attach_mesh(CLI::App& sub, Context& ctx);
 void attach_render(CLI::App& sub, Context& ctx);
 void attach_scan_sim(CLI::App& sub, Context& ctx);
 void attach_score(CLI::App& sub, Context& ctx);
+void attach_fit(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

@@ -22,6 +22,7 @@ const Command kCommands[] = {
     {"makehuman", "Generate a seeded population of MakeHuman bodies with demographics", attach_makehuman},
     {"mesh", "Inspect, convert and decimate PLY/OBJ meshes", attach_mesh},
     {"scan-sim", "Virtual whole-body range scan of a body (or a population): scan.ply, markers.csv, meta.json", attach_scan_sim},
+    {"fit", "Fit the template to a scan (Allen et al. 2003): per-vertex affine registration with markers", attach_fit},
     {"score", "Per-vertex error of a fitted body against its ground truth, split by what the scan saw", attach_score},
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
 };

@@ -64,8 +64,9 @@ std::vector<Landmark> parse_landmarks(std::string_view csv, std::string_view sou
       if (line.rfind("name,vertex", 0) != 0) throw_input(src + ":" + std::to_string(line_no) + ": expected the header 'name,vertex,description'");
       return;
     }
-    const auto f = split_fields(line, 3);
-    if (f.size() != 3) throw_input(src + ":" + std::to_string(line_no) + ": expected 3 fields (name,vertex,description)");
+    auto f = split_fields(line, 3);
+    if (f.size() == 2) f.emplace_back();  // the description is optional
+    if (f.size() != 3) throw_input(src + ":" + std::to_string(line_no) + ": expected name,vertex[,description]");
     int v = -1;
     const auto [p, ec] = std::from_chars(f[1].data(), f[1].data() + f[1].size(), v);
     if (ec != std::errc() || p != f[1].data() + f[1].size())

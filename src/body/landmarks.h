@@ -18,7 +18,7 @@ struct Landmark {
   std::string description;
 };
 
-/// Parses `name,vertex,description` CSV (a header line first; `#` lines are comments).
+/// Parses `name,vertex[,description]` CSV (a header line first; `#` lines are comments).
 /// \throw Error(input) naming the source and line: wrong field count, duplicate names,
 ///        a vertex id outside [0, vertex_count).
 std::vector<Landmark> parse_landmarks(std::string_view csv, std::string_view source, int vertex_count);

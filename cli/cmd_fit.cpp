@@ -1,0 +1,121 @@
+// bodyspace fit --scan S.ply --markers M.csv [--template T --landmarks L] [--solver fast|lbfgsb]
+//               [--schedule FILE] [--regions FILE] [--no-markers] --out FITTED.ply [--report R.json]
+#include <iostream>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "common/table.h"
+#include "context.h"
+#include "fit/poor_regions.h"
+#include "fit/registration.h"
+#include "mesh/mesh_file.h"
+#include "mesh/ply_io.h"
+
+namespace bodyspace::cli {
+namespace {
+nlohmann::ordered_json report_json(const fit::FitResult& r, const std::string& solver) {
+  nlohmann::ordered_json j;
+  j["solver"] = solver;
+  j["seconds"] = r.seconds;
+  j["markers_used"] = r.markers_used;
+  int filled = 0;
+  for (Eigen::Index i = 0; i < r.data_weights.size(); ++i) filled += r.data_weights(i) == 0;
+  j["vertices_filled_from_template"] = filled;
+  for (const auto& s : r.stages)
+    j["stages"].push_back({{"resolution", s.stage.resolution == fit::Resolution::low ? "low" : "high"},
+                           {"alpha", s.stage.alpha},
+                           {"beta", s.stage.beta},
+                           {"gamma", s.stage.gamma},
+                           {"iterations", s.iterations},
+                           {"stopped", s.stopped},
+                           {"energy", s.energy},
+                           {"data", s.terms.data},
+                           {"smoothness", s.terms.smooth},
+                           {"markers", s.terms.markers},
+                           {"seconds", s.seconds},
+                           {"closest_points_s", s.closest_points_s},
+                           {"assembly_s", s.assembly_s},
+                           {"factorize_s", s.factorize_s},
+                           {"solve_s", s.solve_s}});
+  return j;
+}
+}  // namespace
+
+void attach_fit(CLI::App& sub, Context& ctx) {
+  static std::string scan_path, markers_path, template_path, landmarks_path, solver = "fast", schedule_path, regions_path, out,
+                     report_path;
+  static bool no_markers = false;
+  sub.add_option("--scan", scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
+  sub.add_option("--markers", markers_path, "Markers, name,x,y,z in metres");
+  sub.add_option("--template", template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
+  sub.add_option("--landmarks", landmarks_path, "Landmarks of --template, name,vertex[,description] (default: the project's set)");
+  sub.add_option("--solver", solver, "fast (sparse solves) or lbfgsb (the paper's optimiser)")->check(CLI::IsMember({"fast", "lbfgsb"}))->capture_default_str();
+  sub.add_option("--schedule", schedule_path, "JSON schedule of (alpha, beta, gamma) stages (default: the paper's)");
+  sub.add_option("--regions", regions_path, "Template vertex ids that scan poorly (default: fingers and ears)");
+  sub.add_flag("--no-markers", no_markers, "Fit without markers, from a template that is already close");
+  sub.add_option("--out,-o", out, "The fitted body (.ply, template topology; quality = final data weight)")->required();
+  sub.add_option("--report", report_path, "Write the per-stage report as JSON here");
+  sub.callback([&ctx] {
+    if (!no_markers && markers_path.empty()) throw_usage("--markers is required unless --no-markers is given");
+    fit::FitOptions o;
+    o.solver = solver == "lbfgsb" ? fit::SolverKind::lbfgsb : fit::SolverKind::fast;
+    o.use_markers = !no_markers;
+    if (!schedule_path.empty()) o.schedule = fit::Schedule::read(schedule_path);
+    const mesh::Mesh scan = mesh::read_mesh(scan_path);
+    const std::vector<scan::Marker> markers =
+        markers_path.empty() ? std::vector<scan::Marker>{} : scan::parse_markers(read_file(markers_path), markers_path);
+    mesh::Points positions;
+    mesh::Triangles triangles;
+    std::vector<body::Landmark> landmarks;
+    std::vector<int> region;
+    if (template_path.empty()) {
+      body::MakeHuman& model = ctx.model();
+      positions = model.body_template().mesh.positions;
+      triangles = model.body_template().mesh.triangles;
+      landmarks = model.body_template().landmarks;
+      region = regions_path.empty() ? fit::default_poor_regions(model) : fit::read_region_file(regions_path, static_cast<int>(positions.rows()));
+    } else {
+      const mesh::Mesh t = mesh::read_mesh(template_path);
+      positions = t.positions;
+      triangles = t.triangles;
+      if (!landmarks_path.empty()) landmarks = body::parse_landmarks(read_file(landmarks_path), landmarks_path, t.vertex_count());
+      else if (t.vertex_count() == ctx.model().body_template().vertex_count()) landmarks = ctx.model().body_template().landmarks;
+      else if (!no_markers) throw_usage("--template needs --landmarks (it is not in the MakeHuman template's topology)");
+      if (!regions_path.empty()) region = fit::read_region_file(regions_path, t.vertex_count());
+      else if (t.vertex_count() == ctx.model().body_template().vertex_count()) region = fit::default_poor_regions(ctx.model());
+    }
+    fit::FitInput in;
+    in.template_positions = &positions;
+    in.template_triangles = &triangles;
+    in.landmarks = &landmarks;
+    in.scan = &scan;
+    in.markers = &markers;
+    in.poor_region = region;
+    const bool show = !ctx.quiet && isatty(2);
+    const fit::FitResult r = fit::fit_template(in, o, [&](const std::string& what) {
+      if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
+    });
+    if (show) std::cerr << "\r\033[K";
+    mesh::Mesh fitted;
+    fitted.positions = r.positions;
+    fitted.triangles = triangles;
+    fitted.confidence = r.data_weights.cast<float>();
+    mesh::write_ply(fitted, out, {mesh::PlyFormat::binary_little_endian, false, "bodyspace fit"});
+    const auto report = report_json(r, solver);
+    if (!report_path.empty()) write_file_atomic(report_path, report.dump(2) + "\n");
+    if (ctx.quiet) return;
+    TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "seconds", "stopped"});
+    int k = 0;
+    for (const auto& s : r.stages)
+      t.add_row({std::to_string(++k) + (s.stage.resolution == fit::Resolution::low ? " low" : " high"), fixed(s.stage.alpha, 1),
+                 fixed(s.stage.beta, 1), fixed(s.stage.gamma, 1), std::to_string(s.iterations), fixed(s.terms.data, 1),
+                 fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1), fixed(s.seconds, 2), s.stopped});
+    std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << report["vertices_filled_from_template"]
+              << " filled from the template) in " << fixed(r.seconds, 2) << " s\n";
+  });
+}
+
+}  // namespace bodyspace::cli

@@ -1,0 +1,126 @@
+#include "fit/fast_solver.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+
+#include "common/errors.h"
+
+namespace bodyspace::fit {
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+struct QuadraticSolver::Impl {
+  mesh::Points source;
+  std::vector<std::pair<int, int>> edges;
+  std::vector<std::vector<int>> blocks;  // per block column j: sorted block rows (j and its neighbours)
+  Eigen::SparseMatrix<double> A;         // full symmetric pattern, dense 4x4 blocks
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  bool analysed = false;
+
+  void add_block(int i, int j, const Eigen::Matrix4d& m) {
+    double* v = A.valuePtr();
+    const auto& col = blocks[static_cast<size_t>(j)];
+    const auto slot = static_cast<size_t>(std::lower_bound(col.begin(), col.end(), i) - col.begin());
+    for (int c = 0; c < 4; ++c) {
+      double* base = v + A.outerIndexPtr()[4 * j + c] + 4 * slot;
+      for (int r = 0; r < 4; ++r) base[r] += m(r, c);
+    }
+  }
+};
+
+QuadraticSolver::QuadraticSolver(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  s.source = source;
+  s.edges = edges;
+  const auto n = static_cast<int>(source.rows());
+  s.blocks.assign(static_cast<size_t>(n), {});
+  for (int i = 0; i < n; ++i) s.blocks[static_cast<size_t>(i)].push_back(i);
+  for (const auto& [i, j] : edges) {
+    s.blocks[static_cast<size_t>(i)].push_back(j);
+    s.blocks[static_cast<size_t>(j)].push_back(i);
+  }
+  size_t nnz = 0;
+  for (auto& col : s.blocks) {
+    std::sort(col.begin(), col.end());
+    col.erase(std::unique(col.begin(), col.end()), col.end());
+    nnz += 16 * col.size();
+  }
+  // Build the compressed pattern directly: column 4j+c holds rows 4i..4i+3 of each block i.
+  s.A.resize(4 * n, 4 * n);
+  s.A.reserve(static_cast<Eigen::Index>(nnz));
+  std::vector<int> outer(static_cast<size_t>(4 * n) + 1, 0), inner;
+  inner.reserve(nnz);
+  for (int j = 0; j < n; ++j)
+    for (int c = 0; c < 4; ++c) {
+      for (int i : s.blocks[static_cast<size_t>(j)])
+        for (int r = 0; r < 4; ++r) inner.push_back(4 * i + r);
+      outer[static_cast<size_t>(4 * j + c) + 1] = static_cast<int>(inner.size());
+    }
+  s.A = Eigen::SparseMatrix<double>(4 * n, 4 * n);
+  s.A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), s.A.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), s.A.innerIndexPtr());
+  std::fill(s.A.valuePtr(), s.A.valuePtr() + inner.size(), 0.0);
+}
+
+QuadraticSolver::~QuadraticSolver() = default;
+
+Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers,
+                                  double alpha, double beta, double gamma, SolveTimes* times) {
+  Impl& s = *impl_;
+  const auto n = static_cast<int>(s.source.rows());
+  auto t0 = std::chrono::steady_clock::now();
+  std::fill(s.A.valuePtr(), s.A.valuePtr() + s.A.nonZeros(), 0.0);
+  Transforms B = Transforms::Zero(4 * n, 3);
+  auto add_constraints = [&](const std::vector<PointConstraint>& cs, double scale) {
+    if (scale == 0) return;
+    for (const PointConstraint& c : cs) {
+      const double w = scale * c.weight;
+      if (w == 0) continue;
+      Eigen::Vector4d a[3];
+      for (int k = 0; k < c.count; ++k) a[k] << c.coeff[k] * s.source.row(c.vertex[k]).transpose(), c.coeff[k];
+      for (int k1 = 0; k1 < c.count; ++k1) {
+        for (int k2 = 0; k2 < c.count; ++k2) s.add_block(c.vertex[k1], c.vertex[k2], w * a[k1] * a[k2].transpose());
+        B.block<4, 3>(4 * c.vertex[k1], 0) += w * a[k1] * c.target;
+      }
+    }
+  };
+  add_constraints(data, alpha);
+  add_constraints(markers, gamma);
+  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+  for (const auto& [i, j] : s.edges) {
+    s.add_block(i, i, beta * I);
+    s.add_block(j, j, beta * I);
+    s.add_block(i, j, -beta * I);
+    s.add_block(j, i, -beta * I);
+  }
+  // A whisper of Tikhonov regularisation towards the identity keeps A definite where a
+  // component has neither data nor markers; it does not move a well-posed solution.
+  const double eps = 1e-9 * beta;
+  for (int i = 0; i < n; ++i) {
+    s.add_block(i, i, eps * I);
+    B.block<3, 3>(4 * i, 0) += eps * Eigen::Matrix3d::Identity();
+  }
+  if (times) times->assembly_s += since(t0);
+  t0 = std::chrono::steady_clock::now();
+  if (!s.analysed) {
+    s.llt.analyzePattern(s.A);
+    s.analysed = true;
+  }
+  s.llt.factorize(s.A);
+  if (s.llt.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
+  if (times) times->factorize_s += since(t0);
+  t0 = std::chrono::steady_clock::now();
+  Transforms X = s.llt.solve(B);
+  if (times) times->solve_s += since(t0);
+  return X;
+}
+
+}  // namespace bodyspace::fit

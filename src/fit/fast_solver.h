@@ -1,0 +1,35 @@
+// The fast solver: with correspondences fixed, E is quadratic in the transforms, so one
+// sparse solve (A X = B, A of size 4n x 4n shared by x, y and z) minimises it exactly.
+// The pattern of A (dense 4x4 blocks on the diagonal and on every template edge) never
+// changes, so CHOLMOD's symbolic analysis is done once per resolution and each iteration
+// only refactorises numerically.
+#pragma once
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "fit/energy.h"
+
+namespace bodyspace::fit {
+
+struct SolveTimes {
+  double assembly_s = 0, factorize_s = 0, solve_s = 0;
+};
+
+class QuadraticSolver {
+ public:
+  /// \pre every constraint's vertices are equal or joined by an edge in `edges`.
+  QuadraticSolver(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges);
+  ~QuadraticSolver();
+
+  /// argmin_X alpha*data + beta*smooth + gamma*markers for the given constraints.
+  /// \throw Error(internal) when the system is not positive definite (no markers and no data).
+  Transforms solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers, double alpha,
+                   double beta, double gamma, SolveTimes* times = nullptr);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bodyspace::fit

@@ -1,0 +1,29 @@
+// Template regions that scan poorly (fingers, ears): their data weight is multiplied by a
+// factor that is 0 deep inside and rises to 1 at the region's border, so the template's
+// own detail is carried into place (Allen et al. 2003, 3.4).
+#pragma once
+#include <filesystem>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "body/makehuman.h"
+#include "mesh/mesh.h"
+
+namespace bodyspace::fit {
+
+/// The MakeHuman template's fingers (vertices weighted mostly to finger bones), ears (near
+/// the tragion landmarks, lateral of them) and the hidden insides of the face (mouth,
+/// nostrils, eyelids: head vertices whose normal ray runs back into the head within 8 cm).
+std::vector<int> default_poor_regions(body::MakeHuman& model);
+
+/// Reads a region file: vertex ids, one per line or separated by commas/spaces; `#` comments.
+/// \throw Error(input) naming the file and line for a token that is no id in [0, vertex_count).
+std::vector<int> read_region_file(const std::filesystem::path& path, int vertex_count);
+
+/// Per template vertex: 1 outside the regions; inside, the distance along edges to the
+/// region's border divided by `taper`, subtracted from 1 and clamped to [0, 1].
+Eigen::VectorXd region_factors(const mesh::Points& positions, const mesh::Triangles& triangles,
+                               const std::vector<int>& region, double taper);
+
+}  // namespace bodyspace::fit

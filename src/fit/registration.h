@@ -1,0 +1,70 @@
+// Template-based non-rigid registration (Allen, Curless & Popovic 2003, section 3): one
+// affine transform per template vertex, minimising alpha*Ed + beta*Es + gamma*Em over a
+// schedule of weights at two resolutions, holes filled from the template.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "body/landmarks.h"
+#include "fit/energy.h"
+#include "fit/schedule.h"
+#include "mesh/mesh.h"
+#include "scan/markers.h"
+
+namespace bodyspace::fit {
+
+enum class SolverKind { fast, lbfgsb };
+
+struct FitOptions {
+  Schedule schedule = Schedule::paper();
+  SolverKind solver = SolverKind::fast;
+  double max_distance_m = 0.10;  ///< correspondences farther than this do not count (the paper's 10 cm)
+  double full_confidence = 0.2;  ///< scan confidence 0..0.2 maps to data weight 0..1
+  double region_taper_m = 0.02;  ///< poor-region factors rise from 0 to 1 over this distance
+  bool use_markers = true;       ///< false: start from the template as it is (it must be close)
+  /// The unit the energy is evaluated in, per metre: millimetres (CAESAR's unit, in which
+  /// the paper's weights were chosen). It sets the balance between the smoothness of the
+  /// transforms' linear parts (unitless) and their translations (lengths).
+  double units_per_metre = 1000.0;
+  double tolerance = 1e-4;       ///< a stage stops when an iteration lowers E by less than this fraction
+  int threads = 0;
+};
+
+struct StageReport {
+  Stage stage;
+  int iterations = 0;
+  EnergyTerms terms;             ///< at the end of the stage (data with fresh correspondences)
+  double energy = 0;             ///< alpha*data + beta*smooth + gamma*markers
+  double seconds = 0;
+  double closest_points_s = 0, assembly_s = 0, factorize_s = 0, solve_s = 0;
+  std::string stopped;           ///< why the stage ended
+};
+
+struct FitResult {
+  mesh::Points positions;        ///< the fitted body, template topology, metres
+  Eigen::VectorXd data_weights;  ///< per template vertex at the end (0: filled from the template)
+  std::vector<StageReport> stages;
+  double seconds = 0;
+  int markers_used = 0;
+};
+
+struct FitInput {
+  const mesh::Points* template_positions = nullptr;  ///< metres
+  const mesh::Triangles* template_triangles = nullptr;
+  const std::vector<body::Landmark>* landmarks = nullptr;
+  const mesh::Mesh* scan = nullptr;                  ///< metres; confidence used when present
+  const std::vector<scan::Marker>* markers = nullptr;
+  std::vector<int> poor_region;                      ///< template vertices that scan poorly
+};
+
+/// Fits the template to the scan.
+/// \throw Error(input) for a scan without triangles, one that looks like millimetres, markers
+///        whose names the landmarks lack (all listed), fewer than 3 markers when markers are used;
+///        Error(usage) for bad options.
+FitResult fit_template(const FitInput& input, const FitOptions& options,
+                       const std::function<void(const std::string&)>& on_progress = {});
+
+}  // namespace bodyspace::fit
