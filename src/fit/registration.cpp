@@ -129,14 +129,34 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
       }
     }
   } else {
-    auto data_fn = [&](const Transforms& T) { return correspond(T, nullptr); };
-    const auto t0 = std::chrono::steady_clock::now();
-    const LbfgsbResult r = minimise_lbfgsb(level.source, level.edges, data_fn, level.markers, stage.alpha, stage.beta,
-                                           stage.gamma, X, 10 * stage.max_iterations, o.tolerance);
-    report.solve_s += since(t0);
-    report.iterations = r.iterations;
-    report.stopped = std::to_string(r.evaluations) + " evaluations" + (r.stopped.empty() ? "" : "; " + r.stopped);
-    X = r.X;
+    // Closest points are re-found at every evaluation, as the paper did; the weights they
+    // earn (rims, compatibility, confidence) are frozen for one L-BFGS-B run and renewed
+    // between runs, since weights that jump from 0 to 1 inside a line search break it.
+    report.stopped = "";
+    for (int outer = 0; outer < 4; ++outer) {
+      const Eigen::VectorXd frozen = weights;
+      auto data_fn = [&](const Transforms& T) {
+        auto cs = correspond(T, nullptr);
+        for (size_t i = 0; i < cs.size(); ++i) {
+          if (frozen(static_cast<Eigen::Index>(i)) > 0 && cs[i].weight == 0) {
+            // The point lost its correspondence mid-run: keep its last target's pull at 0.
+            cs[i].target = apply_transforms(level.source.middleRows(static_cast<Eigen::Index>(i), 1),
+                                            T.middleRows(4 * static_cast<Eigen::Index>(i), 4));
+          }
+          cs[i].weight = frozen(static_cast<Eigen::Index>(i));
+        }
+        return cs;
+      };
+      const auto t0 = std::chrono::steady_clock::now();
+      const LbfgsbResult r = minimise_lbfgsb(level.source, level.edges, data_fn, level.markers, stage.alpha, stage.beta,
+                                             stage.gamma, X, 10 * stage.max_iterations, o.tolerance);
+      report.solve_s += since(t0);
+      report.iterations += r.iterations;
+      report.stopped = std::to_string(r.evaluations) + " evaluations" + (r.stopped.empty() ? "" : "; " + r.stopped);
+      X = r.X;
+      data = correspond(X, &weights);
+      if (stage.alpha == 0) break;
+    }
     data = correspond(X, &weights);
   }
   report.terms = terms_of(X, data);

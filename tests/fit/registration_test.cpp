@@ -129,6 +129,22 @@ TEST_CASE("L-BFGS-B minimises the same energy at least as far as the fast solver
   CHECK(off < 0.002);
 }
 
+TEST_CASE("probe: fast solver convergence", "[.probe]") {
+  const Small s;
+  Eigen::Matrix3d A;
+  A << 1.2, 0.05, 0, 0, 0.9, 0.05, 0, 0, 1.0;
+  mesh::Mesh scan = test::icosphere(4, 0.3);
+  scan.positions = scan.positions * A.transpose();
+  mesh::Points ellipsoid = s.tmpl.positions * A.transpose();
+  for (int iters : {10, 50, 200, 1000}) {
+    fit::FitOptions o = small_options();
+    o.tolerance = 0;
+    o.schedule.stages = {{fit::Resolution::high, 1, 1, 10, iters}};
+    const auto fast = run(s.tmpl, s.landmarks, scan, s.markers_on(ellipsoid), o);
+    printf("iters %d: E %.5f err %.2f mm\n", iters, fast.stages[0].energy, 1000 * (fast.positions - ellipsoid).rowwise().norm().mean());
+  }
+}
+
 TEST_CASE("poor regions fade the data weight from their border inwards", "[fit][regions]") {
   const mesh::Mesh s = test::icosphere(3, 0.3);
   std::vector<int> region;

@@ -1,0 +1,97 @@
+// The registration benchmark of issue 4: scans of generated adults from the virtual
+// scanner, fitted with the fast solver, scored against the ground truth. Normal cases
+// (1 mm range noise, 5 mm marker noise, poses within 5 degrees) and harder ones (2 mm,
+// 10 mm, 15 degrees, a thigh bridge, 3 markers missing). Pass --lbfgsb to also run the
+// paper's optimiser on the first normal case (slow).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include <sys/resource.h>
+
+#include "body/data_dir.h"
+#include "body/population.h"
+#include "fit/poor_regions.h"
+#include "fit/registration.h"
+#include "scan/score.h"
+#include "scan/virtual_scanner.h"
+
+using namespace bodyspace;
+
+namespace {
+struct Case {
+  const char* name;
+  double noise_mm, marker_noise_mm, pose_deg;
+  bool bridge;
+  int drop;
+};
+
+void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind solver, std::vector<double>& times,
+              std::vector<double>& means, std::vector<double>& p95s) {
+  body::PopulationOptions po;
+  po.seed = 500 + static_cast<std::uint64_t>(index);
+  po.sex = index % 2 ? body::SexChoice::male : body::SexChoice::female;
+  po.pose_deg = c.pose_deg;
+  body::Person person = body::draw_person(po, 0);
+  const mesh::Points truth = body::realise_person(model, person);
+  scan::ScanOptions so;
+  so.set_seed(static_cast<std::uint64_t>(index) + 1);
+  so.heads.noise_m = c.noise_mm / 1000;
+  so.markers.placement_noise_m = c.marker_noise_mm / 1000;
+  so.markers.drop = c.drop;
+  so.bridge = c.bridge;
+  const scan::Scan s = scan::scan_body(truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
+  fit::FitOptions fo;
+  fo.solver = solver;
+  fit::FitInput in;
+  const auto& t = model.body_template();
+  in.template_positions = &t.mesh.positions;
+  in.template_triangles = &t.mesh.triangles;
+  in.landmarks = &t.landmarks;
+  in.scan = &s.mesh;
+  in.markers = &s.markers;
+  in.poor_region = fit::default_poor_regions(model);
+  const fit::FitResult r = fit::fit_template(in, fo);
+  const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
+  const scan::FitScore score = scan::score_fit(r.positions, truth, s.observed, scan_bvh);
+  double closest = 0, assembly = 0, factor = 0, solve = 0;
+  for (const auto& st : r.stages) closest += st.closest_points_s, assembly += st.assembly_s, factor += st.factorize_s, solve += st.solve_s;
+  bool finite = r.positions.allFinite();
+  std::printf("%-7s %s %c %.2f m: %5.2f s | all mean %5.2f p95 %5.2f | seen %5.2f | holes %5.2f | to scan %4.2f mm | "
+              "cp %.2f asm %.2f fact %.2f solve %.2f s%s\n",
+              c.name, person.id.c_str(), person.sex, person.measured.stature_m, r.seconds, score.all.mean_mm, score.all.p95_mm,
+              score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, closest, assembly, factor, solve,
+              finite ? "" : "  NaN!");
+  times.push_back(r.seconds);
+  means.push_back(score.all.mean_mm);
+  p95s.push_back(score.all.p95_mm);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const bool with_lbfgsb = argc > 1 && std::strcmp(argv[1], "--lbfgsb") == 0;
+  body::MakeHuman model(body::find_makehuman_data());
+  const Case normal{"normal", 1, 5, 5, false, 0}, hard{"hard", 2, 10, 15, true, 3};
+  std::vector<double> times, means, p95s;
+  for (int i = 0; i < 8; ++i) run_case(model, normal, i, fit::SolverKind::fast, times, means, p95s);
+  std::printf("normal cases (fast solver): median time %.2f s; mean error median %.2f mm (max %.2f); p95 median %.2f mm (max %.2f)\n",
+              median(times), median(means), *std::max_element(means.begin(), means.end()), median(p95s),
+              *std::max_element(p95s.begin(), p95s.end()));
+  std::vector<double> ht, hm, hp;
+  for (int i = 0; i < 3; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, ht, hm, hp);
+  if (with_lbfgsb) {
+    std::vector<double> lt, lm, lp;
+    run_case(model, normal, 0, fit::SolverKind::lbfgsb, lt, lm, lp);
+  }
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("peak memory (whole benchmark process): %.0f MB\n", static_cast<double>(ru.ru_maxrss) / 1024.0);
+  return 0;
+}
