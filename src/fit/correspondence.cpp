@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <thread>
 
 #include "mesh/geometry.h"
@@ -23,7 +24,13 @@ std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh
       PointConstraint& c = out[static_cast<size_t>(i)];
       c.vertex[0] = i;
       c.weight = 0;
-      const auto cp = scan.bvh().closest_point(deformed.row(i).transpose(), o.max_distance);
+      const auto cp = scan.bvh().closest_point(deformed.row(i).transpose(),
+                                               o.closest_only ? std::numeric_limits<double>::infinity() : o.max_distance);
+      if (o.closest_only && cp.found()) {
+        c.weight = 1;
+        c.target = cp.point.transpose();
+        continue;
+      }
       if (!cp.found() || cp.on_boundary) continue;  // beyond reach, or a hole: fill from the template
       // Compatible: normals no more than 90 degrees apart.
       if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) continue;

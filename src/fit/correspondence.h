@@ -17,6 +17,9 @@ struct CorrespondenceOptions {
   double max_distance = 100;   ///< working units (mm): farther points are no correspondence (10 cm)
   double full_confidence = 0.2;  ///< confidence at and above which a point has full weight
   int threads = 0;
+  /// Every vertex gets its closest point with weight 1, whatever the distance, normals or
+  /// rims: for an optimiser that freezes the weights and needs a continuous energy.
+  bool closest_only = false;
 };
 
 /// A scan prepared for closest-point queries: BVH, face normals, per-vertex confidence.

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <set>
 
 #include <Eigen/Geometry>
 
 #include "common/errors.h"
+#include "fit/anderson.h"
 #include "fit/correspondence.h"
 #include "fit/fast_solver.h"
 #include "fit/lbfgsb_solver.h"
@@ -94,39 +96,72 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
   };
   std::vector<PointConstraint> data = correspond(X, &weights);
   if (o.solver == SolverKind::fast) {
-    // Alternate: solve with the correspondences fixed, then find them again. Each solve
-    // lowers E for the old correspondences and the new ones can only be closer, so E
-    // falls; the stage ends when an iteration lowers it by less than `tolerance` of itself.
+    // Alternate: solve with the correspondences fixed (G), then find them again. On its
+    // own this converges slowly along the surface (fixed targets resist sliding), so the
+    // steps are Anderson-accelerated, and an accelerated step is taken only when it lowers
+    // E (with fresh correspondences); otherwise the plain step is, and the history resets.
     report.stopped = "iteration limit";
+    auto energy_of = [&](const Transforms& T, std::vector<PointConstraint>& cs, Eigen::VectorXd& w) {
+      cs = correspond(T, &w);
+      return terms_of(T, cs).total(stage.alpha, stage.beta, stage.gamma);
+    };
     double energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
+    double best_energy = energy;
+    Transforms best_X = X;
+    std::vector<PointConstraint> best_data = data;
+    Eigen::VectorXd best_w = weights;
+    int patience = 0;
+    AndersonAccelerator anderson(o.anderson_memory);
     for (int it = 0; it < stage.max_iterations; ++it) {
       SolveTimes times;
-      Transforms next = fast->solve(data, level.markers, stage.alpha, stage.beta, stage.gamma, &times);
+      Transforms plain = fast->solve(data, level.markers, stage.alpha, stage.beta, stage.gamma, &times);
       report.assembly_s += times.assembly_s;
       report.factorize_s += times.factorize_s;
       report.solve_s += times.solve_s;
       ++report.iterations;
+      std::vector<PointConstraint> next_data;
       Eigen::VectorXd next_w;
-      std::vector<PointConstraint> next_data = correspond(next, &next_w);
-      const double next_energy = terms_of(next, next_data).total(stage.alpha, stage.beta, stage.gamma);
       if (stage.alpha == 0) {  // with no data term one solve is the minimum
-        X = std::move(next);
-        data = std::move(next_data);
-        weights = std::move(next_w);
+        X = std::move(plain);
+        data = correspond(X, &weights);
         report.stopped = "solved (no data term)";
         break;
       }
+      Transforms next;
+      double next_energy = std::numeric_limits<double>::infinity();
+      if (o.anderson_memory > 0) {
+        const Eigen::Map<const Eigen::VectorXd> u(X.data(), X.size()), g(plain.data(), plain.size());
+        const Eigen::VectorXd a = anderson.next(u, g);
+        next = Eigen::Map<const Transforms>(a.data(), X.rows(), 3);
+        next_energy = energy_of(next, next_data, next_w);
+        if (!(next_energy < energy)) anderson.reset();
+      }
+      if (!(next_energy < energy)) {
+        next = std::move(plain);
+        next_energy = energy_of(next, next_data, next_w);
+      }
       // A re-found correspondence can change its weight (compatibility, a rim, confidence),
-      // so E may rise a little; the majorisation argument holds only for fixed weights.
-      const bool small = std::abs(energy - next_energy) < o.tolerance * energy;
+      // so E can rise for a step even as the fit improves: keep going, remember the best
+      // state, and stop after a few steps that do not improve on it.
       X = std::move(next);
       data = std::move(next_data);
       weights = std::move(next_w);
       energy = next_energy;
-      if (small) {
+      if (energy < best_energy * (1 - o.tolerance)) {
+        best_energy = energy;
+        best_X = X;
+        best_data = data;
+        best_w = weights;
+        patience = 0;
+      } else if (++patience >= 3) {
         report.stopped = "converged";
         break;
       }
+    }
+    if (stage.alpha != 0 && best_energy < energy) {
+      X = std::move(best_X);
+      data = std::move(best_data);
+      weights = std::move(best_w);
     }
   } else {
     // Closest points are re-found at every evaluation, as the paper did; the weights they
@@ -135,16 +170,14 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     report.stopped = "";
     for (int outer = 0; outer < 4; ++outer) {
       const Eigen::VectorXd frozen = weights;
+      CorrespondenceOptions closest = co;
+      closest.closest_only = true;
       auto data_fn = [&](const Transforms& T) {
-        auto cs = correspond(T, nullptr);
-        for (size_t i = 0; i < cs.size(); ++i) {
-          if (frozen(static_cast<Eigen::Index>(i)) > 0 && cs[i].weight == 0) {
-            // The point lost its correspondence mid-run: keep its last target's pull at 0.
-            cs[i].target = apply_transforms(level.source.middleRows(static_cast<Eigen::Index>(i), 1),
-                                            T.middleRows(4 * static_cast<Eigen::Index>(i), 4));
-          }
-          cs[i].weight = frozen(static_cast<Eigen::Index>(i));
-        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const mesh::Points p = apply_transforms(level.source, T);
+        auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
+        for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
+        report.closest_points_s += since(t0);
         return cs;
       };
       const auto t0 = std::chrono::steady_clock::now();

@@ -30,6 +30,8 @@ struct FitOptions {
   /// transforms' linear parts (unitless) and their translations (lengths).
   double units_per_metre = 1000.0;
   double tolerance = 1e-4;       ///< a stage stops when an iteration lowers E by less than this fraction
+  int anderson_memory = 0;       ///< fast solver: Anderson acceleration depth (0: plain alternation; it lowers E
+                                 ///< faster on some stages, not the correspondence error)
   int threads = 0;
 };
 
