@@ -15,6 +15,7 @@
 #include "body/population.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
+#include "mesh/geometry.h"
 #include "scan/score.h"
 #include "scan/virtual_scanner.h"
 
@@ -59,11 +60,23 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   double closest = 0, assembly = 0, factor = 0, solve = 0;
   for (const auto& st : r.stages) closest += st.closest_points_s, assembly += st.assembly_s, factor += st.factorize_s, solve += st.solve_s;
   bool finite = r.positions.allFinite();
+  // Flipped triangles: fitted face normals pointing against the true body's.
+  const mesh::Points nf = mesh::face_normals(r.positions, t.mesh.triangles), nt = mesh::face_normals(truth, t.mesh.triangles);
+  int flipped = 0;
+  for (Eigen::Index f = 0; f < nf.rows(); ++f) flipped += nf.row(f).dot(nt.row(f)) < 0;
+  // Soles: a hole, filled from the template; how far the fitted soles lie from the true,
+  // flat ones (vertical distance, mm).
+  const mesh::Points vn = mesh::vertex_normals(truth, t.mesh.triangles);
+  const double floor_y = truth.col(1).minCoeff();
+  double sole = 0;
+  int soles = 0;
+  for (Eigen::Index v = 0; v < truth.rows(); ++v)
+    if (truth(v, 1) < floor_y + 0.01 && vn(v, 1) < -0.9) sole += std::abs(r.positions(v, 1) - truth(v, 1)), ++soles;
   std::printf("%-7s %s %c %.2f m: %5.2f s | all mean %5.2f p95 %5.2f | seen %5.2f | holes %5.2f | to scan %4.2f mm | "
-              "cp %.2f asm %.2f fact %.2f solve %.2f s%s\n",
+              "cp %.2f asm %.2f fact %.2f solve %.2f s | %d flipped | soles %.1f mm%s\n",
               c.name, person.id.c_str(), person.sex, person.measured.stature_m, r.seconds, score.all.mean_mm, score.all.p95_mm,
-              score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, closest, assembly, factor, solve,
-              finite ? "" : "  NaN!");
+              score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, closest, assembly, factor, solve, flipped,
+              soles ? 1000 * sole / soles : 0.0, finite ? "" : "  NaN!");
   times.push_back(r.seconds);
   means.push_back(score.all.mean_mm);
   p95s.push_back(score.all.p95_mm);

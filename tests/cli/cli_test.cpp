@@ -123,3 +123,27 @@ TEST_CASE("bodyspace score reports the error of a body against its truth", "[cli
   CHECK(bad.code == 1);
   CHECK_THAT(bad.output, Contains("cube.ply") && Contains("template topology"));
 }
+
+TEST_CASE("bodyspace fit fits a scan and reports its stages", "[cli][fit][data]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli("template export " + (dir / "t.ply").string()).code == 0);
+  REQUIRE(test::run_cli("scan-sim " + (dir / "t.ply").string() + " --voxel-mm 8 --out " + (dir / "s").string()).code == 0);
+  const auto fit = test::run_cli("fit --scan " + (dir / "s/scan.ply").string() + " --markers " + (dir / "s/markers.csv").string() +
+                                 " --out " + (dir / "f.ply").string() + " --report " + (dir / "r.json").string());
+  CHECK(fit.code == 0);
+  CHECK_THAT(fit.output, Contains("filled from the template"));
+  const auto fitted = mesh::read_ply(dir / "f.ply");
+  CHECK(fitted.vertex_count() == 13380);
+  CHECK(fitted.has_confidence());  // the final data weights
+  CHECK_THAT(read_file(dir / "r.json"), Contains("\"stages\"") && Contains("\"factorize_s\""));
+  // A marker the landmarks do not know is an error that names it.
+  test::write_text(dir / "m.csv", read_file(dir / "s/markers.csv") + "wingtip,0,0,0\n");
+  const auto bad = test::run_cli("fit --scan " + (dir / "s/scan.ply").string() + " --markers " + (dir / "m.csv").string() +
+                                 " --out " + (dir / "g.ply").string());
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("wingtip"));
+  CHECK_FALSE(std::filesystem::exists(dir / "g.ply"));
+  const auto nomarkers = test::run_cli("fit --scan " + (dir / "s/scan.ply").string() + " --out " + (dir / "g.ply").string());
+  CHECK(nomarkers.code == 2);
+  CHECK_THAT(nomarkers.output, Contains("--markers"));
+}
