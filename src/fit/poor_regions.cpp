@@ -32,6 +32,19 @@ std::vector<int> default_poor_regions(body::MakeHuman& model) {
       if ((p - c).norm() < 0.035 && std::abs(p(0)) > std::abs(c(0)) - 0.012) in[static_cast<size_t>(v)] = 1;
     }
   }
+  // The eyes and the lips: folds finer than a scanner resolves (eyelids over the eyeball,
+  // the mouth's corners); fitted to a smooth scan they crumple, so they come from the template.
+  std::vector<std::pair<Eigen::Vector3d, double>> balls;
+  for (const char* eye : {"eye.L", "eye.R"})
+    if (t.rest_bone_heads.count(eye)) balls.emplace_back(t.rest_bone_heads.at(eye), 0.022);
+  const int up = t.landmark_index("labrale_superius"), lo = t.landmark_index("labrale_inferius");
+  if (up >= 0 && lo >= 0)
+    balls.emplace_back(0.5 * (t.mesh.positions.row(t.landmarks[static_cast<size_t>(up)].vertex) +
+                              t.mesh.positions.row(t.landmarks[static_cast<size_t>(lo)].vertex)).transpose(),
+                       0.028);
+  for (int v = 0; v < t.vertex_count(); ++v)
+    for (const auto& [c, r] : balls)
+      if ((t.mesh.positions.row(v).transpose() - c).norm() < r) in[static_cast<size_t>(v)] = 1;
   // The insides of the mouth, nostrils and eyelids: head vertices whose outward normal runs
   // back into the head. A scanner never sees them, and their closest scan points would be
   // on the outer face.
