@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include <sys/resource.h>
@@ -46,6 +48,10 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   const scan::Scan s = scan::scan_body(truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
   fit::FitOptions fo;
   fo.solver = solver;
+  // Experiments with other schedules without rebuilding: BODYSPACE_BENCH_SCHEDULE=FILE.json;
+  // BODYSPACE_BENCH_NO_WARP=1 fits from the paper's similarity alone.
+  if (const char* sched = std::getenv("BODYSPACE_BENCH_SCHEDULE")) fo.schedule = fit::Schedule::read(sched);
+  if (std::getenv("BODYSPACE_BENCH_NO_WARP")) fo.marker_warp = false;
   fit::FitInput in;
   const auto& t = model.body_template();
   in.template_positions = &t.mesh.positions;
@@ -77,6 +83,33 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
               c.name, person.id.c_str(), person.sex, person.measured.stature_m, r.seconds, score.all.mean_mm, score.all.p95_mm,
               score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, closest, assembly, factor, solve, flipped,
               soles ? 1000 * sole / soles : 0.0, finite ? "" : "  NaN!");
+  // Where the error lives: mean per body part (each vertex by its dominant bone).
+  const auto& sw = model.skin_weights();
+  const auto& bones = model.skeleton().bones;
+  const char* parts[] = {"head", "torso", "arms", "hands", "legs", "feet"};
+  double part_sum[6] = {}, part_n[6] = {};
+  for (int v = 0; v < t.vertex_count(); ++v) {
+    int best = -1;
+    double bw = 0;
+    for (int k = sw.offsets[static_cast<size_t>(v)]; k < sw.offsets[static_cast<size_t>(v) + 1]; ++k)
+      if (sw.weight[static_cast<size_t>(k)] > bw) bw = sw.weight[static_cast<size_t>(k)], best = sw.bone[static_cast<size_t>(k)];
+    const std::string b = best >= 0 ? bones[static_cast<size_t>(best)].name : "";
+    auto has = [&](const char* w) { return b.find(w) != std::string::npos; };
+    const int part = (has("head") || has("neck") || has("jaw") || has("eye") || has("tongue") || has("ear") || has("nose") ||
+                      has("lip") || has("cheek") || has("brow") || has("temporal") || has("oris") || has("levator") ||
+                      has("risorius") || has("mandible"))
+                         ? 0
+                     : (has("finger") || has("metacarpal") || has("hand") || has("wrist") || has("thumb")) ? 3
+                     : (has("foot") || has("toe")) ? 5
+                     : (has("arm") || has("clavicle") || has("shoulder")) ? 2
+                     : (has("leg") || has("thigh") || has("calf") || has("knee")) ? 4
+                                                                                   : 1;
+    part_sum[part] += (r.positions.row(v) - truth.row(v)).norm();
+    part_n[part] += 1;
+  }
+  std::printf("        by part (mean mm):");
+  for (int k = 0; k < 6; ++k) std::printf(" %s %.1f (%d)", parts[k], part_n[k] ? 1000 * part_sum[k] / part_n[k] : 0.0, static_cast<int>(part_n[k]));
+  std::printf("\n");
   times.push_back(r.seconds);
   means.push_back(score.all.mean_mm);
   p95s.push_back(score.all.p95_mm);
@@ -89,16 +122,26 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool with_lbfgsb = argc > 1 && std::strcmp(argv[1], "--lbfgsb") == 0;
+  bool with_lbfgsb = false;
+  int normal_cases = 8, hard_cases = 3;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--lbfgsb") == 0) with_lbfgsb = true;
+    else if (std::strcmp(argv[a], "--cases") == 0 && a + 1 < argc) normal_cases = std::atoi(argv[++a]);
+    else if (std::strcmp(argv[a], "--hard") == 0 && a + 1 < argc) hard_cases = std::atoi(argv[++a]);
+    else {
+      std::fprintf(stderr, "usage: bench_fit [--cases N (8)] [--hard N (3)] [--lbfgsb]\n");
+      return 2;
+    }
+  }
   body::MakeHuman model(body::find_makehuman_data());
   const Case normal{"normal", 1, 5, 5, false, 0}, hard{"hard", 2, 10, 15, true, 3};
   std::vector<double> times, means, p95s;
-  for (int i = 0; i < 8; ++i) run_case(model, normal, i, fit::SolverKind::fast, times, means, p95s);
+  for (int i = 0; i < normal_cases; ++i) run_case(model, normal, i, fit::SolverKind::fast, times, means, p95s);
   std::printf("normal cases (fast solver): median time %.2f s; mean error median %.2f mm (max %.2f); p95 median %.2f mm (max %.2f)\n",
               median(times), median(means), *std::max_element(means.begin(), means.end()), median(p95s),
               *std::max_element(p95s.begin(), p95s.end()));
   std::vector<double> ht, hm, hp;
-  for (int i = 0; i < 3; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, ht, hm, hp);
+  for (int i = 0; i < hard_cases; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, ht, hm, hp);
   if (with_lbfgsb) {
     std::vector<double> lt, lm, lp;
     run_case(model, normal, 0, fit::SolverKind::lbfgsb, lt, lm, lp);

@@ -13,6 +13,7 @@
 #include "fit/correspondence.h"
 #include "fit/fast_solver.h"
 #include "fit/lbfgsb_solver.h"
+#include "fit/marker_warp.h"
 #include "fit/poor_regions.h"
 #include "mesh/decimate.h"
 #include "mesh/geometry.h"
@@ -232,18 +233,35 @@ FitResult fit_template(const FitInput& in, const FitOptions& o, const std::funct
     throw_input("at least 3 markers are needed for the initial alignment, got " + std::to_string(marker_pairs.size()) +
                 " (use --no-markers to fit from a template that is already close)");
 
-  const mesh::Points source = *in.template_positions * kWorkScale;
+  const mesh::Points template_source = *in.template_positions * kWorkScale;
   const mesh::Triangles& tris = *in.template_triangles;
-  const auto n = static_cast<int>(source.rows());
+  const auto n = static_cast<int>(template_source.rows());
   mesh::Mesh scan_mm;
   scan_mm.positions = scan_m.positions * kWorkScale;
   scan_mm.triangles = scan_m.triangles;
   scan_mm.confidence = scan_m.confidence;
   const ScanTarget scan_high(scan_mm);
 
-  // Initial similarity from the markers (Umeyama), or none.
+  // The template the transforms act on: warped through the markers, or as it is (then the
+  // initial transforms are a similarity from the markers (Umeyama), or the identity).
+  mesh::Points source = template_source;
   Eigen::Matrix4d similarity = Eigen::Matrix4d::Identity();
-  if (use_markers) {
+  bool warped = false;
+  if (use_markers && o.marker_warp && marker_pairs.size() >= 4) {
+    mesh::Points from(static_cast<Eigen::Index>(marker_pairs.size()), 3), to(from.rows(), 3);
+    for (size_t k = 0; k < marker_pairs.size(); ++k) {
+      from.row(static_cast<Eigen::Index>(k)) = template_source.row(marker_pairs[k].first);
+      to.row(static_cast<Eigen::Index>(k)) = marker_pairs[k].second;
+    }
+    try {
+      source = ThinPlateWarp(from, to, o.marker_warp_smoothing).apply(template_source);
+      warped = true;
+    } catch (const Error&) {
+      // Markers in a plane (a handful on one side of a body) span no spline: fall back to
+      // the similarity, which needs only three.
+    }
+  }
+  if (use_markers && !warped) {
     Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(marker_pairs.size())), to(3, static_cast<Eigen::Index>(marker_pairs.size()));
     for (size_t k = 0; k < marker_pairs.size(); ++k) {
       from.col(static_cast<Eigen::Index>(k)) = source.row(marker_pairs[k].first).transpose();
@@ -260,7 +278,7 @@ FitResult fit_template(const FitInput& in, const FitOptions& o, const std::funct
     return X;
   };
 
-  const Eigen::VectorXd region_fine = region_factors(source, tris, in.poor_region, o.region_taper_m * kWorkScale);
+  const Eigen::VectorXd region_fine = region_factors(template_source, tris, in.poor_region, o.region_taper_m * kWorkScale);
   FitResult result;
   result.markers_used = use_markers ? static_cast<int>(marker_pairs.size()) : 0;
   Transforms X_fine;

@@ -25,6 +25,10 @@ struct FitOptions {
   double full_confidence = 0.2;  ///< scan confidence 0..0.2 maps to data weight 0..1
   double region_taper_m = 0.02;  ///< poor-region factors rise from 0 to 1 over this distance
   bool use_markers = true;       ///< false: start from the template as it is (it must be close)
+  /// Warp the template through the markers by a thin-plate spline before the schedule
+  /// (false: the paper's similarity alone). See marker_warp.h for why.
+  bool marker_warp = true;
+  double marker_warp_smoothing = 0;  ///< the spline's smoothing, in working units (see units_per_metre)
   /// The unit the energy is evaluated in, per metre: millimetres (CAESAR's unit, in which
   /// the paper's weights were chosen). It sets the balance between the smoothness of the
   /// transforms' linear parts (unitless) and their translations (lengths).
