@@ -39,6 +39,7 @@ nlohmann::ordered_json report_json(const fit::FitResult& r, const std::string& s
                            {"closest_points_s", s.closest_points_s},
                            {"assembly_s", s.assembly_s},
                            {"factorize_s", s.factorize_s},
+                           {"factorizations", s.factorizations},
                            {"solve_s", s.solve_s}});
   return j;
 }

@@ -22,6 +22,9 @@ struct QuadraticSolver::Impl {
   Eigen::SparseMatrix<double> A;         // full symmetric pattern, dense 4x4 blocks
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
   bool analysed = false;
+  bool factored = false;  // llt holds the factor of A for these term weights
+  double factored_terms[3] = {0, 0, 0};
+  int factorizations = 0;
 
   void add_block(int i, int j, const Eigen::Matrix4d& m) {
     double* v = A.valuePtr();
@@ -73,11 +76,13 @@ QuadraticSolver::QuadraticSolver(const mesh::Points& source, const std::vector<s
 QuadraticSolver::~QuadraticSolver() = default;
 
 Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers,
-                                  double alpha, double beta, double gamma, SolveTimes* times) {
+                                  double alpha, double beta, double gamma, SolveTimes* times, bool targets_only) {
   Impl& s = *impl_;
   const auto n = static_cast<int>(s.source.rows());
   auto t0 = std::chrono::steady_clock::now();
-  std::fill(s.A.valuePtr(), s.A.valuePtr() + s.A.nonZeros(), 0.0);
+  const bool refactor = !targets_only || !s.factored || s.factored_terms[0] != alpha || s.factored_terms[1] != beta ||
+                        s.factored_terms[2] != gamma;
+  if (refactor) std::fill(s.A.valuePtr(), s.A.valuePtr() + s.A.nonZeros(), 0.0);
   Transforms B = Transforms::Zero(4 * n, 3);
   auto add_constraints = [&](const std::vector<PointConstraint>& cs, double scale) {
     if (scale == 0) return;
@@ -87,36 +92,47 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
       Eigen::Vector4d a[3];
       for (int k = 0; k < c.count; ++k) a[k] << c.coeff[k] * s.source.row(c.vertex[k]).transpose(), c.coeff[k];
       for (int k1 = 0; k1 < c.count; ++k1) {
-        for (int k2 = 0; k2 < c.count; ++k2) s.add_block(c.vertex[k1], c.vertex[k2], w * a[k1] * a[k2].transpose());
+        if (refactor)
+          for (int k2 = 0; k2 < c.count; ++k2) s.add_block(c.vertex[k1], c.vertex[k2], w * a[k1] * a[k2].transpose());
         B.block<4, 3>(4 * c.vertex[k1], 0) += w * a[k1] * c.target;
       }
     }
   };
   add_constraints(data, alpha);
   add_constraints(markers, gamma);
-  const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
-  for (const auto& [i, j] : s.edges) {
-    s.add_block(i, i, beta * I);
-    s.add_block(j, j, beta * I);
-    s.add_block(i, j, -beta * I);
-    s.add_block(j, i, -beta * I);
-  }
   // A whisper of Tikhonov regularisation towards the identity keeps A definite where a
   // component has neither data nor markers; it does not move a well-posed solution.
   const double eps = 1e-9 * beta;
-  for (int i = 0; i < n; ++i) {
-    s.add_block(i, i, eps * I);
-    B.block<3, 3>(4 * i, 0) += eps * Eigen::Matrix3d::Identity();
+  for (int i = 0; i < n; ++i) B.block<3, 3>(4 * i, 0) += eps * Eigen::Matrix3d::Identity();
+  if (refactor) {
+    const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+    for (const auto& [i, j] : s.edges) {
+      s.add_block(i, i, beta * I);
+      s.add_block(j, j, beta * I);
+      s.add_block(i, j, -beta * I);
+      s.add_block(j, i, -beta * I);
+    }
+    for (int i = 0; i < n; ++i) s.add_block(i, i, eps * I);
   }
   if (times) times->assembly_s += since(t0);
-  t0 = std::chrono::steady_clock::now();
-  if (!s.analysed) {
-    s.llt.analyzePattern(s.A);
-    s.analysed = true;
+  if (refactor) {
+    t0 = std::chrono::steady_clock::now();
+    if (!s.analysed) {
+      s.llt.analyzePattern(s.A);
+      s.analysed = true;
+    }
+    s.llt.factorize(s.A);
+    if (s.llt.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
+    s.factored = true;
+    s.factored_terms[0] = alpha;
+    s.factored_terms[1] = beta;
+    s.factored_terms[2] = gamma;
+    ++s.factorizations;
+    if (times) {
+      times->factorize_s += since(t0);
+      ++times->factorizations;
+    }
   }
-  s.llt.factorize(s.A);
-  if (s.llt.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
-  if (times) times->factorize_s += since(t0);
   t0 = std::chrono::steady_clock::now();
   Transforms X = s.llt.solve(B);
   if (times) times->solve_s += since(t0);

@@ -1,8 +1,8 @@
 // The fast solver: with correspondences fixed, E is quadratic in the transforms, so one
 // sparse solve (A X = B, A of size 4n x 4n shared by x, y and z) minimises it exactly.
 // The pattern of A (dense 4x4 blocks on the diagonal and on every template edge) never
-// changes, so CHOLMOD's symbolic analysis is done once per resolution and each iteration
-// only refactorises numerically.
+// changes, so CHOLMOD's symbolic analysis is done once per resolution; A itself changes only
+// with the data weights, so it is refactorised only when they are renewed.
 #pragma once
 #include <memory>
 #include <utility>
@@ -14,6 +14,7 @@ namespace bodyspace::fit {
 
 struct SolveTimes {
   double assembly_s = 0, factorize_s = 0, solve_s = 0;
+  int factorizations = 0;
 };
 
 class QuadraticSolver {
@@ -23,9 +24,13 @@ class QuadraticSolver {
   ~QuadraticSolver();
 
   /// argmin_X alpha*data + beta*smooth + gamma*markers for the given constraints.
+  /// `targets_only`: the constraints' vertices and weights (and alpha, beta, gamma) are those
+  /// of the previous call and only their targets moved, so A and its factor are reused and
+  /// the call is one pair of triangular solves (A is refactorised anyway if the term weights
+  /// differ).
   /// \throw Error(internal) when the system is not positive definite (no markers and no data).
   Transforms solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers, double alpha,
-                   double beta, double gamma, SolveTimes* times = nullptr);
+                   double beta, double gamma, SolveTimes* times = nullptr, bool targets_only = false);
 
  private:
   struct Impl;

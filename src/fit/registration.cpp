@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 
 #include "common/errors.h"
-#include "fit/anderson.h"
 #include "fit/correspondence.h"
 #include "fit/fast_solver.h"
 #include "fit/lbfgsb_solver.h"
@@ -97,69 +96,75 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
   };
   std::vector<PointConstraint> data = correspond(X, &weights);
   if (o.solver == SolverKind::fast) {
-    // Alternate: solve with the correspondences fixed (G), then find them again. On its
-    // own this converges slowly along the surface (fixed targets resist sliding), so the
-    // steps are Anderson-accelerated, and an accelerated step is taken only when it lowers
-    // E (with fresh correspondences); otherwise the plain step is, and the history resets.
+    // Iterative closest points in two loops. Inner: the data weights frozen, solve with the
+    // correspondences fixed, then re-find the closest points; with the weights frozen the
+    // matrix stays the same (one factorisation, then a pair of triangular solves a step)
+    // and the frozen-weight energy falls monotonically. Outer: renew the weights (hole rims,
+    // compatibility and confidence at the new closest points), which can move E either way
+    // as vertices enter and leave the data term; keep the best state and stop after a
+    // renewal that does not improve on it.
     report.stopped = "iteration limit";
-    auto energy_of = [&](const Transforms& T, std::vector<PointConstraint>& cs, Eigen::VectorXd& w) {
-      cs = correspond(T, &w);
-      return terms_of(T, cs).total(stage.alpha, stage.beta, stage.gamma);
+    CorrespondenceOptions closest = co;
+    closest.closest_only = true;
+    auto frozen_data = [&](const Transforms& T, const Eigen::VectorXd& frozen) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const mesh::Points p = apply_transforms(level.source, T);
+      auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
+      for (size_t i = 0; i < cs.size(); ++i) cs[i].weight = frozen(static_cast<Eigen::Index>(i));
+      report.closest_points_s += since(t0);
+      return cs;
     };
-    double energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
-    double best_energy = energy;
+    double best_energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
     Transforms best_X = X;
     std::vector<PointConstraint> best_data = data;
     Eigen::VectorXd best_w = weights;
-    int patience = 0;
-    AndersonAccelerator anderson(o.anderson_memory);
-    for (int it = 0; it < stage.max_iterations; ++it) {
-      SolveTimes times;
-      Transforms plain = fast->solve(data, level.markers, stage.alpha, stage.beta, stage.gamma, &times);
-      report.assembly_s += times.assembly_s;
-      report.factorize_s += times.factorize_s;
-      report.solve_s += times.solve_s;
-      ++report.iterations;
-      std::vector<PointConstraint> next_data;
-      Eigen::VectorXd next_w;
-      if (stage.alpha == 0) {  // with no data term one solve is the minimum
-        X = std::move(plain);
-        data = correspond(X, &weights);
+    bool limit = false;
+    while (!limit) {
+      const Eigen::VectorXd frozen = weights;
+      double inner = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
+      // Renew the weights at least every few steps: early on the surface moves far and
+      // the vertices that should count change.
+      constexpr int kFrozenSteps = 8;
+      int steps = 0;
+      for (;;) {
+        SolveTimes times;
+        Transforms next = fast->solve(data, level.markers, stage.alpha, stage.beta, stage.gamma, &times, steps > 0);
+        report.assembly_s += times.assembly_s;
+        report.factorize_s += times.factorize_s;
+        report.solve_s += times.solve_s;
+        report.factorizations += times.factorizations;
+        ++report.iterations;
+        ++steps;
+        if (stage.alpha == 0) {  // with no data term one solve is the minimum
+          X = std::move(next);
+          break;
+        }
+        std::vector<PointConstraint> next_data = frozen_data(next, frozen);
+        const double e = terms_of(next, next_data).total(stage.alpha, stage.beta, stage.gamma);
+        const bool falling = e < inner * (1 - o.tolerance);
+        X = std::move(next);
+        data = std::move(next_data);
+        inner = e;
+        limit = report.iterations >= stage.max_iterations;
+        if (limit || steps >= kFrozenSteps || !falling) break;
+      }
+      data = correspond(X, &weights);
+      if (stage.alpha == 0) {
         report.stopped = "solved (no data term)";
         break;
       }
-      Transforms next;
-      double next_energy = std::numeric_limits<double>::infinity();
-      if (o.anderson_memory > 0) {
-        const Eigen::Map<const Eigen::VectorXd> u(X.data(), X.size()), g(plain.data(), plain.size());
-        const Eigen::VectorXd a = anderson.next(u, g);
-        next = Eigen::Map<const Transforms>(a.data(), X.rows(), 3);
-        next_energy = energy_of(next, next_data, next_w);
-        if (!(next_energy < energy)) anderson.reset();
-      }
-      if (!(next_energy < energy)) {
-        next = std::move(plain);
-        next_energy = energy_of(next, next_data, next_w);
-      }
-      // A re-found correspondence can change its weight (compatibility, a rim, confidence),
-      // so E can rise for a step even as the fit improves: keep going, remember the best
-      // state, and stop after a few steps that do not improve on it.
-      X = std::move(next);
-      data = std::move(next_data);
-      weights = std::move(next_w);
-      energy = next_energy;
+      const double energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
       if (energy < best_energy * (1 - o.tolerance)) {
         best_energy = energy;
         best_X = X;
         best_data = data;
         best_w = weights;
-        patience = 0;
-      } else if (++patience >= 3) {
+      } else {
         report.stopped = "converged";
         break;
       }
     }
-    if (stage.alpha != 0 && best_energy < energy) {
+    if (stage.alpha != 0 && best_energy < terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma)) {
       X = std::move(best_X);
       data = std::move(best_data);
       weights = std::move(best_w);

@@ -34,8 +34,6 @@ struct FitOptions {
   /// transforms' linear parts (unitless) and their translations (lengths).
   double units_per_metre = 1000.0;
   double tolerance = 1e-4;       ///< a stage stops when an iteration lowers E by less than this fraction
-  int anderson_memory = 0;       ///< fast solver: Anderson acceleration depth (0: plain alternation; it lowers E
-                                 ///< faster on some stages, not the correspondence error)
   int threads = 0;
 };
 
@@ -46,6 +44,7 @@ struct StageReport {
   double energy = 0;             ///< alpha*data + beta*smooth + gamma*markers
   double seconds = 0;
   double closest_points_s = 0, assembly_s = 0, factorize_s = 0, solve_s = 0;
+  int factorizations = 0;        ///< fast solver: numeric factorisations (one per weight renewal)
   std::string stopped;           ///< why the stage ended
 };
 
