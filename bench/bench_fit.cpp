@@ -52,6 +52,9 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   // BODYSPACE_BENCH_NO_WARP=1 fits from the paper's similarity alone.
   if (const char* sched = std::getenv("BODYSPACE_BENCH_SCHEDULE")) fo.schedule = fit::Schedule::read(sched);
   if (std::getenv("BODYSPACE_BENCH_NO_WARP")) fo.marker_warp = false;
+  if (const char* tp = std::getenv("BODYSPACE_BENCH_TAPER")) fo.region_taper_m = std::atof(tp);
+  if (const char* u = std::getenv("BODYSPACE_BENCH_UNITS")) fo.units_per_metre = std::atof(u);
+  if (const char* w = std::getenv("BODYSPACE_BENCH_WARP_SMOOTHING")) fo.marker_warp_smoothing = std::atof(w);
   fit::FitInput in;
   const auto& t = model.body_template();
   in.template_positions = &t.mesh.positions;
@@ -88,6 +91,7 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   const auto& bones = model.skeleton().bones;
   const char* parts[] = {"head", "torso", "arms", "hands", "legs", "feet"};
   double part_sum[6] = {}, part_n[6] = {};
+  std::vector<int> part_of(static_cast<size_t>(t.vertex_count()));
   for (int v = 0; v < t.vertex_count(); ++v) {
     int best = -1;
     double bw = 0;
@@ -104,12 +108,29 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
                      : (has("arm") || has("clavicle") || has("shoulder")) ? 2
                      : (has("leg") || has("thigh") || has("calf") || has("knee")) ? 4
                                                                                    : 1;
+    part_of[static_cast<size_t>(v)] = part;
     part_sum[part] += (r.positions.row(v) - truth.row(v)).norm();
     part_n[part] += 1;
   }
   std::printf("        by part (mean mm):");
   for (int k = 0; k < 6; ++k) std::printf(" %s %.1f (%d)", parts[k], part_n[k] ? 1000 * part_sum[k] / part_n[k] : 0.0, static_cast<int>(part_n[k]));
-  std::printf("\n");
+  int part_flipped[6] = {}, flipped_in_regions = 0;
+  std::vector<char> in_region(static_cast<size_t>(t.vertex_count()), 0);
+  for (int v : in.poor_region) in_region[static_cast<size_t>(v)] = 1;
+  for (Eigen::Index f = 0; f < nf.rows(); ++f)
+    if (nf.row(f).dot(nt.row(f)) < 0) {
+      ++part_flipped[part_of[static_cast<size_t>(t.mesh.triangles(f, 0))]];
+      flipped_in_regions += in_region[static_cast<size_t>(t.mesh.triangles(f, 0))];
+    }
+  std::printf("\n        flipped by part:");
+  for (int k = 0; k < 6; ++k) std::printf(" %s %d", parts[k], part_flipped[k]);
+  const mesh::Points n0 = mesh::face_normals(t.mesh.positions, t.mesh.triangles);
+  int fit_vs_template = 0, truth_vs_template = 0;
+  for (Eigen::Index f = 0; f < nf.rows(); ++f) {
+    fit_vs_template += nf.row(f).dot(n0.row(f)) < 0;
+    truth_vs_template += nt.row(f).dot(n0.row(f)) < 0;
+  }
+  std::printf(" (%d in poor regions); against the template: fitted %d, truth %d\n", flipped_in_regions, fit_vs_template, truth_vs_template);
   times.push_back(r.seconds);
   means.push_back(score.all.mean_mm);
   p95s.push_back(score.all.p95_mm);

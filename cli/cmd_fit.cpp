@@ -50,6 +50,7 @@ void attach_fit(CLI::App& sub, Context& ctx) {
                      report_path;
   static bool no_markers = false;
   static bool no_marker_warp = false;
+  static double taper_mm = 5;
   sub.add_option("--scan", scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
   sub.add_option("--markers", markers_path, "Markers, name,x,y,z in metres");
   sub.add_option("--template", template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
@@ -58,6 +59,9 @@ void attach_fit(CLI::App& sub, Context& ctx) {
   sub.add_option("--schedule", schedule_path, "JSON schedule of (alpha, beta, gamma) stages (default: the paper's)");
   sub.add_option("--regions", regions_path, "Template vertex ids that scan poorly (default: fingers and ears)");
   sub.add_flag("--no-markers", no_markers, "Fit without markers, from a template that is already close");
+  sub.add_option("--region-taper-mm", taper_mm, "Poor regions' data weight rises from 0 to 1 over this distance inside their border")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub.add_flag("--no-marker-warp", no_marker_warp,
                "Start from the paper's similarity alone, not a thin-plate warp of the template through the markers");
   sub.add_option("--out,-o", out, "The fitted body (.ply, template topology; quality = final data weight)")->required();
@@ -68,6 +72,7 @@ void attach_fit(CLI::App& sub, Context& ctx) {
     o.solver = solver == "lbfgsb" ? fit::SolverKind::lbfgsb : fit::SolverKind::fast;
     o.use_markers = !no_markers;
     o.marker_warp = !no_marker_warp;
+    o.region_taper_m = taper_mm / 1000;
     if (!schedule_path.empty()) o.schedule = fit::Schedule::read(schedule_path);
     const mesh::Mesh scan = mesh::read_mesh(scan_path);
     const std::vector<scan::Marker> markers =

@@ -23,7 +23,10 @@ struct FitOptions {
   SolverKind solver = SolverKind::fast;
   double max_distance_m = 0.10;  ///< correspondences farther than this do not count (the paper's 10 cm)
   double full_confidence = 0.2;  ///< scan confidence 0..0.2 maps to data weight 0..1
-  double region_taper_m = 0.02;  ///< poor-region factors rise from 0 to 1 over this distance
+  /// Poor-region factors rise from 0 to 1 over this distance inside the region's border. Short:
+  /// the regions are small folded parts (ears, lips, eyelids), and partial data weight on them
+  /// crumples their folds (measured: 2 cm -> 5 mm took the flipped triangles from ~500 to ~360).
+  double region_taper_m = 0.005;
   bool use_markers = true;       ///< false: start from the template as it is (it must be close)
   /// Warp the template through the markers by a thin-plate spline before the schedule
   /// (false: the paper's similarity alone). See marker_warp.h for why.

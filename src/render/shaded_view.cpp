@@ -31,6 +31,7 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
   if (o.views.empty()) throw_usage("no view to render");
   for (const auto& b : bodies)
     if (b.rows() != bodies.front().rows()) throw_usage("all bodies must share one topology to be rendered together");
+  if (bodies.front().rows() == 0 || triangles.rows() == 0) throw_input("nothing to render: the mesh has no triangles");
   // One scale for all: the tallest body fills 90% of the height.
   double tallest = 0;
   for (const auto& b : bodies) tallest = std::max(tallest, mesh::bounding_box(b).extent()(1));

@@ -56,6 +56,7 @@ TEST_CASE("render writes a PNG and refuses mixed topologies", "[render]") {
   const mesh::Mesh sphere = test::icosphere(1);
   CHECK_THROWS_AS(render::render_bodies({cube.positions, sphere.positions}, cube.triangles), Error);
   CHECK_THROWS_AS(render::render_bodies({}, cube.triangles), Error);
+  CHECK_THROWS_AS(render::render_bodies({mesh::Points(0, 3)}, mesh::Triangles(0, 3)), Error);  // an empty mesh: an error, not a crash
 }
 
 TEST_CASE("PNG files read back as written; broken ones name the file", "[common][png]") {
