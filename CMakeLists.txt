@@ -35,6 +35,8 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(draco REQUIRED)
 # CHOLMOD (SuiteSparse) has no CMake package in Debian 12; find the library and headers.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -59,11 +61,25 @@ bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" landmarks
 bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp" landmark_rules_csv
                      "${CMAKE_SOURCE_DIR}/data/landmark_rules.csv")
 
+# The database migrations, compiled in (in name order) so that a binary always carries the
+# schema it writes.
+file(GLOB BODYSPACE_MIGRATIONS CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/migrations/*.sql")
+list(SORT BODYSPACE_MIGRATIONS)
+set(BODYSPACE_MIGRATION_ENTRIES "")
+foreach(f ${BODYSPACE_MIGRATIONS})
+  get_filename_component(name "${f}" NAME)
+  file(READ "${f}" content)
+  string(APPEND BODYSPACE_MIGRATION_ENTRIES "      {\"${name}\", R\"bodyspace_sql(${content})bodyspace_sql\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${f}")
+endforeach()
+configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY_DIR}/generated/migrations.cpp" @ONLY)
+
 file(GLOB_RECURSE BODYSPACE_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/*.cpp")
 add_library(bodyspace_core STATIC
   ${BODYSPACE_CORE_SOURCES}
   "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp"
-  "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")
+  "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp"
+  "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
 target_include_directories(bodyspace_core PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_include_directories(bodyspace_core SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}")
 target_compile_options(bodyspace_core PRIVATE ${BODYSPACE_WARNINGS})
@@ -73,7 +89,7 @@ target_compile_definitions(bodyspace_core PRIVATE
   _USE_MATH_DEFINES)
 target_link_libraries(bodyspace_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree ${CHOLMOD_LIBRARY})
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco ${CHOLMOD_LIBRARY})
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})

@@ -25,6 +25,9 @@ const Command kCommands[] = {
     {"fit", "Fit the template to a scan (Allen et al. 2003): per-vertex affine registration with markers", attach_fit},
     {"score", "Per-vertex error of a fitted body against its ground truth, split by what the scan saw", attach_score},
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
+    {"db", "The shape database: init, info, check, migrate, merge, schema", attach_db},
+    {"import", "Import a manifest of subjects (fitted bodies, or scans to fit) into a database", attach_import},
+    {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
 };
 }  // namespace
 

@@ -190,6 +190,31 @@ std::string demographics_csv(const std::vector<Person>& people) {
   return out;
 }
 
+std::string manifest_csv(const std::vector<Person>& people) {
+  // The demographics with the import manifest's column names; the body files are beside it.
+  const std::string demographics = demographics_csv(people);
+  std::string out;
+  size_t at = 0;
+  bool header = true;
+  size_t person = 0;
+  while (at < demographics.size()) {
+    const size_t end = demographics.find('\n', at);
+    const std::string line = demographics.substr(at, end - at);
+    at = end + 1;
+    const size_t comma = line.find(',');
+    if (header) {
+      out += "subject,ethnicity,fitted" + line.substr(comma) + "\n";
+      header = false;
+      continue;
+    }
+    const Person& p = people[person++];
+    const MacroParameters& m = p.macro;
+    const char* ethnicity = m.african >= m.asian && m.african >= m.caucasian ? "african" : m.asian >= m.caucasian ? "asian" : "caucasian";
+    out += p.id + "," + ethnicity + ",bodies/" + p.id + ".ply" + line.substr(comma) + "\n";
+  }
+  return out;
+}
+
 std::vector<Person> generate_population(MakeHuman& model, const PopulationOptions& options,
                                         const std::filesystem::path& out_dir, const std::function<void()>& on_body) {
   options.validate();
@@ -242,6 +267,7 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
   meta["template_vertices"] = model.body_template().vertex_count();
   meta["modifiers"] = population_modifiers();
   write_file_atomic(out_dir / "population.json", meta.dump(2) + "\n");
+  write_file_atomic(out_dir / "manifest.csv", manifest_csv(people));
   write_file_atomic(out_dir / "demographics.csv", demographics_csv(people));
   return people;
 }

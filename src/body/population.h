@@ -60,7 +60,8 @@ Person draw_person(const PopulationOptions& options, int index);
 mesh::Points realise_person(MakeHuman& model, Person& person);
 
 /// Generates the population into `out_dir`: bodies/<id>.ply (binary PLY, template
-/// topology), demographics.csv and population.json (the options). Files are written
+/// topology), demographics.csv, manifest.csv (the same, ready for `bodyspace import`) and
+/// population.json (the options). Files are written
 /// atomically; demographics.csv last. `on_body` is called once per finished body.
 std::vector<Person> generate_population(MakeHuman& model, const PopulationOptions& options,
                                         const std::filesystem::path& out_dir,
@@ -77,5 +78,9 @@ std::vector<SexSummary> summarise(const std::vector<Person>& people);
 
 /// The demographics table as CSV (header + one row per person).
 std::string demographics_csv(const std::vector<Person>& people);
+
+/// The import manifest: subject, ethnicity (the largest share), fitted (bodies/<id>.ply),
+/// then demographics_csv's columns (the rest become free attributes on import).
+std::string manifest_csv(const std::vector<Person>& people);
 
 }  // namespace bodyspace::body

@@ -1,4 +1,4 @@
-// Reading and writing a mesh by file extension (.ply or .obj).
+// Reading and writing a mesh by file extension (.ply, .obj or .drc).
 #pragma once
 #include <filesystem>
 
@@ -7,11 +7,11 @@
 
 namespace bodyspace::mesh {
 
-/// Reads .ply or .obj (by extension, case-insensitive).
+/// Reads .ply, .obj or .drc (by extension, case-insensitive).
 /// \throw Error(input) for another extension or a malformed file.
 Mesh read_mesh(const std::filesystem::path& path);
 
-/// Writes .ply (with `ply` options) or .obj, atomically.
+/// Writes .ply (with `ply` options), .obj or .drc, atomically.
 /// \throw Error(usage) for another extension.
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path, const PlyWriteOptions& ply = {});
 

@@ -1,0 +1,108 @@
+// bodyspace db init|info|check|migrate|merge|schema
+#include <unistd.h>
+
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/table.h"
+#include <algorithm>
+#include "context.h"
+#include "store/database.h"
+#include "store/inspect.h"
+#include "store/merge.h"
+
+namespace bodyspace::cli {
+namespace {
+std::string megabytes(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / (1024.0 * 1024.0), 2) + " MB"; }
+}  // namespace
+
+void attach_db(CLI::App& db, Context& /*ctx*/) {
+  db.require_subcommand(1);
+  static std::string path;
+
+  CLI::App* init = db.add_subcommand("init", "Create an empty database with the current schema");
+  init->add_option("DB", path, "The new .bodydb file")->required();
+  init->callback([] {
+    store::create_database(path);
+    std::cout << "created " << path << " (schema version " << store::schema_version() << ")\n";
+  });
+
+  CLI::App* info = db.add_subcommand("info", "Counts per table and per sex, file size, schema version");
+  static bool info_json = false;
+  info->add_option("DB", path, "The database")->required();
+  info->add_flag("--json", info_json, "Print JSON");
+  info->callback([] {
+    const store::Connection c = store::open_database(path, false);
+    const store::DatabaseInfo i = store::database_info(c);
+    if (info_json) {
+      nlohmann::ordered_json j = {{"path", i.path}, {"file_bytes", i.file_bytes}, {"schema_version", i.schema_version},
+                                  {"templates", i.templates}, {"subjects", i.subjects}, {"female", i.female}, {"male", i.male},
+                                  {"scans", i.scans}, {"fits", i.fits}, {"models", i.models},
+                                  {"fit_bytes_mean", i.fit_bytes_mean}, {"fit_max_error_m", i.fit_max_error_m}};
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    auto line = [](const std::string& key, const std::string& value) {
+      std::cout << key << std::string(16 - std::min<size_t>(15, key.size()), ' ') << value << "\n";
+    };
+    line("database", i.path);
+    line("file size", megabytes(i.file_bytes));
+    line("schema version", std::to_string(i.schema_version));
+    for (const auto& name : i.template_names) line("template", name);
+    line("subjects", std::to_string(i.subjects) + " (" + std::to_string(i.female) + " F, " + std::to_string(i.male) + " M)");
+    line("scans", std::to_string(i.scans));
+    line("fits", std::to_string(i.fits) + (i.fits ? " (" + fixed(i.fit_bytes_mean / 1024, 1) + " KB each, max error " +
+                                                        fixed(1000 * i.fit_max_error_m, 3) + " mm)"
+                                                  : std::string()));
+    line("models", std::to_string(i.models));
+  });
+
+  CLI::App* check = db.add_subcommand("check", "SQLite's integrity and foreign-key checks, and every fit decoded");
+  check->add_option("DB", path, "The database")->required();
+  check->callback([] {
+    const store::Connection c = store::open_database(path, false);
+    const store::CheckReport r = store::check_database(c);
+    for (const auto& p : r.problems) std::cout << "problem: " << p << "\n";
+    if (!r.problems.empty())
+      throw Error(ErrorKind::database, path + ": " + std::to_string(r.problems.size()) + " problem(s) found");
+    std::cout << path << ": ok (" << r.fits_decoded << " fits decoded)\n";
+  });
+
+  CLI::App* migrate = db.add_subcommand("migrate", "Bring an older database to the current schema");
+  migrate->add_option("DB", path, "The database")->required();
+  migrate->callback([] {
+    const int n = store::migrate_database(path);
+    std::cout << path << ": " << (n ? "applied " + std::to_string(n) + " migration(s); " : std::string("already current; "))
+              << "schema version " << store::schema_version() << "\n";
+  });
+
+  CLI::App* merge = db.add_subcommand("merge", "Merge shard databases into a new one, atomically (ids renumbered)");
+  static std::string out;
+  static std::vector<std::string> inputs;
+  merge->add_option("OUT", out, "The new merged database")->required();
+  merge->add_option("IN", inputs, "Input databases")->required();
+  merge->callback([] {
+    std::vector<std::filesystem::path> in(inputs.begin(), inputs.end());
+    const store::MergeSummary s = store::merge_databases(out, in);
+    std::cout << "merged " << s.inputs << " database(s) into " << out << ": " << s.subjects << " subjects ("
+              << s.shared_subjects << " in several inputs), " << s.fits << " fits, " << s.scans << " scans, " << s.templates
+              << " template(s), " << s.models << " model(s)\n";
+  });
+
+  CLI::App* schema = db.add_subcommand("schema", "Print the schema the migrations produce (what schema/schema.sql holds)");
+  schema->callback([] {
+    const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("bodyspace-schema-" + std::to_string(::getpid()) + ".bodydb");
+    std::string text;
+    {
+      const store::Connection c = store::create_database(tmp);
+      text = store::schema_text(c);
+    }
+    std::error_code ec;
+    for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(tmp.string() + s, ec);
+    std::cout << text;
+  });
+}
+
+}  // namespace bodyspace::cli

@@ -1,0 +1,34 @@
+// bodyspace export DB (--subject ID --out FILE | --where EXPR --out DIR [--format ply|obj|drc])
+#include <iostream>
+
+#include "common/errors.h"
+#include "context.h"
+#include "store/database.h"
+#include "store/export.h"
+
+namespace bodyspace::cli {
+
+void attach_export(CLI::App& sub, Context& /*ctx*/) {
+  static std::string path, subject, where, out, format = "ply";
+  static bool all = false;
+  sub.add_option("DB", path, "The database")->required();
+  sub.add_option("--subject", subject, "One subject (its id as imported); --out is then a file (.ply, .obj, .drc)");
+  sub.add_option("--where", where, "An SQL condition over the bodies view (e.g. \"sex = 'F' AND height_m > 1.7\"); --out is a folder");
+  sub.add_flag("--all", all, "Every subject; --out is a folder");
+  sub.add_option("--format", format, "File format for a selection")->check(CLI::IsMember({"ply", "obj", "drc"}))->capture_default_str();
+  sub.add_option("--out,-o", out, "Output file (one subject) or folder (a selection)")->required();
+  sub.callback([] {
+    const int modes = !subject.empty() + !where.empty() + all;
+    if (modes != 1) throw_usage("give exactly one of --subject, --where and --all");
+    const store::Connection db = store::open_database(path, false);
+    if (!subject.empty()) {
+      store::export_subject(db, subject, out);
+      std::cout << "wrote " << out << "\n";
+      return;
+    }
+    const int n = store::export_selection(db, where, out, "." + format);
+    std::cout << "wrote " << n << " bodies to " << out << "\n";
+  });
+}
+
+}  // namespace bodyspace::cli

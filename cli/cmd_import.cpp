@@ -1,0 +1,38 @@
+// bodyspace import DB --manifest FILE.csv [--jobs N]
+#include <iostream>
+
+#include "common/errors.h"
+#include "common/table.h"
+#include "context.h"
+#include "store/database.h"
+#include "store/import.h"
+#include "store/template_record.h"
+
+namespace bodyspace::cli {
+
+void attach_import(CLI::App& sub, Context& ctx) {
+  static std::string path, manifest;
+  static int jobs = 1;
+  static bool create = false;
+  sub.add_option("DB", path, "The database (created when missing, with --create)")->required();
+  sub.add_option("--manifest", manifest, "CSV: subject,sex,age_years,height_m,weight_kg[,ethnicity], fitted or scan+markers, more columns = attributes")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub.add_option("--jobs,-j", jobs, "Rows read and fitted in parallel")->check(CLI::Range(1, 256))->capture_default_str();
+  sub.add_flag("--create", create, "Create the database if it does not exist");
+  sub.callback([&ctx] {
+    if (create && !std::filesystem::exists(path)) store::create_database(path);
+    store::Connection db = store::open_database(path, true);
+    store::ImportOptions o;
+    o.jobs = jobs;
+    o.progress = !ctx.quiet;
+    const store::ImportSummary s = store::import_manifest(db, manifest, store::makehuman_template_record(ctx.model()), o);
+    for (const auto& f : s.failures)
+      std::cerr << manifest << ":" << f.line << ": " << (f.subject.empty() ? "" : "subject '" + f.subject + "': ") << f.reason << "\n";
+    std::cout << "imported " << s.imported << ", skipped " << s.skipped << " (already there), failed " << s.failed << " in "
+              << fixed(s.seconds, 2) << " s\n";
+    if (s.failed) throw Error(ErrorKind::input, manifest + ": " + std::to_string(s.failed) + " row(s) failed (listed above)");
+  });
+}
+
+}  // namespace bodyspace::cli

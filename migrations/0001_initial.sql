@@ -1,0 +1,80 @@
+-- The first schema: templates, subjects with their demographics, scans, fitted bodies and
+-- statistical models; the `bodies` view a user queries first.
+
+CREATE TABLE templates (
+  id              INTEGER PRIMARY KEY,
+  name            TEXT NOT NULL UNIQUE CHECK (length(name) > 0),
+  vertex_count    INTEGER NOT NULL CHECK (vertex_count > 0),
+  triangle_count  INTEGER NOT NULL CHECK (triangle_count > 0),
+  -- FNV-1a 64 of the triangles (hex): two databases share a template when these match.
+  connectivity_hash TEXT NOT NULL,
+  triangles       BLOB NOT NULL,   -- int32 little-endian, 3 a triangle
+  rest_positions  BLOB NOT NULL,   -- float64 little-endian, 3 a vertex, metres: the codec's reference
+  uvs             BLOB,            -- float32 little-endian, 2 a vertex, or NULL
+  landmarks       TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(landmarks)),  -- [{"name":..,"vertex":..}]
+  regions         TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(regions)),    -- {"poor": [vertex ids]}
+  created_at      TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  CHECK (length(triangles) = 12 * triangle_count),
+  CHECK (length(rest_positions) = 24 * vertex_count),
+  CHECK (uvs IS NULL OR length(uvs) = 8 * vertex_count)
+);
+
+CREATE TABLE subjects (
+  id          INTEGER PRIMARY KEY,
+  external_id TEXT NOT NULL UNIQUE CHECK (length(external_id) > 0),
+  sex         TEXT NOT NULL CHECK (sex IN ('F', 'M')),
+  age_years   REAL NOT NULL CHECK (age_years >= 0 AND age_years <= 120),
+  height_m    REAL NOT NULL CHECK (height_m >= 0.4 AND height_m <= 2.6),
+  weight_kg   REAL NOT NULL CHECK (weight_kg >= 2 AND weight_kg <= 400),
+  ethnicity   TEXT,
+  attributes  TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(attributes) AND json_type(attributes) = 'object'),
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+
+CREATE TABLE scans (
+  id             INTEGER PRIMARY KEY,
+  subject_id     INTEGER NOT NULL REFERENCES subjects (id) ON DELETE CASCADE,
+  source_path    TEXT NOT NULL,
+  source_hash    TEXT NOT NULL,      -- FNV-1a 64 of the file's bytes (hex)
+  source_bytes   INTEGER NOT NULL CHECK (source_bytes >= 0),
+  vertex_count   INTEGER NOT NULL CHECK (vertex_count >= 0),
+  triangle_count INTEGER NOT NULL CHECK (triangle_count >= 0),
+  markers        TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(markers)),  -- [{"name":..,"x":..,"y":..,"z":..}]
+  mesh           BLOB,               -- optionally the scan itself (Draco)
+  created_at     TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX scans_subject ON scans (subject_id);
+
+CREATE TABLE fits (
+  id                INTEGER PRIMARY KEY,
+  subject_id        INTEGER NOT NULL REFERENCES subjects (id) ON DELETE CASCADE,
+  template_id       INTEGER NOT NULL REFERENCES templates (id),
+  scan_id           INTEGER REFERENCES scans (id) ON DELETE SET NULL,
+  positions         BLOB NOT NULL,  -- bodyspace body codec (Draco inside), template vertex order
+  codec             TEXT NOT NULL CHECK (codec IN ('bsd1-template')),
+  quantization_bits INTEGER NOT NULL CHECK (quantization_bits BETWEEN 1 AND 31),
+  max_error_m       REAL NOT NULL CHECK (max_error_m >= 0),
+  method            TEXT NOT NULL,  -- 'imported' (a body given as it is) or 'fit:fast', 'fit:lbfgsb'
+  metrics           TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(metrics)),
+  created_at        TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX fits_subject ON fits (subject_id, id);
+
+CREATE TABLE models (
+  id          INTEGER PRIMARY KEY,
+  name        TEXT NOT NULL UNIQUE CHECK (length(name) > 0),
+  template_id INTEGER NOT NULL REFERENCES templates (id),
+  selection   TEXT NOT NULL,          -- the query that chose the members
+  options     TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(options)),
+  members     TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(members)),  -- fit ids
+  data        BLOB,                   -- mean, components, variances, features (the model issue's format)
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+
+-- A subject with its latest fit: what a user queries first.
+CREATE VIEW bodies AS
+SELECT s.id AS subject_id, s.external_id AS subject, s.sex, s.age_years, s.height_m, s.weight_kg,
+       s.weight_kg / (s.height_m * s.height_m) AS bmi, s.ethnicity, s.attributes,
+       f.id AS fit_id, f.template_id, f.method, f.max_error_m, f.created_at AS fitted_at
+FROM subjects s
+JOIN fits f ON f.id = (SELECT max(id) FROM fits WHERE subject_id = s.id);

@@ -1,0 +1,182 @@
+#include "store/body_codec.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <draco/compression/decode.h>
+#include <draco/compression/encode.h>
+#include <draco/point_cloud/point_cloud_builder.h>
+
+#include "common/errors.h"
+#include "mesh/topology.h"
+
+namespace bodyspace::store {
+namespace {
+constexpr char kMagic[4] = {'B', 'S', 'D', '1'};
+
+// The header before Draco's buffer: magic, vertex count, grid step, grid origin.
+struct Header {
+  char magic[4];
+  std::uint32_t vertices;
+  double step;
+  float origin[3];
+  std::uint32_t reserved;
+};
+static_assert(sizeof(Header) == 32);
+
+[[noreturn]] void corrupt(const std::string& what, const std::string& why) {
+  throw Error(ErrorKind::database, what + ": the stored body cannot be decoded: " + why);
+}
+
+// Rounded mean of the already-visited neighbours' grid values (0 when none).
+inline void predict(const std::vector<std::int32_t>& q, const int* parents, int count, std::int32_t pred[3]) {
+  if (count == 0) {
+    pred[0] = pred[1] = pred[2] = 0;
+    return;
+  }
+  std::int64_t s[3] = {0, 0, 0};
+  for (int k = 0; k < count; ++k)
+    for (int c = 0; c < 3; ++c) s[c] += q[static_cast<size_t>(3 * parents[k] + c)];
+  for (int c = 0; c < 3; ++c) {
+    // Floor division, the same on both sides for negative sums.
+    const std::int64_t twice = 2 * s[c] + count;
+    pred[c] = static_cast<std::int32_t>(twice >= 0 ? twice / (2 * count) : -((-twice + 2 * count - 1) / (2 * count)));
+  }
+}
+}  // namespace
+
+BodyCodec::BodyCodec(const mesh::Points& reference, const mesh::Triangles& triangles) : reference_(reference) {
+  const int n = static_cast<int>(reference.rows());
+  if (n == 0) throw_input("a codec needs a template with vertices");
+  if (triangles.size() && (triangles.minCoeff() < 0 || triangles.maxCoeff() >= n))
+    throw_input("the template's triangles name vertices outside its " + std::to_string(n));
+  const mesh::Adjacency adj = mesh::vertex_adjacency(triangles, n);
+  // Breadth-first from vertex 0, then from the lowest unvisited vertex of each further
+  // component (and isolated vertices), neighbours in ascending order: deterministic.
+  std::vector<int> position(static_cast<size_t>(n), -1);
+  order_.reserve(static_cast<size_t>(n));
+  for (int root = 0; root < n; ++root) {
+    if (position[static_cast<size_t>(root)] >= 0) continue;
+    size_t head = order_.size();
+    position[static_cast<size_t>(root)] = static_cast<int>(order_.size());
+    order_.push_back(root);
+    while (head < order_.size()) {
+      const int v = order_[head++];
+      std::vector<int> next(adj.neighbors.begin() + adj.offsets[static_cast<size_t>(v)],
+                            adj.neighbors.begin() + adj.offsets[static_cast<size_t>(v) + 1]);
+      std::sort(next.begin(), next.end());
+      for (int w : next)
+        if (position[static_cast<size_t>(w)] < 0) {
+          position[static_cast<size_t>(w)] = static_cast<int>(order_.size());
+          order_.push_back(w);
+        }
+    }
+  }
+  parent_offsets_.assign(1, 0);
+  for (size_t i = 0; i < order_.size(); ++i) {
+    const int v = order_[i];
+    for (int k = adj.offsets[static_cast<size_t>(v)]; k < adj.offsets[static_cast<size_t>(v) + 1]; ++k) {
+      const int w = adj.neighbors[static_cast<size_t>(k)];
+      if (position[static_cast<size_t>(w)] < static_cast<int>(i)) parents_.push_back(w);
+    }
+    parent_offsets_.push_back(static_cast<int>(parents_.size()));
+  }
+}
+
+EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions& o) const {
+  const auto n = reference_.rows();
+  if (positions.rows() != n)
+    throw_input("a body of " + std::to_string(positions.rows()) + " vertices does not fit a template of " + std::to_string(n));
+  if (!positions.allFinite()) throw_input("a body with a coordinate that is not a finite number cannot be stored");
+  if (!(o.max_error_m > 0)) throw_usage("the codec's maximum error must be > 0");
+  const mesh::Points d = positions - reference_;
+  Header h{};
+  std::memcpy(h.magic, kMagic, 4);
+  h.vertices = static_cast<std::uint32_t>(n);
+  // Rounding to the grid errs by half a step; the float origin and float arithmetic add a
+  // hair, so the step leaves 2 % for them.
+  h.step = 2 * o.max_error_m * 0.98;
+  double range = 0;
+  for (int c = 0; c < 3; ++c) {
+    h.origin[c] = static_cast<float>(d.col(c).minCoeff());
+    range = std::max(range, d.col(c).maxCoeff() - h.origin[c]);
+  }
+  if (range / h.step > 1e9) throw_input("a body spans too far from the template to be stored at this precision");
+  std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      q[static_cast<size_t>(3 * i + c)] = static_cast<std::int32_t>(std::lround((d(i, c) - h.origin[c]) / h.step));
+  std::vector<std::int32_t> residual(static_cast<size_t>(3 * n));
+  for (size_t k = 0; k < order_.size(); ++k) {
+    std::int32_t pred[3];
+    predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
+    const int v = order_[k];
+    for (int c = 0; c < 3; ++c) residual[3 * k + c] = q[static_cast<size_t>(3 * v + c)] - pred[c];
+  }
+  draco::PointCloudBuilder builder;
+  builder.Start(static_cast<draco::PointIndex::ValueType>(n));
+  const int att = builder.AddAttribute(draco::GeometryAttribute::GENERIC, 3, draco::DT_INT32);
+  builder.SetAttributeValuesForAllPoints(att, residual.data(), 3 * sizeof(std::int32_t));
+  const std::unique_ptr<draco::PointCloud> cloud = builder.Finalize(false);  // keep every point, in order
+  if (!cloud) throw_internal("Draco could not build the point cloud");
+  draco::Encoder encoder;
+  encoder.SetEncodingMethod(draco::POINT_CLOUD_SEQUENTIAL_ENCODING);
+  encoder.SetSpeedOptions(o.speed, o.speed);
+  if (!encoder.SetAttributePredictionScheme(draco::GeometryAttribute::GENERIC, draco::PREDICTION_NONE).ok())
+    throw_internal("Draco refused PREDICTION_NONE");
+  draco::EncoderBuffer buffer;
+  const draco::Status status = encoder.EncodePointCloudToBuffer(*cloud, &buffer);
+  if (!status.ok()) throw_internal(std::string("Draco could not encode a body: ") + status.error_msg());
+  EncodedBody out;
+  out.bytes.resize(sizeof(Header) + buffer.size());
+  std::memcpy(out.bytes.data(), &h, sizeof(Header));
+  std::memcpy(out.bytes.data() + sizeof(Header), buffer.data(), buffer.size());
+  out.quantization_bits = static_cast<int>(std::ceil(std::log2(range / h.step + 1)));
+  out.max_error_m = (decode(out.bytes, "a body just encoded") - positions).cwiseAbs().maxCoeff();
+  if (out.max_error_m > o.max_error_m) throw_internal("the codec missed its error bound: " + std::to_string(out.max_error_m));
+  return out;
+}
+
+void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::string& what) const {
+  const auto n = reference_.rows();
+  if (bytes.size() < sizeof(Header)) corrupt(what, "only " + std::to_string(bytes.size()) + " bytes");
+  Header h;
+  std::memcpy(&h, bytes.data(), sizeof(Header));
+  if (std::memcmp(h.magic, kMagic, 4) != 0) corrupt(what, "not a bodyspace body (bad magic)");
+  if (static_cast<Eigen::Index>(h.vertices) != n)
+    corrupt(what, std::to_string(h.vertices) + " vertices, the template has " + std::to_string(n));
+  if (!(h.step > 0) || !std::isfinite(h.step)) corrupt(what, "bad grid step");
+  draco::DecoderBuffer buffer;
+  buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
+  draco::Decoder decoder;
+  auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
+  if (!decoded.ok()) corrupt(what, decoded.status().error_msg());
+  const std::unique_ptr<draco::PointCloud> cloud = std::move(decoded).value();
+  if (static_cast<Eigen::Index>(cloud->num_points()) != n)
+    corrupt(what, std::to_string(cloud->num_points()) + " points, the template has " + std::to_string(n));
+  const draco::PointAttribute* att = cloud->GetNamedAttribute(draco::GeometryAttribute::GENERIC);
+  if (!att || att->num_components() != 3 || att->data_type() != draco::DT_INT32) corrupt(what, "no 3-component integer attribute");
+  std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
+  for (size_t k = 0; k < order_.size(); ++k) {
+    std::int32_t r[3];
+    if (!att->ConvertValue<std::int32_t, 3>(att->mapped_index(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))), r))
+      corrupt(what, "residual " + std::to_string(k) + " unreadable");
+    std::int32_t pred[3];
+    predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
+    const int v = order_[k];
+    for (int c = 0; c < 3; ++c) q[static_cast<size_t>(3 * v + c)] = pred[c] + r[c];
+  }
+  out.resize(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c)
+      out(i, c) = reference_(i, c) + h.origin[c] + h.step * static_cast<double>(q[static_cast<size_t>(3 * i + c)]);
+}
+
+mesh::Points BodyCodec::decode(std::string_view bytes, const std::string& what) const {
+  mesh::Points out;
+  decode(bytes, out, what);
+  return out;
+}
+
+}  // namespace bodyspace::store

@@ -1,0 +1,64 @@
+// The codec for fitted bodies: positions in template topology, Draco-compressed, with the
+// vertex order kept exactly.
+//
+// Draco's own point-cloud coder keeps the order but predicts each point only from the one
+// before it in the file (47 KB a body at 0.1 mm); its edgebreaker mesh coder predicts better
+// but reorders vertices, differently for different settings. So the prediction is done here,
+// over the template's connectivity, and Draco entropy-codes what is left:
+//  1. the body is taken as its displacement from a reference (the template's rest shape, or
+//     a model's mean): a few centimetres where positions span two metres;
+//  2. displacements are quantised on a uniform grid whose step is twice the allowed error;
+//  3. vertices are visited in one fixed breadth-first order over the template's edges, and
+//     each is predicted by the mean of its already-visited neighbours (displacement fields
+//     of bodies are smooth, so the residuals are a few grid steps);
+//  4. the integer residuals go to Draco as a 3-component integer attribute (point-cloud
+//     sequential encoding, no further prediction), which codes them with rANS.
+// Decoding runs the same traversal. Everything depends only on the template's triangles, so
+// nothing per body but a 32-byte header is stored besides Draco's buffer.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mesh/mesh.h"
+
+namespace bodyspace::store {
+
+struct CodecOptions {
+  double max_error_m = 1e-4;  ///< the largest per-coordinate error allowed (0.1 mm)
+  int speed = 0;              ///< Draco encoder speed 0 (smallest) .. 10 (fastest)
+};
+
+struct EncodedBody {
+  std::string bytes;           ///< header + Draco buffer
+  int quantization_bits = 0;   ///< bits the grid needs over the displacements' range
+  double max_error_m = 0;      ///< measured by decoding: the largest |decoded - original| coordinate
+};
+
+/// One per reference shape (and its template's triangles); encodes and decodes any number
+/// of bodies. Not thread-safe for decoding into its scratch; make one per thread.
+class BodyCodec {
+ public:
+  /// \throw Error(input) when the triangles name vertices outside the reference.
+  BodyCodec(const mesh::Points& reference, const mesh::Triangles& triangles);
+
+  int vertex_count() const { return static_cast<int>(reference_.rows()); }
+  const mesh::Points& reference() const { return reference_; }
+
+  /// \throw Error(input) when a coordinate is not finite or the vertex count differs.
+  EncodedBody encode(const mesh::Points& positions, const CodecOptions& options = {}) const;
+
+  /// Decodes into `out` (resized to vertex_count() x 3). `what` names the blob in errors.
+  /// \throw Error(database) when the bytes are not such a body of this vertex count.
+  void decode(std::string_view bytes, mesh::Points& out, const std::string& what) const;
+  mesh::Points decode(std::string_view bytes, const std::string& what) const;
+
+ private:
+  mesh::Points reference_;
+  std::vector<int> order_;              // visiting order
+  std::vector<int> parent_offsets_;     // per position in order_: its already-visited neighbours
+  std::vector<int> parents_;
+};
+
+}  // namespace bodyspace::store

@@ -1,0 +1,43 @@
+// Opening a `.bodydb`: an ordinary SQLite file marked with bodyspace's application id, its
+// schema version in `PRAGMA user_version` (the number of migrations applied), WAL journal,
+// foreign keys on. A file that is not a bodyspace database, or one from a newer bodyspace,
+// is refused; an older one must be migrated first (`bodyspace db migrate`).
+#pragma once
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "store/sqlite.h"
+
+namespace bodyspace::store {
+
+/// PRAGMA application_id of every bodyspace database ("body").
+constexpr int kApplicationId = 0x626f6479;
+
+struct Migration {
+  std::string_view name;  ///< e.g. "0001_initial.sql"
+  std::string_view sql;
+};
+/// migrations/*.sql, compiled in, in order.
+const std::vector<Migration>& migrations();
+/// The schema version this bodyspace writes: the number of migrations.
+int schema_version();
+
+/// Opens an existing database for reading or writing.
+/// \throw Error(database) when it is missing, not a bodyspace database, newer than this
+/// bodyspace, or older (then the message says to run `bodyspace db migrate`).
+Connection open_database(const std::filesystem::path& path, bool writable);
+
+/// Creates a new database with the current schema. \throw Error(database) when the file
+/// exists and is not empty.
+Connection create_database(const std::filesystem::path& path);
+
+/// Applies the pending migrations, each in its own transaction. Returns how many ran.
+int migrate_database(const std::filesystem::path& path);
+
+/// The schema as SQLite holds it: every table, index, view and trigger, one statement each
+/// ending in ";", in type-then-name order (what schema/schema.sql records).
+std::string schema_text(const Connection& db);
+
+}  // namespace bodyspace::store

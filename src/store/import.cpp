@@ -1,0 +1,224 @@
+#include "store/import.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "common/progress.h"
+#include "mesh/mesh_file.h"
+#include "scan/markers.h"
+#include "store/manifest.h"
+
+namespace bodyspace::store {
+namespace {
+
+// What the parallel part makes of a row: the body, and the scan it came from.
+struct Prepared {
+  std::string error;
+  mesh::Points positions;
+  std::string method = "imported";
+  std::string metrics = "{}";
+  std::optional<ScanRecord> scan;
+};
+
+Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options) {
+  Prepared out;
+  try {
+    if (row.fitted) {
+      const mesh::Mesh body = mesh::read_mesh(*row.fitted);
+      if (body.vertex_count() != tmpl.rest_positions.rows())
+        throw_input(row.fitted->string() + ": " + std::to_string(body.vertex_count()) + " vertices, the template '" + tmpl.name +
+                    "' has " + std::to_string(tmpl.rest_positions.rows()) + " (not in template topology)");
+      if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
+        throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
+      out.positions = body.positions;
+      return out;
+    }
+    const std::string bytes = read_file(*row.scan);
+    const mesh::Mesh scan = mesh::read_mesh(*row.scan);
+    const std::vector<scan::Marker> markers = scan::parse_markers(read_file(*row.markers), row.markers->string());
+    fit::FitInput in;
+    in.template_positions = &tmpl.rest_positions;
+    in.template_triangles = &tmpl.triangles;
+    in.landmarks = &tmpl.landmarks;
+    in.scan = &scan;
+    in.markers = &markers;
+    in.poor_region = tmpl.poor_region;
+    fit::FitResult r;
+    try {
+      r = fit::fit_template(in, fit_options);
+    } catch (const Error& e) {
+      throw Error(e.kind(), row.scan->string() + ": " + e.what());
+    }
+    out.positions = r.positions;
+    out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
+    nlohmann::json stages = nlohmann::json::array();
+    for (const auto& s : r.stages)
+      stages.push_back({{"resolution", s.stage.resolution == fit::Resolution::low ? "low" : "high"},
+                        {"alpha", s.stage.alpha}, {"beta", s.stage.beta}, {"gamma", s.stage.gamma},
+                        {"iterations", s.iterations}, {"data", s.terms.data}, {"smoothness", s.terms.smooth},
+                        {"markers", s.terms.markers}, {"seconds", s.seconds}});
+    double filled = 0;
+    for (Eigen::Index i = 0; i < r.data_weights.size(); ++i) filled += r.data_weights(i) == 0;
+    out.metrics = nlohmann::json{{"seconds", r.seconds}, {"markers_used", r.markers_used}, {"stages", stages},
+                                 {"filled_from_template", filled / static_cast<double>(std::max<Eigen::Index>(1, r.data_weights.size())) }}
+                      .dump();
+    ScanRecord s;
+    s.source_path = row.scan->string();
+    s.source_hash = fnv1a64_hex(bytes);
+    s.source_bytes = static_cast<std::int64_t>(bytes.size());
+    s.vertex_count = scan.vertex_count();
+    s.triangle_count = scan.triangle_count();
+    nlohmann::json mj = nlohmann::json::array();
+    for (const auto& m : markers) mj.push_back({{"name", m.name}, {"x", m.position(0)}, {"y", m.position(1)}, {"z", m.position(2)}});
+    s.markers_json = mj.dump();
+    out.scan = s;
+  } catch (const Error& e) {
+    out.error = e.what();
+  } catch (const std::exception& e) {
+    out.error = std::string("unexpected failure: ") + e.what();
+  }
+  return out;
+}
+}  // namespace
+
+ImportSummary import_manifest(Connection& db, const std::filesystem::path& manifest_path, TemplateRecord tmpl,
+                              const ImportOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Manifest manifest = read_manifest(manifest_path);
+  {
+    Transaction tx(db);
+    ensure_template(db, tmpl);
+    tx.commit();
+  }
+  const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
+  ImportSummary summary;
+  const size_t n = manifest.rows.size();
+  auto fail = [&](const ManifestRow& row, const std::string& why) {
+    ++summary.failed;
+    summary.failures.push_back({row.line, row.subject, why});
+  };
+  // Which rows need work: not bad, not already stored (that is what makes a rerun resume).
+  std::vector<char> todo(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const ManifestRow& row = manifest.rows[i];
+    if (!row.error.empty()) continue;
+    const auto id = find_subject(db, row.subject);
+    if (id && subject_has_fit(db, *id)) continue;
+    todo[i] = 1;
+  }
+  fit::FitOptions fit_options = o.fit;
+  const int jobs = std::max(1, o.jobs);
+  if (jobs > 1) fit_options.threads = 1;  // parallel over rows, not inside each fit
+
+  // Workers prepare rows in any order; the writer (this thread) commits them in manifest order.
+  std::vector<std::optional<Prepared>> ready(n);
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  size_t consumed = 0;  // rows the writer has taken (under mutex)
+  const size_t window = 4 * static_cast<size_t>(jobs);  // prepared bodies waiting at most: bounds memory
+  auto worker = [&] {
+    for (;;) {
+      const size_t i = next.fetch_add(1);
+      if (i >= n || stop) return;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        cv.wait(lock, [&] { return stop || i < consumed + window; });
+        if (stop) return;
+      }
+      Prepared p;
+      if (todo[i]) p = prepare_row(manifest.rows[i], tmpl, fit_options);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ready[i] = std::move(p);
+      }
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  struct Join {
+    std::vector<std::thread>& pool;
+    std::atomic<bool>& stop;
+    std::mutex& mutex;
+    std::condition_variable& cv;
+    ~Join() {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        stop = true;
+      }
+      cv.notify_all();
+      for (auto& t : pool) t.join();
+    }
+  } join{pool, stop, mutex, cv};
+
+  Progress progress("import", static_cast<long>(n), o.progress);
+  for (size_t i = 0; i < n; ++i) {
+    const ManifestRow& row = manifest.rows[i];
+    Prepared p;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait(lock, [&] { return ready[i].has_value(); });
+      p = std::move(*ready[i]);
+      ready[i].reset();
+      consumed = i + 1;
+    }
+    cv.notify_all();
+    progress.tick();
+    if (!row.error.empty()) {
+      fail(row, row.error);
+      continue;
+    }
+    if (!todo[i]) {
+      ++summary.skipped;
+      continue;
+    }
+    if (!p.error.empty()) {
+      fail(row, p.error);
+      continue;
+    }
+    try {
+      Transaction tx(db);
+      // Checked again inside the transaction: the same subject twice in one manifest, or
+      // another importer on the same file, must not make duplicates.
+      std::optional<std::int64_t> subject = find_subject(db, row.subject);
+      if (subject && subject_has_fit(db, *subject)) {
+        ++summary.skipped;
+        continue;  // the transaction rolls back: nothing was written
+      }
+      if (!subject) subject = insert_subject(db, row.record);
+      FitRecord f;
+      f.subject_id = *subject;
+      f.template_id = tmpl.id;
+      f.method = p.method;
+      f.metrics_json = p.metrics;
+      if (p.scan) {
+        p.scan->subject_id = *subject;
+        f.scan_id = insert_scan(db, *p.scan);
+      }
+      insert_fit(db, f, codec, p.positions, o.codec);
+      tx.commit();
+      ++summary.imported;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
+      // A row the database refuses (a constraint) fails alone; a database that cannot be
+      // written at all (disk full, locked) fails the same way on the next row, and the
+      // summary says so for each.
+      fail(row, e.what());
+    }
+  }
+  progress.finish();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace bodyspace::store

@@ -1,0 +1,58 @@
+#include "store/inspect.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/errors.h"
+#include "store/catalogue.h"
+
+namespace bodyspace::store {
+
+DatabaseInfo database_info(const Connection& db) {
+  DatabaseInfo i;
+  i.path = db.path().string();
+  std::error_code ec;
+  i.file_bytes = static_cast<std::int64_t>(std::filesystem::file_size(db.path(), ec));
+  i.schema_version = static_cast<int>(db.scalar("PRAGMA user_version"));
+  i.templates = db.scalar("SELECT count(*) FROM templates");
+  i.subjects = db.scalar("SELECT count(*) FROM subjects");
+  i.scans = db.scalar("SELECT count(*) FROM scans");
+  i.fits = db.scalar("SELECT count(*) FROM fits");
+  i.models = db.scalar("SELECT count(*) FROM models");
+  i.female = db.scalar("SELECT count(*) FROM subjects WHERE sex = 'F'");
+  i.male = db.scalar("SELECT count(*) FROM subjects WHERE sex = 'M'");
+  Statement st = db.prepare("SELECT coalesce(avg(length(positions)), 0), coalesce(max(max_error_m), 0) FROM fits");
+  if (st.step()) i.fit_bytes_mean = st.real(0), i.fit_max_error_m = st.real(1);
+  Statement t = db.prepare("SELECT name || ' (' || vertex_count || ' vertices)' FROM templates ORDER BY id");
+  while (t.step()) i.template_names.push_back(t.text(0));
+  return i;
+}
+
+CheckReport check_database(const Connection& db) {
+  CheckReport r;
+  {
+    Statement st = db.prepare("PRAGMA integrity_check");
+    while (st.step())
+      if (st.text(0) != "ok") r.problems.push_back("integrity: " + st.text(0));
+  }
+  {
+    Statement st = db.prepare("PRAGMA foreign_key_check");
+    while (st.step())
+      r.problems.push_back("foreign key: " + st.text(0) + " row " + std::to_string(st.int64(1)) + " names a missing " + st.text(2));
+  }
+  CodecCache codecs(db);
+  Statement st = db.prepare("SELECT id FROM fits ORDER BY id");
+  while (st.step()) {
+    const std::int64_t id = st.int64(0);
+    try {
+      const mesh::Points p = load_fit_positions(db, codecs, id);
+      if (!p.allFinite()) r.problems.push_back("fit " + std::to_string(id) + ": a decoded coordinate is not finite");
+      ++r.fits_decoded;
+    } catch (const Error& e) {
+      r.problems.push_back(e.what());
+    }
+  }
+  return r;
+}
+
+}  // namespace bodyspace::store

@@ -1,0 +1,154 @@
+#include "store/manifest.h"
+
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "common/table.h"
+#include "common/text.h"
+
+namespace bodyspace::store {
+namespace {
+std::string trim(std::string_view s) {
+  size_t b = 0, e = s.size();
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::optional<double> number(const std::string& s) {
+  double v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// Free attributes keep numbers as numbers, the rest as text.
+nlohmann::json attribute_value(const std::string& s) {
+  if (const auto v = number(s)) return *v;
+  return s;
+}
+}  // namespace
+
+std::vector<std::string> split_csv_line(std::string_view line, const std::string& where) {
+  std::vector<std::string> out;
+  std::string field;
+  bool quoted = false, was_quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          field += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        field += c;
+      }
+    } else if (c == '"') {
+      quoted = was_quoted = true;
+    } else if (c == ',') {
+      out.push_back(was_quoted ? field : trim(field));
+      field.clear();
+      was_quoted = false;
+    } else {
+      field += c;
+    }
+  }
+  if (quoted) throw_input(where + ": a quoted field is not closed");
+  out.push_back(was_quoted ? field : trim(field));
+  return out;
+}
+
+Manifest read_manifest(const std::filesystem::path& path) {
+  Manifest m;
+  m.path = path;
+  const std::string src = path.string();
+  const std::string text = read_file(path);
+  const std::filesystem::path base = path.parent_path();
+  std::vector<std::string> header;
+  std::map<std::string, size_t> column;
+  for_each_line(text, [&](std::string_view raw, int line_no) {
+    const std::string where = src + ":" + std::to_string(line_no);
+    if (trim(raw).empty() || trim(raw)[0] == '#') return;
+    if (header.empty()) {
+      header = split_csv_line(raw, where);
+      for (size_t i = 0; i < header.size(); ++i) {
+        if (header[i].empty()) throw_input(where + ": column " + std::to_string(i + 1) + " of the header has no name");
+        if (!column.emplace(header[i], i).second) throw_input(where + ": column '" + header[i] + "' appears twice");
+      }
+      for (const char* c : {"subject", "sex", "age_years", "height_m", "weight_kg"})
+        if (!column.count(c)) throw_input(where + ": the header lacks the required column '" + std::string(c) + "'");
+      const bool fitted = column.count("fitted"), scan = column.count("scan") && column.count("markers");
+      if (!fitted && !scan) throw_input(where + ": the header needs a 'fitted' column, or 'scan' and 'markers' columns");
+      return;
+    }
+    ManifestRow row;
+    row.line = line_no;
+    std::vector<std::string> f;
+    try {
+      f = split_csv_line(raw, where);
+    } catch (const Error& e) {
+      row.error = e.what();
+      m.rows.push_back(std::move(row));
+      return;
+    }
+    auto get = [&](const std::string& name) -> std::string {
+      const auto it = column.find(name);
+      return it == column.end() || it->second >= f.size() ? std::string() : f[it->second];
+    };
+    row.subject = get("subject");
+    auto bad = [&](const std::string& why) {
+      if (row.error.empty()) row.error = why;
+    };
+    if (f.size() != header.size())
+      bad(std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
+    SubjectRecord& s = row.record;
+    s.external_id = row.subject;
+    if (s.external_id.empty()) bad("no subject id");
+    const std::string sex = get("sex");
+    if (sex == "F" || sex == "f" || sex == "female") s.sex = 'F';
+    else if (sex == "M" || sex == "m" || sex == "male") s.sex = 'M';
+    else bad("sex '" + sex + "' is not F or M");
+    auto measure = [&](const char* name, double lo, double hi, const char* unit, double& out) {
+      const std::string v = get(name);
+      const auto x = number(v);
+      if (!x) bad(std::string(name) + " '" + v + "' is not a number");
+      else if (*x < lo || *x > hi)
+        bad(std::string(name) + " " + v + " lies outside " + fixed(lo, 1) + ".." + fixed(hi, 1) + " " + unit);
+      else out = *x;
+    };
+    measure("age_years", 0, 120, "years", s.age_years);
+    measure("height_m", 0.4, 2.6, "m", s.height_m);
+    measure("weight_kg", 2, 400, "kg", s.weight_kg);
+    if (const std::string e = get("ethnicity"); !e.empty()) s.ethnicity = e;
+    auto file = [&](const char* name) -> std::optional<std::filesystem::path> {
+      const std::string v = get(name);
+      if (v.empty()) return std::nullopt;
+      std::filesystem::path p(v);
+      return p.is_relative() ? base / p : p;
+    };
+    row.fitted = file("fitted");
+    row.scan = file("scan");
+    row.markers = file("markers");
+    if (!row.fitted && !(row.scan && row.markers)) bad("neither a fitted body nor a scan with markers");
+    nlohmann::json attributes = nlohmann::json::object();
+    static const std::set<std::string> known = {"subject", "sex", "age_years", "height_m", "weight_kg", "ethnicity",
+                                                "fitted", "scan", "markers"};
+    for (size_t i = 0; i < header.size() && i < f.size(); ++i)
+      if (!known.count(header[i]) && !f[i].empty()) attributes[header[i]] = attribute_value(f[i]);
+    s.attributes_json = attributes.dump();
+    m.rows.push_back(std::move(row));
+  });
+  if (header.empty()) throw_input(src + ": an empty manifest (a CSV header is expected)");
+  return m;
+}
+
+}  // namespace bodyspace::store

@@ -1,0 +1,37 @@
+// Import manifests: CSV with a header. Required columns subject, sex, age_years, height_m,
+// weight_kg; optional ethnicity; then either `fitted` (a body in template topology) or
+// `scan` and `markers` (fitted on import); any other column becomes a free attribute of
+// the subject. Fields may be double-quoted ("a, b" and "" for a quote). Relative paths are
+// relative to the manifest's folder.
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "store/catalogue.h"
+
+namespace bodyspace::store {
+
+struct ManifestRow {
+  int line = 0;                 ///< 1-based line in the file (the header is line 1)
+  std::string subject;          ///< as given, for messages (may be empty when the row is bad)
+  std::string error;            ///< why the row cannot be imported; empty when it can
+  SubjectRecord record;
+  std::optional<std::filesystem::path> fitted, scan, markers;
+};
+
+struct Manifest {
+  std::filesystem::path path;
+  std::vector<ManifestRow> rows;
+};
+
+/// Splits one CSV line into fields. \throw Error(input) on an unterminated quote.
+std::vector<std::string> split_csv_line(std::string_view line, const std::string& where);
+
+/// Reads and checks a manifest. Problems with the file as a whole (unreadable, no header,
+/// a required column missing, neither `fitted` nor `scan`+`markers` columns) throw
+/// Error(input) naming the file; problems with one row are kept in that row's `error`.
+Manifest read_manifest(const std::filesystem::path& path);
+
+}  // namespace bodyspace::store

@@ -1,0 +1,106 @@
+// A thin RAII layer over the SQLite C API: a connection, prepared statements with typed
+// binds and columns, and a transaction guard that rolls back unless committed. Every
+// SQLite failure becomes an Error(database) that names the database file and what was
+// being done.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace bodyspace::store {
+
+class Statement;
+
+class Connection {
+ public:
+  enum class Mode { read_only, read_write, create };
+  /// \throw Error(database) when the file cannot be opened (or, read-only, does not exist).
+  Connection(const std::filesystem::path& path, Mode mode);
+  ~Connection();
+  Connection(Connection&& other) noexcept;
+  Connection& operator=(Connection&& other) noexcept;
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  /// Runs one or more statements without results.
+  void exec(std::string_view sql, std::string_view doing = {});
+  /// One statement. \throw Error(database) when it does not compile, or holds more than one statement.
+  Statement prepare(std::string_view sql) const;
+  /// The single integer a query yields (e.g. a count or a pragma).
+  std::int64_t scalar(std::string_view sql) const;
+
+  std::int64_t last_insert_id() const;
+  const std::filesystem::path& path() const { return path_; }
+  bool read_only() const { return read_only_; }
+  sqlite3* handle() const { return db_; }
+
+  /// Error(database) naming the file, what was being done and SQLite's message.
+  [[noreturn]] void fail(std::string_view doing) const;
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::filesystem::path path_;
+  bool read_only_ = false;
+};
+
+class Statement {
+ public:
+  Statement(const Connection& connection, sqlite3_stmt* stmt) : connection_(&connection), stmt_(stmt) {}
+  ~Statement();
+  Statement(Statement&& other) noexcept : connection_(other.connection_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::string_view text);
+  Statement& bind(int index, const char* text) { return bind(index, std::string_view(text)); }
+  Statement& bind(int index, const std::string& text) { return bind(index, std::string_view(text)); }
+  Statement& bind_blob(int index, std::string_view bytes);
+  Statement& bind_null(int index);
+  template <class T>
+  Statement& bind(int index, const std::optional<T>& value) {
+    return value ? bind(index, *value) : bind_null(index);
+  }
+
+  /// Advances: true while a row is there. \throw Error(database) on failure (a constraint, ...).
+  bool step(std::string_view doing = {});
+  /// Runs to completion (for statements without results).
+  void run(std::string_view doing = {});
+  void reset();
+
+  int columns() const;
+  std::string column_name(int i) const;
+  bool is_null(int i) const;
+  std::int64_t int64(int i) const;
+  double real(int i) const;
+  std::string text(int i) const;
+  /// The blob's bytes, valid until the next step/reset.
+  std::string_view blob(int i) const;
+
+ private:
+  const Connection* connection_;
+  sqlite3_stmt* stmt_;
+};
+
+/// BEGIN IMMEDIATE on construction; ROLLBACK on destruction unless commit() ran.
+class Transaction {
+ public:
+  explicit Transaction(Connection& connection);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit();
+
+ private:
+  Connection& connection_;
+  bool open_ = true;
+};
+
+}  // namespace bodyspace::store

@@ -1,0 +1,14 @@
+// The MakeHuman template as the database stores it: rest shape, triangles, UVs, the
+// project's landmarks and the regions that scan poorly.
+#pragma once
+#include "body/makehuman.h"
+#include "store/catalogue.h"
+
+namespace bodyspace::store {
+
+/// Name under which the MakeHuman base mesh's body is stored.
+inline constexpr const char* kMakeHumanTemplateName = "makehuman-base";
+
+TemplateRecord makehuman_template_record(body::MakeHuman& model);
+
+}  // namespace bodyspace::store
