@@ -15,14 +15,24 @@ namespace bodyspace::store {
 namespace {
 constexpr char kMagic[4] = {'B', 'S', 'D', '1'};
 
-// The header before Draco's buffer: magic, vertex count, grid step, grid origin.
+// The header before Draco's buffer: magic, vertex count, grid step, grid origin, and a
+// checksum of the buffer (Draco decodes some truncated buffers without complaint).
 struct Header {
   char magic[4];
   std::uint32_t vertices;
   double step;
   float origin[3];
-  std::uint32_t reserved;
+  std::uint32_t checksum;  // FNV-1a 32 of the Draco buffer
 };
+
+std::uint32_t fnv1a32(const char* data, size_t size) {
+  std::uint32_t h = 2166136261u;
+  for (size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 16777619u;
+  }
+  return h;
+}
 static_assert(sizeof(Header) == 32);
 
 [[noreturn]] void corrupt(const std::string& what, const std::string& why) {
@@ -128,11 +138,12 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
   draco::EncoderBuffer buffer;
   const draco::Status status = encoder.EncodePointCloudToBuffer(*cloud, &buffer);
   if (!status.ok()) throw_internal(std::string("Draco could not encode a body: ") + status.error_msg());
+  h.checksum = fnv1a32(buffer.data(), buffer.size());
   EncodedBody out;
   out.bytes.resize(sizeof(Header) + buffer.size());
   std::memcpy(out.bytes.data(), &h, sizeof(Header));
   std::memcpy(out.bytes.data() + sizeof(Header), buffer.data(), buffer.size());
-  out.quantization_bits = static_cast<int>(std::ceil(std::log2(range / h.step + 1)));
+  out.quantization_bits = std::max(1, static_cast<int>(std::ceil(std::log2(range / h.step + 1))));
   out.max_error_m = (decode(out.bytes, "a body just encoded") - positions).cwiseAbs().maxCoeff();
   if (out.max_error_m > o.max_error_m) throw_internal("the codec missed its error bound: " + std::to_string(out.max_error_m));
   return out;
@@ -147,6 +158,8 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
   if (static_cast<Eigen::Index>(h.vertices) != n)
     corrupt(what, std::to_string(h.vertices) + " vertices, the template has " + std::to_string(n));
   if (!(h.step > 0) || !std::isfinite(h.step)) corrupt(what, "bad grid step");
+  if (fnv1a32(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header)) != h.checksum)
+    corrupt(what, "checksum mismatch (truncated or damaged)");
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
   draco::Decoder decoder;
@@ -158,10 +171,11 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
   const draco::PointAttribute* att = cloud->GetNamedAttribute(draco::GeometryAttribute::GENERIC);
   if (!att || att->num_components() != 3 || att->data_type() != draco::DT_INT32) corrupt(what, "no 3-component integer attribute");
   std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
+  if (att->byte_stride() != 3 * static_cast<std::int64_t>(sizeof(std::int32_t))) corrupt(what, "unexpected attribute layout");
   for (size_t k = 0; k < order_.size(); ++k) {
     std::int32_t r[3];
-    if (!att->ConvertValue<std::int32_t, 3>(att->mapped_index(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))), r))
-      corrupt(what, "residual " + std::to_string(k) + " unreadable");
+    // Read straight from Draco's buffer (ConvertValue per point cost a sixth of the decode time).
+    std::memcpy(r, att->GetAddressOfMappedIndex(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))), sizeof r);
     std::int32_t pred[3];
     predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
     const int v = order_[k];

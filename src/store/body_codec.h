@@ -14,7 +14,7 @@
 //  4. the integer residuals go to Draco as a 3-component integer attribute (point-cloud
 //     sequential encoding, no further prediction), which codes them with rANS.
 // Decoding runs the same traversal. Everything depends only on the template's triangles, so
-// nothing per body but a 32-byte header is stored besides Draco's buffer.
+// nothing per body but a 32-byte header (grid, checksum) is stored besides Draco's buffer.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -32,7 +32,7 @@ TEST_CASE("the same seed gives the same bytes, whatever the thread count", "[bod
   o.threads = 2;
   body::generate_population(test::makehuman(), o, b.path());
   const auto fa = all_files(a.path()), fb = all_files(b.path());
-  REQUIRE(fa.size() == 5 + 2);
+  REQUIRE(fa.size() == 5 + 3);  // bodies, demographics.csv, manifest.csv, population.json
   CHECK(fa == fb);
   o.seed = 43;
   body::generate_population(test::makehuman(), o, c.path());

@@ -1,0 +1,270 @@
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "body/population.h"
+#include "common/errors.h"
+#include "helpers.h"
+#include "mesh/mesh_file.h"
+#include "store/catalogue.h"
+#include "store/database.h"
+#include "store/export.h"
+#include "store/import.h"
+#include "store/inspect.h"
+#include "store/merge.h"
+#include "store/template_record.h"
+
+using namespace bodyspace;
+using Catch::Matchers::Contains;
+
+namespace {
+// Writes one generated body as bodies/<name>.ply and returns its positions.
+mesh::Points write_body(const test::TempDir& dir, const std::string& name, std::uint64_t seed) {
+  body::PopulationOptions po;
+  po.seed = seed;
+  body::Person p = body::draw_person(po, 0);
+  mesh::Mesh m;
+  m.positions = body::realise_person(test::makehuman(), p);
+  m.triangles = test::makehuman().body_template().mesh.triangles;
+  std::filesystem::create_directories(dir / "bodies");
+  mesh::write_mesh(m, dir / "bodies" / (name + ".ply"));
+  return m.positions;
+}
+
+store::ImportOptions quiet() {
+  store::ImportOptions o;
+  o.progress = false;
+  return o;
+}
+
+std::int64_t count(const store::Connection& db, const std::string& table) { return db.scalar("SELECT count(*) FROM " + table); }
+}  // namespace
+
+TEST_CASE("the database refuses demographics outside its rules, naming the rule", "[store][import][data]") {
+  test::TempDir dir;
+  store::Connection db = store::create_database(dir / "a.bodydb");
+  store::SubjectRecord s;
+  s.external_id = "p1";
+  s.sex = 'F';
+  s.age_years = 30;
+  s.height_m = 1.65;
+  s.weight_kg = 60;
+  store::insert_subject(db, s);
+  auto refused = [&](store::SubjectRecord bad, const char* what) {
+    try {
+      store::insert_subject(db, bad);
+    } catch (const Error& e) {
+      CHECK(e.kind() == ErrorKind::database);
+      CHECK_THAT(e.what(), Contains(bad.external_id) && Contains(what));
+      return;
+    }
+    FAIL("accepted " << bad.external_id);
+  };
+  store::SubjectRecord b = s;
+  b.external_id = "p2";
+  b.sex = 'X';
+  refused(b, "CHECK constraint failed");
+  b.sex = 'M';
+  b.height_m = -1.7;
+  refused(b, "height_m");
+  b.height_m = 1.7;
+  b.weight_kg = 0;
+  refused(b, "weight_kg");
+  b = s;
+  refused(b, "UNIQUE");  // the same external id twice
+  b.external_id = "p3";
+  b.attributes_json = "[1, 2]";
+  refused(b, "attributes");
+  // A fit of a subject that does not exist breaks a foreign key.
+  const auto& t = test::makehuman().body_template();
+  const store::BodyCodec codec(t.mesh.positions, t.mesh.triangles);
+  store::FitRecord f;
+  f.subject_id = 999;
+  f.template_id = 999;
+  CHECK_THROWS_WITH(store::insert_fit(db, f, codec, t.mesh.positions), Contains("FOREIGN KEY"));
+}
+
+TEST_CASE("an import takes the good rows, reports each bad one, and a rerun adds nothing", "[store][import][data]") {
+  test::TempDir dir;
+  const mesh::Points a = write_body(dir, "a", 1);
+  write_body(dir, "b", 2);
+  test::write_text(dir / "notamesh.ply", "ply\nformat ascii 1.0\nelement vertex 3\nend_header\n");
+  test::write_text(dir / "markers.csv", "name,x,y,z\nsellion,0,0.6,0.1\n");
+  test::write_text(dir / "manifest.csv",
+                   "subject,sex,age_years,height_m,weight_kg,ethnicity,fitted,scan,markers,site\n"
+                   "a,F,30,1.62,58,asian,bodies/a.ply,,,\"Leeds, UK\"\n"
+                   "missing,F,31,1.60,55,,bodies/nope.ply,,,Leeds\n"
+                   "badsex,X,40,1.70,70,,bodies/b.ply,,,Leeds\n"
+                   "short,M,40,-1.70,70,,bodies/b.ply,,,Leeds\n"
+                   "b,M,45,1.78,80,,bodies/b.ply,,,York\n"
+                   "scanned,M,50,1.75,75,,,notamesh.ply,markers.csv,York\n");
+  store::Connection db = store::create_database(dir / "a.bodydb");
+  const store::ImportSummary s = store::import_manifest(db, dir / "manifest.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  CHECK(s.imported == 2);
+  CHECK(s.failed == 4);
+  REQUIRE(s.failures.size() == 4);
+  CHECK(s.failures[0].line == 3);
+  CHECK_THAT(s.failures[0].reason, Contains("nope.ply"));
+  CHECK(s.failures[1].line == 4);
+  CHECK_THAT(s.failures[1].reason, Contains("sex 'X'"));
+  CHECK(s.failures[2].line == 5);
+  CHECK_THAT(s.failures[2].reason, Contains("height_m"));
+  CHECK(s.failures[3].line == 7);
+  CHECK_THAT(s.failures[3].reason, Contains("notamesh.ply"));
+  CHECK(count(db, "subjects") == 2);
+  CHECK(count(db, "fits") == 2);
+  CHECK(count(db, "bodies") == 2);
+  // Free attributes and the demographics arrive; the body comes back in template order.
+  CHECK(db.scalar("SELECT count(*) FROM subjects WHERE json_extract(attributes, '$.site') = 'Leeds, UK' AND ethnicity = 'asian'") == 1);
+  store::CodecCache codecs(db);
+  const mesh::Mesh back = store::subject_body(db, codecs, "a");
+  CHECK((back.positions - a).cwiseAbs().maxCoeff() <= 1e-4);
+  CHECK(back.triangles == test::makehuman().body_template().mesh.triangles);
+  // Rerun: everything good is already there.
+  const store::ImportSummary again = store::import_manifest(db, dir / "manifest.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  CHECK(again.imported == 0);
+  CHECK(again.skipped == 2);
+  CHECK(again.failed == 4);
+  CHECK(count(db, "fits") == 2);
+  CHECK(store::check_database(db).problems.empty());
+}
+
+TEST_CASE("import, export and merge from the command line", "[store][cli][data]") {
+  test::TempDir dir;
+  write_body(dir, "a", 1);
+  write_body(dir, "b", 2);
+  test::write_text(dir / "one.csv", "subject,sex,age_years,height_m,weight_kg,fitted\na,F,30,1.62,58,bodies/a.ply\nshared,M,40,1.8,80,bodies/b.ply\n");
+  test::write_text(dir / "two.csv", "subject,sex,age_years,height_m,weight_kg,fitted\nb,M,45,1.78,80,bodies/b.ply\nshared,M,40,1.8,80,bodies/a.ply\n");
+  const std::string one = (dir / "one.bodydb").string(), two = (dir / "two.bodydb").string(), all = (dir / "all.bodydb").string();
+  CHECK(test::run_cli("db init " + one).code == 0);
+  const auto imp = test::run_cli("-q import " + one + " --manifest " + (dir / "one.csv").string());
+  CHECK(imp.code == 0);
+  CHECK_THAT(imp.output, Contains("imported 2"));
+  CHECK(test::run_cli("-q import " + two + " --create --jobs 2 --manifest " + (dir / "two.csv").string()).code == 0);
+  const auto merged = test::run_cli("db merge " + all + " " + one + " " + two);
+  CHECK(merged.code == 0);
+  CHECK_THAT(merged.output, Contains("3 subjects (1 in several inputs)") && Contains("4 fits"));
+  const auto info = test::run_cli("db info " + all);
+  CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  1"));
+  CHECK(test::run_cli("db check " + all).code == 0);
+  // OUT exists: refused, and it is left as it was.
+  const auto exists = test::run_cli("db merge " + all + " " + one);
+  CHECK(exists.code != 0);
+  CHECK_THAT(exists.output, Contains("exists"));
+  // The shared subject's latest fit is the one merged last (from two.bodydb: body a).
+  CHECK(test::run_cli("export " + all + " --subject shared --out " + (dir / "shared.obj").string()).code == 0);
+  const mesh::Mesh shared = mesh::read_mesh(dir / "shared.obj");
+  const mesh::Mesh a = mesh::read_mesh(dir / "bodies" / "a.ply");
+  CHECK((shared.positions - a.positions).cwiseAbs().maxCoeff() < 2e-4);
+  const auto sel = test::run_cli("export " + all + " --where \"sex = 'M'\" --format drc --out " + (dir / "men").string());
+  CHECK(sel.code == 0);
+  CHECK_THAT(sel.output, Contains("wrote 2 bodies"));
+  CHECK(std::filesystem::exists(dir / "men" / "shared.drc"));
+  const auto inject = test::run_cli("export " + all + " --where \"1; DELETE FROM subjects\" --out " + (dir / "x").string());
+  CHECK(inject.code != 0);
+  const auto unknown = test::run_cli("export " + all + " --subject nobody --out " + (dir / "n.ply").string());
+  CHECK(unknown.code != 0);
+  CHECK_THAT(unknown.output, Contains("no subject 'nobody'"));
+  // Demographics that disagree between shards stop the merge, and nothing is written.
+  test::write_text(dir / "three.csv", "subject,sex,age_years,height_m,weight_kg,fitted\nshared,F,41,1.7,70,bodies/a.ply\n");
+  const std::string three = (dir / "three.bodydb").string();
+  CHECK(test::run_cli("-q import " + three + " --create --manifest " + (dir / "three.csv").string()).code == 0);
+  const auto clash = test::run_cli("db merge " + (dir / "bad.bodydb").string() + " " + one + " " + three);
+  CHECK(clash.code != 0);
+  CHECK_THAT(clash.output, Contains("three.bodydb") && Contains("shared") && Contains("other demographics"));
+  CHECK(!std::filesystem::exists(dir / "bad.bodydb"));
+  // Some rows failed: the exit code says so.
+  test::write_text(dir / "bad.csv", "subject,sex,age_years,height_m,weight_kg,fitted\nz,Q,30,1.6,50,bodies/a.ply\n");
+  const auto bad = test::run_cli("-q import " + one + " --manifest " + (dir / "bad.csv").string());
+  CHECK(bad.code == 1);
+  CHECK_THAT(bad.output, Contains("bad.csv:2") && Contains("sex 'Q'"));
+}
+
+TEST_CASE("kill -9 in the middle of an import leaves a sound database; readers see whole subjects; a rerun completes it",
+          "[store][import][data]") {
+  test::TempDir dir;
+  write_body(dir, "a", 1);
+  std::string manifest = "subject,sex,age_years,height_m,weight_kg,fitted\n";
+  const int rows = 400;
+  for (int i = 0; i < rows; ++i) manifest += "s" + std::to_string(i) + ",F,30,1.62,58,bodies/a.ply\n";
+  test::write_text(dir / "m.csv", manifest);
+  const std::filesystem::path db_path = dir / "k.bodydb";
+  { store::create_database(db_path); }
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    execl(BODYSPACE_CLI_PATH, BODYSPACE_CLI_PATH, "-q", "import", db_path.c_str(), "--manifest", (dir / "m.csv").c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Read while it writes: every subject a reader sees has its fit (one transaction each).
+  std::int64_t seen = 0;
+  int polls = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  {
+    store::Connection reader = store::open_database(db_path, false);
+    store::CodecCache codecs(reader);
+    while (seen < rows / 4 && std::chrono::steady_clock::now() < deadline) {
+      reader.exec("BEGIN");
+      const std::int64_t subjects = reader.scalar("SELECT count(*) FROM subjects");
+      const std::int64_t bodies = reader.scalar("SELECT count(*) FROM bodies");
+      CHECK(subjects == bodies);
+      if (bodies > 0) {
+        const std::int64_t latest = reader.scalar("SELECT max(fit_id) FROM bodies");
+        CHECK(store::load_fit_positions(reader, codecs, latest).rows() == 13380);
+      }
+      reader.exec("COMMIT");
+      seen = subjects;
+      ++polls;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  INFO("polls while importing: " << polls << ", subjects seen: " << seen);
+  CHECK(polls > 1);
+  {
+    const store::Connection db = store::open_database(db_path, false);
+    const std::int64_t stored = count(db, "subjects");
+    CHECK(stored >= seen);
+    CHECK(stored < rows);  // it really was killed halfway
+    CHECK(count(db, "fits") == stored);
+    CHECK(store::check_database(db).problems.empty());
+  }
+  const auto rerun = test::run_cli("-q import " + db_path.string() + " --manifest " + (dir / "m.csv").string());
+  CHECK(rerun.code == 0);
+  const store::Connection db = store::open_database(db_path, false);
+  CHECK(count(db, "subjects") == rows);
+  CHECK(count(db, "fits") == rows);
+  CHECK(db.scalar("SELECT count(DISTINCT external_id) FROM subjects") == rows);
+  CHECK(store::check_database(db).problems.empty());
+}
+
+TEST_CASE("merging databases whose templates differ under one name is refused", "[store][data]") {
+  test::TempDir dir;
+  store::TemplateRecord t = store::makehuman_template_record(test::makehuman());
+  {
+    store::Connection a = store::create_database(dir / "a.bodydb");
+    store::ensure_template(a, t);
+  }
+  {
+    store::Connection b = store::create_database(dir / "b.bodydb");
+    store::TemplateRecord other = t;
+    std::swap(other.triangles(0, 1), other.triangles(0, 2));
+    store::ensure_template(b, other);
+    // The same name with other triangles in one database is refused too.
+    CHECK_THROWS_WITH(store::ensure_template(b, t), Contains("other triangles"));
+  }
+  CHECK_THROWS_WITH(store::merge_databases(dir / "m.bodydb", {dir / "a.bodydb", dir / "b.bodydb"}),
+                    Contains("b.bodydb") && Contains("template 'makehuman-base' differs"));
+  CHECK(!std::filesystem::exists(dir / "m.bodydb"));
+  const auto r = test::run_cli("db migrate " + (dir / "a.bodydb").string());
+  CHECK(r.code == 0);
+  CHECK_THAT(r.output, Contains("already current"));
+}
