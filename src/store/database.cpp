@@ -10,6 +10,9 @@ namespace {
 
 void set_session_pragmas(Connection& db) {
   db.exec("PRAGMA foreign_keys = ON", "turning foreign keys on");
+  // Reading every body of a large database: memory-mapped pages spare a copy and a system
+  // call per page.
+  db.exec("PRAGMA mmap_size = 1073741824", "setting mmap_size");
   if (!db.read_only()) db.exec("PRAGMA synchronous = NORMAL", "setting synchronous");  // safe in WAL: a crash loses no commit
 }
 
