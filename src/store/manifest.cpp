@@ -62,7 +62,7 @@ std::vector<std::string> split_csv_line(std::string_view line, const std::string
       field += c;
     }
   }
-  if (quoted) throw_input(where + ": a quoted field is not closed");
+  if (quoted) throw_input((where.empty() ? std::string() : where + ": ") + "a quoted field is not closed");
   out.push_back(was_quoted ? field : trim(field));
   return out;
 }
@@ -94,7 +94,7 @@ Manifest read_manifest(const std::filesystem::path& path) {
     row.line = line_no;
     std::vector<std::string> f;
     try {
-      f = split_csv_line(raw, where);
+      f = split_csv_line(raw, "");  // the row's failure is printed with its file and line
     } catch (const Error& e) {
       row.error = e.what();
       m.rows.push_back(std::move(row));

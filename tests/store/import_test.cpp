@@ -268,3 +268,20 @@ TEST_CASE("merging databases whose templates differ under one name is refused", 
   CHECK(r.code == 0);
   CHECK_THAT(r.output, Contains("already current"));
 }
+
+TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan recorded", "[store][import][fit][data]") {
+  test::TempDir dir;
+  const mesh::Points truth = write_body(dir, "a", 3);
+  const auto sim = test::run_cli("-q scan-sim " + (dir / "bodies" / "a.ply").string() + " --seed 2 --out " + (dir / "scan").string());
+  REQUIRE(sim.code == 0);
+  test::write_text(dir / "m.csv", "subject,sex,age_years,height_m,weight_kg,scan,markers\nscanned,F,33,1.65,60,scan/scan.ply,scan/markers.csv\n");
+  store::Connection db = store::create_database(dir / "s.bodydb");
+  const store::ImportSummary s = store::import_manifest(db, dir / "m.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  REQUIRE(s.imported == 1);
+  CHECK(db.scalar("SELECT count(*) FROM scans WHERE length(source_hash) = 16 AND vertex_count > 100000 AND json_array_length(markers) = 116") == 1);
+  CHECK(db.scalar("SELECT count(*) FROM fits WHERE method = 'fit:fast' AND scan_id IS NOT NULL AND json_extract(metrics, '$.seconds') > 0") == 1);
+  store::CodecCache codecs(db);
+  const mesh::Mesh fitted = store::subject_body(db, codecs, "scanned");
+  const double mean_error = (fitted.positions - truth).rowwise().norm().mean();
+  CHECK(mean_error < 0.012);  // the registration's accuracy (issue 4), not the codec's
+}
