@@ -37,6 +37,9 @@ find_package(PNG REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(draco REQUIRED)
+find_package(BLAS REQUIRED)
+# Spectra (header-only) has a CMake package in Debian 12's libspectra-dev.
+find_package(Spectra REQUIRED)
 # CHOLMOD (SuiteSparse) has no CMake package in Debian 12; find the library and headers.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -89,7 +92,7 @@ target_compile_definitions(bodyspace_core PRIVATE
   _USE_MATH_DEFINES)
 target_link_libraries(bodyspace_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco ${CHOLMOD_LIBRARY})
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})

@@ -28,6 +28,7 @@ const Command kCommands[] = {
     {"db", "The shape database: init, info, check, migrate, merge, schema", attach_db},
     {"import", "Import a manifest of subjects (fitted bodies, or scans to fit) into a database", attach_import},
     {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
+    {"model", "PCA shape models: build, list, show, drop, synthesize, edit, fit-markers, fit-scan, morph, evaluate", attach_model},
 };
 }  // namespace
 

@@ -24,7 +24,7 @@ CREATE TABLE models (
   members     TEXT NOT NULL DEFAULT '[]' CHECK (json_valid(members)),  -- fit ids
   data        BLOB,                   -- mean, components, variances, features (the model issue's format)
   created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
-);
+, features TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(features)), component_count INTEGER NOT NULL DEFAULT 0 CHECK (component_count >= 0), member_count INTEGER NOT NULL DEFAULT 0 CHECK (member_count >= 0));
 
 CREATE TABLE scans (
   id             INTEGER PRIMARY KEY,

@@ -76,6 +76,7 @@ std::int64_t Connection::scalar(std::string_view sql) const {
 }
 
 std::int64_t Connection::last_insert_id() const { return sqlite3_last_insert_rowid(db_); }
+int Connection::changes() const { return sqlite3_changes(db_); }
 
 Statement::~Statement() {
   if (stmt_) sqlite3_finalize(stmt_);

@@ -35,6 +35,8 @@ class Connection {
   std::int64_t scalar(std::string_view sql) const;
 
   std::int64_t last_insert_id() const;
+  /// Rows the last INSERT/UPDATE/DELETE changed.
+  int changes() const;
   const std::filesystem::path& path() const { return path_; }
   bool read_only() const { return read_only_; }
   sqlite3* handle() const { return db_; }

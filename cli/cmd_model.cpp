@@ -1,0 +1,354 @@
+// bodyspace model build|list|show|drop|synthesize|edit|fit-markers|fit-scan|morph|evaluate
+#include <filesystem>
+#include <iostream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "body/measurements.h"
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "common/table.h"
+#include "context.h"
+#include "fit/pca_fit.h"
+#include "fit/registration.h"
+#include "mesh/mesh_file.h"
+#include "model/evaluation.h"
+#include "model/synthesis.h"
+#include "scan/markers.h"
+#include "store/database.h"
+#include "store/export.h"
+#include "store/models.h"
+
+namespace bodyspace::cli {
+namespace {
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+// "height=1.8,weight=80" -> {height: 1.8, weight: 80}
+std::map<std::string, double> assignments(const std::string& s, const char* option) {
+  std::map<std::string, double> out;
+  for (const auto& part : split(s, ',')) {
+    const auto eq = part.find('=');
+    if (eq == std::string::npos) throw_usage(std::string(option) + ": '" + part + "' is not NAME=VALUE");
+    try {
+      size_t used = 0;
+      const double v = std::stod(part.substr(eq + 1), &used);
+      if (used != part.size() - eq - 1) throw std::invalid_argument("");
+      out[part.substr(0, eq)] = v;
+    } catch (const std::exception&) {
+      throw_usage(std::string(option) + ": '" + part.substr(eq + 1) + "' is not a number");
+    }
+  }
+  return out;
+}
+
+mesh::Mesh with_template(const store::Connection& db, std::int64_t template_id, mesh::Points positions) {
+  const store::TemplateRecord t = store::load_template(db, template_id);
+  mesh::Mesh m;
+  m.positions = std::move(positions);
+  m.triangles = t.triangles;
+  if (t.uvs.rows() == m.positions.rows()) m.uvs = t.uvs;
+  return m;
+}
+
+fit::PcaModelView view(const model::ShapeModel& m) { return {&m.mean, &m.components, &m.variances}; }
+}  // namespace
+
+void attach_model(CLI::App& app, Context& ctx) {
+  app.require_subcommand(1);
+  static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with, plot;
+  static int components = 0, count = 10, max_k = 30, samples = 1000;
+  static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
+  static std::uint64_t seed = 1;
+  static bool json = false, no_refine = false;
+
+  CLI::App* build = app.add_subcommand("build", "PCA of a selection of bodies, stored in the database");
+  build->add_option("DB", path)->required();
+  build->add_option("NAME", name)->required();
+  build->add_option("--where", where, "SQL condition over the bodies view (default: every body)");
+  build->add_option("--components,-k", components, "Components to keep (default: by --variance)");
+  build->add_option("--variance", variance, "Keep the fewest components that explain this share")->capture_default_str();
+  build->add_option("--features", features, "Features for the feature map (height, weight, age, or subject columns; '' for none)")
+      ->capture_default_str();
+  build->callback([] {
+    store::Connection db = store::open_database(path, true);
+    const std::vector<std::string> f = split(features, ',');
+    const auto t0 = std::chrono::steady_clock::now();
+    const store::Selection sel = store::read_selection(db, where, f);
+    model::PcaOptions o;
+    o.components = components;
+    o.variance_fraction = variance;
+    store::StoredModel m;
+    m.name = name;
+    m.selection = where.empty() ? "all bodies" : where;
+    m.template_id = sel.template_id;
+    m.members = sel.fit_ids;
+    m.model = model::build_model(sel.bodies, o);
+    if (!f.empty()) {
+      Eigen::MatrixXd w(sel.bodies.rows(), m.model.component_count());
+      for (Eigen::Index i = 0; i < sel.bodies.rows(); ++i)
+        w.row(i) = m.model.project(model::as_body(sel.bodies.row(i).transpose())).transpose();
+      m.features = model::fit_feature_map(w, sel.features, f);
+    }
+    store::save_model(db, m);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "model '" << name << "': " << m.model.component_count() << " components of " << sel.bodies.rows() << " bodies ("
+              << fixed(100 * m.model.variances.sum() / m.model.total_variance, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
+    if (m.features)
+      for (size_t j = 0; j < f.size(); ++j)
+        std::cout << "  feature " << f[j] << ": R^2 " << fixed(m.features->r2(static_cast<Eigen::Index>(j)), 3) << "\n";
+  });
+
+  CLI::App* list = app.add_subcommand("list", "The models in a database");
+  list->add_option("DB", path)->required();
+  list->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    TextTable table({"model", "components", "members", "MB", "selection", "created"});
+    for (const auto& m : store::list_models(db))
+      table.add_row({m.name, std::to_string(m.components), std::to_string(m.members), fixed(static_cast<double>(m.bytes) / 1048576, 1),
+                     m.selection, m.created_at});
+    std::cout << table.render();
+  });
+
+  CLI::App* show = app.add_subcommand("show", "A model's components, variances and feature map");
+  show->add_option("DB", path)->required();
+  show->add_option("NAME", name)->required();
+  show->add_flag("--json", json, "Print JSON");
+  show->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    nlohmann::ordered_json j = {{"name", m.name}, {"selection", m.selection}, {"members", m.members.size()},
+                                {"components", m.model.component_count()}, {"created_at", m.created_at}};
+    std::vector<double> sd, cumulative;
+    double c = 0;
+    // Per component: the RMS displacement of a vertex at one standard deviation, in mm.
+    const double n = static_cast<double>(m.model.vertex_count());
+    for (Eigen::Index i = 0; i < m.model.variances.size(); ++i) {
+      sd.push_back(1000 * std::sqrt(m.model.variances(i) / n));
+      c += m.model.variances(i);
+      cumulative.push_back(c / m.model.total_variance);
+    }
+    j["sigma_vertex_rms_mm"] = sd;
+    j["compactness"] = cumulative;
+    if (m.features) {
+      j["features"] = m.features->names;
+      j["feature_r2"] = std::vector<double>(m.features->r2.data(), m.features->r2.data() + m.features->r2.size());
+      j["weights_r2"] = m.features->weights_r2;
+    }
+    if (json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::cout << "model " << m.name << ": " << m.model.component_count() << " components of " << m.members.size()
+              << " bodies (" << m.selection << "), made " << m.created_at << "\n";
+    TextTable table({"component", "sigma_vertex_rms_mm", "cumulative_variance"});
+    for (size_t i = 0; i < sd.size() && i < 10; ++i) table.add_row({std::to_string(i + 1), fixed(sd[i], 2), fixed(cumulative[i], 4)});
+    std::cout << table.render();
+    if (m.features)
+      for (size_t i = 0; i < m.features->names.size(); ++i)
+        std::cout << "feature " << m.features->names[i] << ": R^2 " << fixed(m.features->r2(static_cast<Eigen::Index>(i)), 3) << "\n";
+  });
+
+  CLI::App* drop = app.add_subcommand("drop", "Delete a model");
+  drop->add_option("DB", path)->required();
+  drop->add_option("NAME", name)->required();
+  drop->callback([] {
+    store::Connection db = store::open_database(path, true);
+    store::drop_model(db, name);
+    std::cout << "dropped model '" << name << "'\n";
+  });
+
+  CLI::App* synth = app.add_subcommand("synthesize", "New bodies: random draws from the model, or the average person with given features");
+  synth->add_option("DB", path)->required();
+  synth->add_option("NAME", name)->required();
+  synth->add_option("--count,-n", count, "How many random bodies")->capture_default_str();
+  synth->add_option("--seed", seed, "Random seed")->capture_default_str();
+  synth->add_option("--truncate", truncate, "Redraw weights beyond this many sigma (0: none)");
+  synth->add_option("--features", with, "The average person with these features instead, e.g. height=1.8,weight=80");
+  synth->add_option("--out,-o", out, "Folder (random bodies: synth_0001.ply ...) or file (--features)")->required();
+  synth->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    if (!with.empty()) {
+      if (!m.features) throw_usage("model '" + name + "' has no feature map (build it with --features)");
+      const auto a = assignments(with, "--features");
+      Eigen::VectorXd f(static_cast<Eigen::Index>(m.features->names.size()));
+      for (size_t i = 0; i < m.features->names.size(); ++i) {
+        const auto it = a.find(m.features->names[i]);
+        if (it == a.end()) throw_usage("--features: give a value for '" + m.features->names[i] + "' (the model's features are " + features + ")");
+        f(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
+      }
+      const mesh::Mesh body = with_template(db, m.template_id, m.model.body(model::weights_for(*m.features, f)));
+      mesh::write_mesh(body, out);
+      std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4) << " m\n";
+      return;
+    }
+    model::SynthesisOptions o;
+    o.count = count;
+    o.seed = seed;
+    o.truncate_sigma = truncate;
+    const model::BodyMatrix bodies = model::synthesize(m.model, model::sample_weights(m.model, o));
+    std::filesystem::create_directories(out);
+    const store::TemplateRecord t = store::load_template(db, m.template_id);
+    mesh::Mesh mm;
+    mm.triangles = t.triangles;
+    for (Eigen::Index i = 0; i < bodies.rows(); ++i) {
+      mm.positions = model::as_body(bodies.row(i).transpose());
+      char file[32];
+      std::snprintf(file, sizeof file, "synth_%04ld.ply", static_cast<long>(i + 1));
+      mesh::write_mesh(mm, std::filesystem::path(out) / file);
+    }
+    std::cout << "wrote " << bodies.rows() << " bodies to " << out << "\n";
+  });
+
+  CLI::App* edit = app.add_subcommand("edit", "Change a subject's features (delta p = M delta f): taller by 5 cm, 10 kg heavier");
+  edit->add_option("DB", path)->required();
+  edit->add_option("NAME", name)->required();
+  edit->add_option("--subject", subject)->required();
+  edit->add_option("--delta", delta, "Feature changes, e.g. height=0.05,weight=10 (metres, kilograms, years)")->required();
+  edit->add_option("--out,-o", out)->required();
+  edit->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    if (!m.features) throw_usage("model '" + name + "' has no feature map (build it with --features)");
+    const auto a = assignments(delta, "--delta");
+    store::CodecCache codecs(db);
+    const mesh::Mesh person = store::subject_body(db, codecs, subject);
+    Eigen::VectorXd df = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.features->names.size()));
+    for (const auto& [feature, change] : a) {
+      const auto it = std::find(m.features->names.begin(), m.features->names.end(), feature);
+      if (it == m.features->names.end()) throw_usage("--delta: the model has no feature '" + feature + "'");
+      const auto j = it - m.features->names.begin();
+      const std::string column = model::feature_column(feature);
+      store::Statement st = db.prepare("SELECT " + column + " FROM subjects WHERE external_id = ?");
+      st.bind(1, subject);
+      st.step();
+      const double now = st.real(0);
+      df(j) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
+    }
+    const Eigen::VectorXd dp = model::delta_weights(*m.features, df);
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(person.positions.data(), person.positions.size()) +
+                              m.model.components.leftCols(dp.size()) * dp;
+    mesh::Mesh edited = person;
+    edited.positions = model::as_body(x);
+    mesh::write_mesh(edited, out);
+    std::cout << "wrote " << out << ": stature " << fixed(body::measure(person.positions, person.triangles).stature_m, 4) << " -> "
+              << fixed(body::measure(edited.positions, edited.triangles).stature_m, 4) << " m\n";
+  });
+
+  CLI::App* fm = app.add_subcommand("fit-markers", "Fit the model to markers alone (pose + PCA weights under the prior)");
+  fm->add_option("DB", path)->required();
+  fm->add_option("NAME", name)->required();
+  fm->add_option("--markers", markers, "name,x,y,z CSV in metres")->required()->check(CLI::ExistingFile);
+  fm->add_option("--sigma-mm", sigma_mm, "Marker noise")->capture_default_str();
+  fm->add_option("--out,-o", out)->required();
+  fm->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    const store::TemplateRecord t = store::load_template(db, m.template_id);
+    const auto ms = scan::parse_markers(read_file(markers), markers);
+    std::map<std::string, int> vertex;
+    for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
+    std::vector<int> ids;
+    std::vector<Eigen::Vector3d> pos;
+    std::string unknown;
+    for (const auto& mk : ms) {
+      const auto it = vertex.find(mk.name);
+      if (it == vertex.end()) unknown += (unknown.empty() ? "" : ", ") + mk.name;
+      else ids.push_back(it->second), pos.push_back(mk.position);
+    }
+    if (!unknown.empty()) throw_input(markers + ": markers the template '" + t.name + "' does not know: " + unknown);
+    fit::PcaFitOptions o;
+    o.marker_sigma_m = sigma_mm / 1000;
+    const fit::PcaFitResult r = fit::fit_markers_pca(view(m.model), ids, pos, o);
+    mesh::write_mesh(with_template(db, m.template_id, r.positions), out);
+    std::cout << "wrote " << out << ": " << ids.size() << " markers, residual " << fixed(1000 * r.rms_m, 2) << " mm RMS\n";
+  });
+
+  CLI::App* fs = app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
+  fs->add_option("DB", path)->required();
+  fs->add_option("NAME", name)->required();
+  fs->add_option("--scan", scan)->required()->check(CLI::ExistingFile);
+  fs->add_flag("--no-refine", no_refine, "Stop after the PCA search");
+  fs->add_option("--out,-o", out)->required();
+  fs->callback([&ctx] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    const store::TemplateRecord t = store::load_template(db, m.template_id);
+    const mesh::Mesh s = mesh::read_mesh(scan);
+    const fit::PcaFitResult r = fit::fit_scan_pca(view(m.model), t.triangles, s);
+    mesh::Points result = r.positions;
+    if (!no_refine) {
+      fit::FitInput in;
+      in.template_positions = &r.positions;
+      in.template_triangles = &t.triangles;
+      in.landmarks = &t.landmarks;
+      in.scan = &s;
+      const std::vector<scan::Marker> none;
+      in.markers = &none;
+      in.poor_region = t.poor_region;
+      fit::FitOptions fo;
+      fo.use_markers = false;
+      fo.threads = 0;
+      (void)ctx;
+      result = fit::fit_template(in, fo).positions;
+    }
+    mesh::write_mesh(with_template(db, m.template_id, result), out);
+    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * r.rms_m, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";
+  });
+
+  CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");
+  mo->add_option("DB", path)->required();
+  mo->add_option("--from", from)->required();
+  mo->add_option("--to", to)->required();
+  mo->add_option("--t", blend, "0: --from, 1: --to")->capture_default_str();
+  mo->add_option("--out,-o", out)->required();
+  mo->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    store::CodecCache codecs(db);
+    const mesh::Mesh a = store::subject_body(db, codecs, from), b = store::subject_body(db, codecs, to);
+    mesh::Mesh m = a;
+    m.positions = model::morph(a.positions, b.positions, blend);
+    mesh::write_mesh(m, out);
+    std::cout << "wrote " << out << "\n";
+  });
+
+  CLI::App* ev = app.add_subcommand("evaluate", "Compactness, generalisation and specificity against k (CSV)");
+  ev->add_option("DB", path)->required();
+  ev->add_option("NAME", name, "A model: its members are evaluated")->required();
+  ev->add_option("--max-components", max_k)->capture_default_str();
+  ev->add_option("--samples", samples, "Random samples for specificity")->capture_default_str();
+  ev->add_option("--seed", seed)->capture_default_str();
+  ev->add_option("--out,-o", out, "CSV file")->required();
+  ev->callback([] {
+    const store::Connection db = store::open_database(path, false);
+    const store::StoredModel m = store::load_model(db, name);
+    std::string ids;
+    for (auto id : m.members) ids += (ids.empty() ? "" : ",") + std::to_string(id);
+    const store::Selection sel = store::read_selection(db, "fit_id IN (" + ids + ")", {});
+    model::EvaluationOptions o;
+    o.max_components = max_k;
+    o.samples = samples;
+    o.seed = seed;
+    const model::Evaluation e = model::evaluate_model(sel.bodies, o);
+    write_file_atomic(out, model::evaluation_csv(e));
+    std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness " << fixed(e.compactness.back(), 3)
+              << ", generalisation " << fixed(e.generalisation_mm.back(), 2) << " mm, specificity " << fixed(e.specificity_mm.back(), 2)
+              << " mm\n";
+  });
+}
+
+}  // namespace bodyspace::cli

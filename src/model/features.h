@@ -1,0 +1,36 @@
+// Feature analysis (Allen et al. 2003, section 4.2): a linear map between a body's features
+// (height, the cube root of weight, age, any numeric subject column) and its PCA weights,
+// M = P F+ over the training bodies (F holds the features and a constant 1). It makes the
+// average-looking person with given features, and edits a person by delta-features.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace bodyspace::model {
+
+struct FeatureMap {
+  std::vector<std::string> names;  ///< as given ("height", "weight", "age", or a column)
+  Eigen::MatrixXd map;             ///< k x (f + 1): weights = map * [features; 1]
+  Eigen::VectorXd r2;              ///< per feature: R^2 of predicting it from the body weights
+  double weights_r2 = 0;           ///< the share of the weights' variance the features explain
+};
+
+/// The value a feature takes for a subject column value: "weight" is the cube root of
+/// weight_kg (volume scales with the cube of length); others are as they are.
+double feature_value(const std::string& name, double column_value);
+/// The subject column a feature reads ("height" -> height_m, "weight" -> weight_kg, "age" ->
+/// age_years, else the name itself).
+std::string feature_column(const std::string& name);
+
+/// \pre weights m x k, features m x f (m rows = training bodies, in the same order).
+/// \throw Error(usage) when there are fewer bodies than features + 2 or a feature is constant.
+FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& features, std::vector<std::string> names);
+
+/// PCA weights of the average person with these features.
+Eigen::VectorXd weights_for(const FeatureMap& f, const Eigen::VectorXd& features);
+/// The change in weights for a change in features (delta p = M delta f).
+Eigen::VectorXd delta_weights(const FeatureMap& f, const Eigen::VectorXd& delta_features);
+
+}  // namespace bodyspace::model

@@ -1,0 +1,168 @@
+#include "model/shape_model.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <Eigen/Eigenvalues>
+#include <Spectra/MatOp/DenseSymMatProd.h>
+#include <Spectra/SymEigsSolver.h>
+
+#include "common/errors.h"
+
+extern "C" {
+// BLAS (OpenBLAS at run time on Debian through the alternatives system): C = alpha A A^T + beta C.
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* beta, double* c, const int* ldc);
+void dgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
+}
+
+namespace bodyspace::model {
+
+Eigen::RowVectorXd as_row(const mesh::Points& body) { return Eigen::Map<const Eigen::RowVectorXd>(body.data(), body.size()); }
+
+mesh::Points as_body(const Eigen::Ref<const Eigen::VectorXd>& c) {
+  mesh::Points p(c.size() / 3, 3);
+  std::memcpy(p.data(), c.data(), sizeof(double) * static_cast<size_t>(c.size()));
+  return p;
+}
+
+mesh::Points ShapeModel::body(const Eigen::VectorXd& weights) const {
+  if (weights.size() > components.cols())
+    throw_usage(std::to_string(weights.size()) + " weights for a model of " + std::to_string(components.cols()) + " components");
+  const Eigen::VectorXd x = mean + components.leftCols(weights.size()) * weights;
+  return as_body(x);
+}
+
+Eigen::VectorXd ShapeModel::project(const mesh::Points& b) const {
+  if (b.size() != mean.size())
+    throw_usage("a body of " + std::to_string(b.rows()) + " vertices does not fit a model of " + std::to_string(vertex_count()));
+  const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(b.data(), b.size());
+  return components.transpose() * (x - mean);
+}
+
+Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean) {
+  const auto m = bodies.rows(), d = bodies.cols();
+  mean = bodies.colwise().mean().transpose();
+  // Centre in a column-major copy (d x m): each body a column, what BLAS reads as A^T.
+  Eigen::MatrixXd xc = bodies.transpose();
+  xc.colwise() -= mean;
+  Eigen::MatrixXd g(m, m);
+  const int n = static_cast<int>(m), k = static_cast<int>(d), lda = static_cast<int>(d), ldc = static_cast<int>(m);
+  const double one = 1, zero = 0;
+  // G = Xc Xc^T with Xc (m x d) = xc^T: syrk with trans = 'T' on the d x m array.
+  dsyrk_("L", "T", &n, &k, &one, xc.data(), &lda, &zero, g.data(), &ldc);
+  g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
+  return g;
+}
+
+ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& o) {
+  const auto m = bodies.rows(), d = bodies.cols();
+  if (m < 2) throw_usage("a shape model needs at least 2 bodies, got " + std::to_string(m));
+  if (d % 3 != 0 || d == 0) throw_usage("bodies must be 3n coordinates");
+  if (!bodies.allFinite()) throw_usage("a body has a coordinate that is not a finite number");
+  const int max_k = static_cast<int>(std::min<Eigen::Index>(m - 1, d));
+  if (o.components < 0 || o.components > max_k)
+    throw_usage(std::to_string(o.components) + " components asked of " + std::to_string(m) + " bodies: at most " +
+                std::to_string(max_k) + " (one fewer than the bodies)");
+  if (o.components == 0 && !(o.variance_fraction > 0 && o.variance_fraction <= 1))
+    throw_usage("the variance fraction must lie in (0, 1]");
+  ShapeModel model;
+  model.training_count = static_cast<int>(m);
+  const Eigen::MatrixXd g = centred_gram(bodies, model.mean);
+  model.total_variance = g.trace() / static_cast<double>(m - 1);
+  // The eigenpairs of G: Spectra for a few leading ones of a large G; all of them (dense)
+  // when k is a large share of m or chosen by variance fraction.
+  Eigen::VectorXd lambda;
+  Eigen::MatrixXd v;
+  const int k_req = o.components;
+  if (k_req > 0 && 2 * k_req + 1 < m) {
+    Spectra::DenseSymMatProd<double> op(g);
+    Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double>> eigs(op, k_req, std::min<Eigen::Index>(m, 2 * k_req + 1));
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12);
+    if (eigs.info() != Spectra::CompInfo::Successful) throw_internal("PCA: Spectra did not converge");
+    lambda = eigs.eigenvalues();
+    v = eigs.eigenvectors();
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(g);
+    lambda = es.eigenvalues().reverse();
+    v = es.eigenvectors().rowwise().reverse();
+    int k = k_req;
+    if (k == 0) {
+      const double total = lambda.head(max_k).sum();
+      double kept = 0;
+      for (k = 0; k < max_k && kept < o.variance_fraction * total * (1 - 1e-12); ++k) kept += lambda(k);
+      k = std::max(k, 1);
+    }
+    lambda = lambda.head(k).eval();
+    v = v.leftCols(k).eval();
+  }
+  const int k = static_cast<int>(lambda.size());
+  for (int i = 0; i < k; ++i)
+    if (!(lambda(i) > 1e-18 * std::max(1.0, g.trace())))
+      throw_usage("the bodies span only " + std::to_string(i) + " directions: " + std::to_string(k) + " components are too many");
+  // U = Xc^T V diag(1/sqrt(lambda)): one GEMM of the centred data (d x m) by V (m x k).
+  Eigen::MatrixXd xc = bodies.transpose();
+  xc.colwise() -= model.mean;
+  model.components.resize(d, k);
+  {
+    const int dd = static_cast<int>(d), mm = static_cast<int>(m), kk = k;
+    const double one = 1, zero = 0;
+    dgemm_("N", "N", &dd, &kk, &mm, &one, xc.data(), &dd, v.data(), &mm, &zero, model.components.data(), &dd);
+  }
+  for (int i = 0; i < k; ++i) model.components.col(i) /= std::sqrt(lambda(i));
+  model.variances = lambda / static_cast<double>(m - 1);
+  return model;
+}
+
+namespace {
+constexpr char kMagic[4] = {'B', 'S', 'M', '1'};
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+T get(std::string_view bytes, size_t& at, const std::string& what) {
+  if (at + sizeof(T) > bytes.size()) throw Error(ErrorKind::database, what + ": the stored model is truncated");
+  T v;
+  std::memcpy(&v, bytes.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+}  // namespace
+
+std::string serialize_model(const ShapeModel& m) {
+  std::string out(kMagic, 4);
+  put(out, static_cast<std::uint32_t>(m.mean.size()));
+  put(out, static_cast<std::uint32_t>(m.components.cols()));
+  put(out, static_cast<std::uint32_t>(m.training_count));
+  put(out, m.total_variance);
+  for (Eigen::Index i = 0; i < m.mean.size(); ++i) put(out, m.mean(i));
+  for (Eigen::Index i = 0; i < m.variances.size(); ++i) put(out, m.variances(i));
+  // Components as float: 1e-7 relative is far below any shape detail, and it halves the blob.
+  for (Eigen::Index j = 0; j < m.components.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.components.rows(); ++i) put(out, static_cast<float>(m.components(i, j)));
+  return out;
+}
+
+ShapeModel deserialize_model(std::string_view bytes, const std::string& what) {
+  if (bytes.size() < 4 || std::memcmp(bytes.data(), kMagic, 4) != 0) throw Error(ErrorKind::database, what + ": not a bodyspace shape model");
+  size_t at = 4;
+  const auto d = get<std::uint32_t>(bytes, at, what), k = get<std::uint32_t>(bytes, at, what);
+  ShapeModel m;
+  m.training_count = static_cast<int>(get<std::uint32_t>(bytes, at, what));
+  m.total_variance = get<double>(bytes, at, what);
+  if (static_cast<std::uint64_t>(d) * k * 4 + (static_cast<std::uint64_t>(d) + k) * 8 + at != bytes.size())
+    throw Error(ErrorKind::database, what + ": the stored model's size does not match its dimensions");
+  m.mean.resize(d);
+  for (std::uint32_t i = 0; i < d; ++i) m.mean(i) = get<double>(bytes, at, what);
+  m.variances.resize(k);
+  for (std::uint32_t i = 0; i < k; ++i) m.variances(i) = get<double>(bytes, at, what);
+  m.components.resize(d, k);
+  for (std::uint32_t j = 0; j < k; ++j)
+    for (std::uint32_t i = 0; i < d; ++i) m.components(i, j) = get<float>(bytes, at, what);
+  return m;
+}
+
+}  // namespace bodyspace::model

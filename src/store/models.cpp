@@ -1,0 +1,152 @@
+#include "store/models.h"
+
+#include <cctype>
+
+#include <nlohmann/json.hpp>
+
+#include "common/errors.h"
+
+namespace bodyspace::store {
+
+Selection read_selection(const Connection& db, const std::string& where, const std::vector<std::string>& features) {
+  // Feature columns are read by name from subjects (or its free attributes); names are
+  // checked against the columns SQLite knows, so no user text becomes SQL here but `where`.
+  std::vector<std::string> columns;
+  for (const auto& f : features) {
+    const std::string c = model::feature_column(f);
+    bool ok = !c.empty();
+    for (char ch : c) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+    if (!ok) throw_usage("feature '" + f + "' is not a column name");
+    columns.push_back(c);
+  }
+  std::string sql = "SELECT b.fit_id, b.subject, b.template_id, s.attributes";
+  for (const auto& c : columns) {
+    const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + c + "'") > 0;
+    sql += is_column ? ", s." + c : ", json_extract(s.attributes, '$." + c + "')";
+  }
+  sql += " FROM bodies b JOIN subjects s ON s.id = b.subject_id" + (where.empty() ? std::string() : " WHERE " + where) +
+         " ORDER BY b.subject_id";
+  Statement st = db.prepare(sql);
+  Selection out;
+  std::vector<Eigen::RowVectorXd> feats;
+  std::vector<std::string> missing;
+  CodecCache codecs(db);
+  std::vector<std::string_view> blobs;
+  std::vector<mesh::Points> bodies;
+  while (st.step()) {
+    const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
+    if (out.fit_ids.empty()) out.template_id = tmpl;
+    else if (tmpl != out.template_id) throw_usage("the selection spans several templates; choose bodies of one");
+    out.fit_ids.push_back(fit);
+    out.subjects.push_back(st.text(1));
+    Eigen::RowVectorXd f(static_cast<Eigen::Index>(features.size()));
+    for (size_t j = 0; j < features.size(); ++j) {
+      const int col = 4 + static_cast<int>(j);
+      if (st.is_null(col)) {
+        missing.push_back(st.text(1) + " (" + features[j] + ")");
+        f(static_cast<Eigen::Index>(j)) = 0;
+      } else {
+        f(static_cast<Eigen::Index>(j)) = model::feature_value(features[j], st.real(col));
+      }
+    }
+    feats.push_back(f);
+  }
+  if (out.fit_ids.empty()) throw_usage("the selection holds no bodies" + (where.empty() ? std::string() : " (" + where + ")"));
+  if (!missing.empty()) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 10; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 10) list += ", and " + std::to_string(missing.size() - 10) + " more";
+    throw_usage("features missing for " + std::to_string(missing.size()) + " row(s): " + list);
+  }
+  const BodyCodec& codec = codecs.codec(out.template_id);
+  const int n = codec.vertex_count();
+  out.bodies.resize(static_cast<Eigen::Index>(out.fit_ids.size()), 3 * n);
+  out.features.resize(static_cast<Eigen::Index>(out.fit_ids.size()), static_cast<Eigen::Index>(features.size()));
+  mesh::Points p;
+  for (size_t i = 0; i < out.fit_ids.size(); ++i) {
+    Statement b = db.prepare("SELECT positions FROM fits WHERE id = ?");
+    b.bind(1, out.fit_ids[i]);
+    b.step();
+    codec.decode(b.blob(0), p, db.path().string() + ": fit " + std::to_string(out.fit_ids[i]));
+    out.bodies.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
+    out.features.row(static_cast<Eigen::Index>(i)) = feats[i];
+  }
+  return out;
+}
+
+std::int64_t save_model(Connection& db, StoredModel& m) {
+  nlohmann::json features = nlohmann::json::object();
+  if (m.features) {
+    nlohmann::json map = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < m.features->map.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index j = 0; j < m.features->map.cols(); ++j) row.push_back(m.features->map(i, j));
+      map.push_back(row);
+    }
+    features = {{"names", m.features->names},
+                {"map", map},
+                {"r2", std::vector<double>(m.features->r2.data(), m.features->r2.data() + m.features->r2.size())},
+                {"weights_r2", m.features->weights_r2}};
+  }
+  Statement clash = db.prepare("SELECT 1 FROM models WHERE name = ?");
+  clash.bind(1, m.name);
+  if (clash.step()) throw Error(ErrorKind::database, db.path().string() + ": a model named '" + m.name + "' exists (drop it first)");
+  Statement st = db.prepare(
+      "INSERT INTO models (name, template_id, selection, options, members, data, features, component_count, member_count) "
+      "VALUES (?, ?, ?, '{}', ?, ?, ?, ?, ?)");
+  st.bind(1, m.name).bind(2, m.template_id).bind(3, m.selection).bind(4, nlohmann::json(m.members).dump());
+  st.bind_blob(5, model::serialize_model(m.model)).bind(6, features.dump());
+  st.bind(7, static_cast<std::int64_t>(m.model.component_count())).bind(8, static_cast<std::int64_t>(m.members.size()));
+  st.run("storing model '" + m.name + "'");
+  m.id = db.last_insert_id();
+  return m.id;
+}
+
+StoredModel load_model(const Connection& db, const std::string& name) {
+  Statement st = db.prepare("SELECT id, template_id, selection, members, data, features, created_at FROM models WHERE name = ?");
+  st.bind(1, name);
+  if (!st.step()) throw_usage(db.path().string() + ": no model named '" + name + "' (bodyspace model list shows them)");
+  StoredModel m;
+  m.id = st.int64(0);
+  m.name = name;
+  m.template_id = st.int64(1);
+  m.selection = st.text(2);
+  m.created_at = st.text(6);
+  const std::string what = db.path().string() + ": model '" + name + "'";
+  m.model = model::deserialize_model(st.blob(4), what);
+  try {
+    m.members = nlohmann::json::parse(st.text(3)).get<std::vector<std::int64_t>>();
+    const auto f = nlohmann::json::parse(st.text(5));
+    if (f.contains("map")) {
+      model::FeatureMap fm;
+      fm.names = f.at("names").get<std::vector<std::string>>();
+      const auto& map = f.at("map");
+      fm.map.resize(static_cast<Eigen::Index>(map.size()), static_cast<Eigen::Index>(fm.names.size() + 1));
+      for (size_t i = 0; i < map.size(); ++i)
+        for (size_t j = 0; j < map[i].size(); ++j) fm.map(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = map[i][j].get<double>();
+      const auto r2 = f.at("r2").get<std::vector<double>>();
+      fm.r2 = Eigen::Map<const Eigen::VectorXd>(r2.data(), static_cast<Eigen::Index>(r2.size()));
+      fm.weights_r2 = f.value("weights_r2", 0.0);
+      m.features = fm;
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorKind::database, what + ": malformed members or features: " + e.what());
+  }
+  return m;
+}
+
+std::vector<ModelSummary> list_models(const Connection& db) {
+  Statement st = db.prepare("SELECT name, selection, created_at, component_count, member_count, length(data) FROM models ORDER BY name");
+  std::vector<ModelSummary> out;
+  while (st.step()) out.push_back({st.text(0), st.text(1), st.text(2), st.int64(3), st.int64(4), st.int64(5)});
+  return out;
+}
+
+void drop_model(Connection& db, const std::string& name) {
+  Statement st = db.prepare("DELETE FROM models WHERE name = ?");
+  st.bind(1, name);
+  st.run("dropping model '" + name + "'");
+  if (db.changes() == 0) throw_usage(db.path().string() + ": no model named '" + name + "'");
+}
+
+}  // namespace bodyspace::store

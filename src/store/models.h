@@ -1,0 +1,50 @@
+// Shape models in the database: built from a selection of the `bodies` view, stored with
+// the selection, their members (fit ids) and their feature map.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/features.h"
+#include "model/shape_model.h"
+#include "store/catalogue.h"
+#include "store/sqlite.h"
+
+namespace bodyspace::store {
+
+/// The bodies a selection names, read into one matrix, with their subjects' features.
+struct Selection {
+  std::vector<std::int64_t> fit_ids;
+  std::vector<std::string> subjects;
+  std::int64_t template_id = 0;
+  model::BodyMatrix bodies;  ///< rows in fit_ids order
+  Eigen::MatrixXd features;  ///< rows x features (values as feature_value gives them)
+};
+
+/// Reads the latest fit of every subject the SQL condition over `bodies` selects (empty:
+/// all), and the named features of each. \throw Error(usage) when the selection is empty,
+/// spans several templates, or a feature is missing for some rows (they are named).
+Selection read_selection(const Connection& db, const std::string& where, const std::vector<std::string>& features);
+
+struct StoredModel {
+  std::int64_t id = 0;
+  std::string name, selection, created_at;
+  std::int64_t template_id = 0;
+  std::vector<std::int64_t> members;
+  model::ShapeModel model;
+  std::optional<model::FeatureMap> features;
+};
+
+/// \throw Error(database) when a model of that name exists.
+std::int64_t save_model(Connection& db, StoredModel& m);
+/// \throw Error(usage) naming the model when there is none.
+StoredModel load_model(const Connection& db, const std::string& name);
+struct ModelSummary {
+  std::string name, selection, created_at;
+  std::int64_t components = 0, members = 0, bytes = 0;
+};
+std::vector<ModelSummary> list_models(const Connection& db);
+/// \throw Error(usage) naming the model when there is none.
+void drop_model(Connection& db, const std::string& name);
+
+}  // namespace bodyspace::store
