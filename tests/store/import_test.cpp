@@ -150,7 +150,7 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   CHECK(merged.code == 0);
   CHECK_THAT(merged.output, Contains("3 subjects (1 in several inputs)") && Contains("4 fits"));
   const auto info = test::run_cli("db info " + all);
-  CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  1"));
+  CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  " + std::to_string(store::schema_version())));
   CHECK(test::run_cli("db check " + all).code == 0);
   // OUT exists: refused, and it is left as it was.
   const auto exists = test::run_cli("db merge " + all + " " + one);
