@@ -15,6 +15,7 @@
 #include "mesh/mesh_file.h"
 #include "model/evaluation.h"
 #include "model/synthesis.h"
+#include "render/evaluation_plot.h"
 #include "scan/markers.h"
 #include "store/database.h"
 #include "store/export.h"
@@ -333,6 +334,7 @@ void attach_model(CLI::App& app, Context& ctx) {
   ev->add_option("--samples", samples, "Random samples for specificity")->capture_default_str();
   ev->add_option("--seed", seed)->capture_default_str();
   ev->add_option("--out,-o", out, "CSV file")->required();
+  ev->add_option("--plot", plot, "Also draw the three curves against k as PNG (compactness, generalisation mm, specificity mm)");
   ev->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
@@ -345,6 +347,7 @@ void attach_model(CLI::App& app, Context& ctx) {
     o.seed = seed;
     const model::Evaluation e = model::evaluate_model(sel.bodies, o);
     write_file_atomic(out, model::evaluation_csv(e));
+    if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
     std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness " << fixed(e.compactness.back(), 3)
               << ", generalisation " << fixed(e.generalisation_mm.back(), 2) << " mm, specificity " << fixed(e.specificity_mm.back(), 2)
               << " mm\n";
