@@ -18,6 +18,8 @@ struct SynthesisOptions {
 Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o);
 /// count x 3n bodies: mean + U w for each row of the weights (one matrix product).
 BodyMatrix synthesize(const ShapeModel& m, const Eigen::MatrixXd& weights);
+/// The same into `out`, reusing its memory when the size matches (for many blocks).
+void synthesize_into(const ShapeModel& m, const Eigen::MatrixXd& weights, BodyMatrix& out);
 
 /// (1 - t) a + t b, vertex by vertex (t may lie outside [0, 1] to extrapolate).
 mesh::Points morph(const mesh::Points& a, const mesh::Points& b, double t);

@@ -24,8 +24,9 @@ Selection read_selection(const Connection& db, const std::string& where, const s
     const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + c + "'") > 0;
     sql += is_column ? ", s." + c : ", json_extract(s.attributes, '$." + c + "')";
   }
-  sql += " FROM bodies b JOIN subjects s ON s.id = b.subject_id" + (where.empty() ? std::string() : " WHERE " + where) +
-         " ORDER BY b.subject_id";
+  // The condition sees the bodies view's columns alone (no ambiguity with subjects').
+  sql += " FROM (SELECT * FROM bodies" + (where.empty() ? std::string() : " WHERE " + where) +
+         ") b JOIN subjects s ON s.id = b.subject_id ORDER BY b.subject_id";
   Statement st = db.prepare(sql);
   Selection out;
   std::vector<Eigen::RowVectorXd> feats;
