@@ -83,17 +83,19 @@ int main(int argc, char** argv) {
 
   // PCA of all of them, k = 50, reading included.
   t0 = std::chrono::steady_clock::now();
-  const store::Selection sel = store::read_selection(db, "", {"height", "weight"});
+  store::Selection sel = store::read_selection(db, "", {"height", "weight"});
   const double read_s = since(t0);
+  const model::BodyMatrix first200 = sel.bodies.topRows(200);  // for the SVD check below (outside the timing)
+  t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(read_s));
   model::PcaOptions pca;
   pca.components = 50;
-  const model::ShapeModel m = model::build_model(sel.bodies, pca);
+  const model::ShapeModel m = model::build_model_in_place(sel.bodies, pca);
   std::printf("PCA of %ld bodies, k = 50: %.2f s (reading %.2f s, PCA %.2f s); the first 5 components hold %.1f %% of the variance\n",
-              static_cast<long>(sel.bodies.rows()), since(t0), read_s, since(t0) - read_s,
+              static_cast<long>(m.training_count), since(t0), read_s, since(t0) - read_s,
               100 * m.variances.head(5).sum() / m.total_variance);
   {
     // Against a dense SVD (of 200 bodies: the full one would take minutes).
-    const model::BodyMatrix some = sel.bodies.topRows(200);
+    const model::BodyMatrix& some = first200;
     model::PcaOptions p20;
     p20.components = 20;
     const model::ShapeModel small = model::build_model(some, p20);

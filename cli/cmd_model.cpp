@@ -88,7 +88,7 @@ void attach_model(CLI::App& app, Context& ctx) {
     store::Connection db = store::open_database(path, true);
     const std::vector<std::string> f = split(features, ',');
     const auto t0 = std::chrono::steady_clock::now();
-    const store::Selection sel = store::read_selection(db, where, f);
+    store::Selection sel = store::read_selection(db, where, f);
     model::PcaOptions o;
     o.components = components;
     o.variance_fraction = variance;
@@ -97,16 +97,13 @@ void attach_model(CLI::App& app, Context& ctx) {
     m.selection = where.empty() ? "all bodies" : where;
     m.template_id = sel.template_id;
     m.members = sel.fit_ids;
-    m.model = model::build_model(sel.bodies, o);
-    if (!f.empty()) {
-      Eigen::MatrixXd w(sel.bodies.rows(), m.model.component_count());
-      for (Eigen::Index i = 0; i < sel.bodies.rows(); ++i)
-        w.row(i) = m.model.project(model::as_body(sel.bodies.row(i).transpose())).transpose();
-      m.features = model::fit_feature_map(w, sel.features, f);
-    }
+    Eigen::MatrixXd w;
+    const auto bodies = sel.bodies.rows();
+    m.model = model::build_model_in_place(sel.bodies, o, &w);
+    if (!f.empty()) m.features = model::fit_feature_map(w, sel.features, f);
     store::save_model(db, m);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "model '" << name << "': " << m.model.component_count() << " components of " << sel.bodies.rows() << " bodies ("
+    std::cout << "model '" << name << "': " << m.model.component_count() << " components of " << bodies << " bodies ("
               << fixed(100 * m.model.variances.sum() / m.model.total_variance, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
     if (m.features)
       for (size_t j = 0; j < f.size(); ++j)

@@ -41,22 +41,33 @@ Eigen::VectorXd ShapeModel::project(const mesh::Points& b) const {
   return components.transpose() * (x - mean);
 }
 
-Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean) {
-  const auto m = bodies.rows(), d = bodies.cols();
-  mean = bodies.colwise().mean().transpose();
-  // Centre in a column-major copy (d x m): each body a column, what BLAS reads as A^T.
-  Eigen::MatrixXd xc = bodies.transpose();
-  xc.colwise() -= mean;
+namespace {
+// G = Xc Xc^T for the centred rows, read in place: a row-major m x d matrix is, in memory,
+// the column-major d x m matrix BLAS takes as A^T.
+Eigen::MatrixXd gram_of_centred(const BodyMatrix& xc) {
+  const auto m = xc.rows(), d = xc.cols();
   Eigen::MatrixXd g(m, m);
   const int n = static_cast<int>(m), k = static_cast<int>(d), lda = static_cast<int>(d), ldc = static_cast<int>(m);
   const double one = 1, zero = 0;
-  // G = Xc Xc^T with Xc (m x d) = xc^T: syrk with trans = 'T' on the d x m array.
   dsyrk_("L", "T", &n, &k, &one, xc.data(), &lda, &zero, g.data(), &ldc);
   g.triangularView<Eigen::StrictlyUpper>() = g.transpose();
   return g;
 }
+}  // namespace
+
+Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean) {
+  mean = bodies.colwise().mean().transpose();
+  BodyMatrix xc = bodies;
+  xc.rowwise() -= mean.transpose();
+  return gram_of_centred(xc);
+}
 
 ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& o) {
+  BodyMatrix copy = bodies;
+  return build_model_in_place(copy, o);
+}
+
+ShapeModel build_model_in_place(BodyMatrix& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
   const auto m = bodies.rows(), d = bodies.cols();
   if (m < 2) throw_usage("a shape model needs at least 2 bodies, got " + std::to_string(m));
   if (d % 3 != 0 || d == 0) throw_usage("bodies must be 3n coordinates");
@@ -69,7 +80,9 @@ ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& o) {
     throw_usage("the variance fraction must lie in (0, 1]");
   ShapeModel model;
   model.training_count = static_cast<int>(m);
-  const Eigen::MatrixXd g = centred_gram(bodies, model.mean);
+  model.mean = bodies.colwise().mean().transpose();
+  bodies.rowwise() -= model.mean.transpose();  // centred in place: no second 3n x m copy
+  const Eigen::MatrixXd g = gram_of_centred(bodies);
   model.total_variance = g.trace() / static_cast<double>(m - 1);
   // The eigenpairs of G: Spectra for a few leading ones of a large G; all of them (dense)
   // when k is a large share of m or chosen by variance fraction.
@@ -102,15 +115,15 @@ ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& o) {
   for (int i = 0; i < k; ++i)
     if (!(lambda(i) > 1e-18 * std::max(1.0, g.trace())))
       throw_usage("the bodies span only " + std::to_string(i) + " directions: " + std::to_string(k) + " components are too many");
-  // U = Xc^T V diag(1/sqrt(lambda)): one GEMM of the centred data (d x m) by V (m x k).
-  Eigen::MatrixXd xc = bodies.transpose();
-  xc.colwise() -= model.mean;
+  // U = Xc^T V diag(1/sqrt(lambda)): one GEMM of the centred data (d x m, in place) by V (m x k).
   model.components.resize(d, k);
   {
     const int dd = static_cast<int>(d), mm = static_cast<int>(m), kk = k;
     const double one = 1, zero = 0;
-    dgemm_("N", "N", &dd, &kk, &mm, &one, xc.data(), &dd, v.data(), &mm, &zero, model.components.data(), &dd);
+    dgemm_("N", "N", &dd, &kk, &mm, &one, bodies.data(), &dd, v.data(), &mm, &zero, model.components.data(), &dd);
   }
+  // The training bodies' own weights: Xc U = G V Lambda^-1/2 = V Lambda^1/2.
+  if (training_weights) *training_weights = v * lambda.cwiseSqrt().asDiagonal();
   for (int i = 0; i < k; ++i) model.components.col(i) /= std::sqrt(lambda(i));
   model.variances = lambda / static_cast<double>(m - 1);
   return model;

@@ -43,6 +43,9 @@ struct PcaOptions {
 /// \throw Error(usage) with fewer than 2 bodies, or k larger than m - 1 (what the data can
 /// give), or a fraction outside (0, 1].
 ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& options = {});
+/// The same, centring `bodies` in place (they are left centred: a 1000-body matrix is 300 MB,
+/// and a copy costs more than the PCA); `training_weights` (m x k) receives the bodies' weights.
+ShapeModel build_model_in_place(BodyMatrix& bodies, const PcaOptions& options = {}, Eigen::MatrixXd* training_weights = nullptr);
 
 /// Gram matrix of the centred rows, (X - 1 mu^T)(X - 1 mu^T)^T, and the mean mu.
 Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean);

@@ -1,6 +1,10 @@
 #include "store/models.h"
 
+#include <atomic>
 #include <cctype>
+#include <map>
+#include <mutex>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -32,8 +36,6 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   std::vector<Eigen::RowVectorXd> feats;
   std::vector<std::string> missing;
   CodecCache codecs(db);
-  std::vector<std::string_view> blobs;
-  std::vector<mesh::Points> bodies;
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
     if (out.fit_ids.empty()) out.template_id = tmpl;
@@ -61,17 +63,44 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   }
   const BodyCodec& codec = codecs.codec(out.template_id);
   const int n = codec.vertex_count();
-  out.bodies.resize(static_cast<Eigen::Index>(out.fit_ids.size()), 3 * n);
-  out.features.resize(static_cast<Eigen::Index>(out.fit_ids.size()), static_cast<Eigen::Index>(features.size()));
-  mesh::Points p;
-  for (size_t i = 0; i < out.fit_ids.size(); ++i) {
-    Statement b = db.prepare("SELECT positions FROM fits WHERE id = ?");
-    b.bind(1, out.fit_ids[i]);
-    b.step();
-    codec.decode(b.blob(0), p, db.path().string() + ": fit " + std::to_string(out.fit_ids[i]));
-    out.bodies.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
-    out.features.row(static_cast<Eigen::Index>(i)) = feats[i];
+  const auto rows = static_cast<Eigen::Index>(out.fit_ids.size());
+  out.bodies.resize(rows, 3 * n);
+  out.features.resize(rows, static_cast<Eigen::Index>(features.size()));
+  for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
+  // The blobs in one pass (SQLite is single-threaded here), then decoded on every core
+  // straight into their rows (the codec is const and keeps no scratch).
+  std::vector<std::string> blobs(static_cast<size_t>(rows));
+  {
+    std::map<std::int64_t, size_t> row_of;
+    for (size_t i = 0; i < out.fit_ids.size(); ++i) row_of[out.fit_ids[i]] = i;
+    Statement b = db.prepare("SELECT f.id, f.positions FROM fits f JOIN (SELECT fit_id FROM bodies" +
+                             (where.empty() ? std::string() : " WHERE " + where) + ") s ON s.fit_id = f.id");
+    while (b.step()) {
+      const auto it = row_of.find(b.int64(0));
+      if (it != row_of.end()) blobs[it->second] = std::string(b.blob(1));
+    }
   }
+  std::atomic<Eigen::Index> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    mesh::Points p;
+    for (Eigen::Index i; (i = next.fetch_add(1)) < rows;) {
+      try {
+        codec.decode(blobs[static_cast<size_t>(i)], p, db.path().string() + ": fit " + std::to_string(out.fit_ids[static_cast<size_t>(i)]));
+        out.bodies.row(i) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   return out;
 }
 

@@ -1,0 +1,55 @@
+#include <catch2/catch.hpp>
+
+#include "body/population.h"
+#include "common/file_util.h"
+#include "helpers.h"
+#include "mesh/mesh_file.h"
+
+using namespace bodyspace;
+using Catch::Matchers::Contains;
+
+TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, evaluate, drop; bad input named", "[model][cli][data]") {
+  test::TempDir dir;
+  const std::string pop = (dir / "pop").string(), db = (dir / "m.bodydb").string();
+  REQUIRE(test::run_cli("-q makehuman -n 12 --seed 4 --no-table -o " + pop).code == 0);
+  // No subject has a 'site' attribute: a model on it names the rows.
+  REQUIRE(test::run_cli("-q import " + db + " --create --manifest " + pop + "/manifest.csv").code == 0);
+  const auto missing = test::run_cli("model build " + db + " bad --features height,site");
+  CHECK(missing.code != 0);
+  CHECK_THAT(missing.output, Contains("features missing for 12 row(s)") && Contains("mh4_0001 (site)"));
+  const auto too_many = test::run_cli("model build " + db + " bad -k 12");
+  CHECK(too_many.code == 2);
+  CHECK_THAT(too_many.output, Contains("at most 11"));
+  const auto one = test::run_cli("model build " + db + " bad --where \"subject = 'mh4_0001'\"");
+  CHECK_THAT(one.output, Contains("at least 2 bodies"));
+  const auto build = test::run_cli("model build " + db + " all -k 6");
+  REQUIRE(build.code == 0);
+  CHECK_THAT(build.output, Contains("6 components of 12 bodies") && Contains("feature height: R^2"));
+  CHECK(test::run_cli("model build " + db + " all -k 3").code != 0);  // the name is taken
+  CHECK_THAT(test::run_cli("model list " + db).output, Contains("all"));
+  CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("sigma_vertex_rms_mm"));
+  const auto synth = test::run_cli("model synthesize " + db + " all -n 3 --seed 2 --out " + (dir / "syn").string());
+  CHECK(synth.code == 0);
+  CHECK(mesh::read_mesh(dir / "syn" / "synth_0003.ply").vertex_count() == 13380);
+  const auto tall = test::run_cli("model synthesize " + db + " all --features height=1.8,weight=75 --out " + (dir / "tall.ply").string());
+  CHECK(tall.code == 0);
+  const auto at = tall.output.find("stature ");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(tall.output.substr(at + 8)) == Approx(1.8).margin(0.015));
+  CHECK(test::run_cli("model synthesize " + db + " all --features height=1.8 --out x.ply").code != 0);  // weight missing
+  const auto edit = test::run_cli("model edit " + db + " all --subject mh4_0002 --delta height=0.05 --out " + (dir / "e.ply").string());
+  CHECK(edit.code == 0);
+  // Markers the template does not know.
+  test::write_text(dir / "markers.csv", "name,x,y,z\nsellion,0,0.6,0.1\nnot_a_landmark,0,0,0\n");
+  const auto unknown = test::run_cli("model fit-markers " + db + " all --markers " + (dir / "markers.csv").string() + " --out x.ply");
+  CHECK(unknown.code != 0);
+  CHECK_THAT(unknown.output, Contains("not_a_landmark"));
+  CHECK(test::run_cli("model morph " + db + " --from mh4_0001 --to mh4_0002 --t 0.5 --out " + (dir / "mo.obj").string()).code == 0);
+  const auto ev = test::run_cli("model evaluate " + db + " all --max-components 5 --samples 50 --out " + (dir / "ev.csv").string() +
+                                " --plot " + (dir / "ev.png").string());
+  CHECK(ev.code == 0);
+  CHECK(read_file(dir / "ev.csv").rfind("k,compactness,generalisation_mm", 0) == 0);
+  CHECK(std::filesystem::file_size(dir / "ev.png") > 1000);
+  CHECK(test::run_cli("model drop " + db + " all").code == 0);
+  CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("no model named 'all'"));
+}
