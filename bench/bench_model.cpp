@@ -158,24 +158,27 @@ int main(int argc, char** argv) {
                 *std::min_element(moves.begin(), moves.end()), *std::max_element(moves.begin(), moves.end()), median(moves));
   }
 
-  // Marker-only fits of held-out bodies (new seeds), markers with 5 mm noise along the skin.
+  // Marker-only fits of held-out bodies (new seeds), markers with 5 mm noise along the skin:
+  // with all 116 landmarks, and with 70 of them spread over the list (the paper had ~70).
   const fit::PcaModelView view{&m.mean, &m.components, &m.variances};
-  {
+  for (const size_t use : {tmpl.landmarks.size(), size_t{70}}) {
     std::vector<double> fit_mean, fit_p95, mean_mean;
     const mesh::Points mean_body = m.body(Eigen::VectorXd::Zero(0));
     body::PopulationOptions held;
     held.seed = 9001;
+    std::vector<body::Landmark> chosen;
+    for (size_t j = 0; j < use; ++j) chosen.push_back(tmpl.landmarks[j * tmpl.landmarks.size() / use]);
     for (int i = 0; i < (quick ? 5 : 20); ++i) {
       body::Person person = body::draw_person(held, i);
       const mesh::Points truth = body::realise_person(model, person);
       const spatial::TriangleBvh bvh(truth, tmpl.mesh.triangles);
       scan::MarkerOptions mo;
       mo.seed = static_cast<std::uint64_t>(i) + 1;
-      const auto markers = scan::place_markers(truth, mesh::vertex_normals(truth, tmpl.mesh.triangles), tmpl.landmarks, bvh, mo);
+      const auto markers = scan::place_markers(truth, mesh::vertex_normals(truth, tmpl.mesh.triangles), chosen, bvh, mo);
       std::vector<int> ids;
       std::vector<Eigen::Vector3d> pos;
       for (const auto& mk : markers) {
-        ids.push_back(tmpl.landmark_index(mk.name) >= 0 ? tmpl.landmarks[static_cast<size_t>(tmpl.landmark_index(mk.name))].vertex : -1);
+        ids.push_back(tmpl.landmarks[static_cast<size_t>(tmpl.landmark_index(mk.name))].vertex);
         pos.push_back(mk.position);
       }
       const fit::PcaFitResult r = fit::fit_markers_pca(view, ids, pos);
@@ -185,8 +188,7 @@ int main(int argc, char** argv) {
     }
     std::printf("marker-only fits of %zu held-out bodies (%zu markers, 5 mm noise): mean error median %.1f mm (p95 median %.1f); "
                 "the mean body: %.1f mm; ratio %.2f\n",
-                fit_mean.size(), tmpl.landmarks.size(), median(fit_mean), median(fit_p95), median(mean_mean),
-                median(fit_mean) / median(mean_mean));
+                fit_mean.size(), use, median(fit_mean), median(fit_p95), median(mean_mean), median(fit_mean) / median(mean_mean));
   }
 
   // Markerless fits of held-out virtual scans, against the marker-based fit of the same scans.

@@ -74,7 +74,7 @@ void attach_model(CLI::App& app, Context& ctx) {
   static int components = 0, count = 10, max_k = 30, samples = 1000;
   static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
   static std::uint64_t seed = 1;
-  static bool json = false, no_refine = false;
+  static bool json = false, no_refine = false, replace = false;
 
   CLI::App* build = app.add_subcommand("build", "PCA of a selection of bodies, stored in the database");
   build->add_option("DB", path)->required();
@@ -84,6 +84,7 @@ void attach_model(CLI::App& app, Context& ctx) {
   build->add_option("--variance", variance, "Keep the fewest components that explain this share")->capture_default_str();
   build->add_option("--features", features, "Features for the feature map (height, weight, age, or subject columns; '' for none)")
       ->capture_default_str();
+  build->add_flag("--replace", replace, "Replace a model of that name");
   build->callback([] {
     store::Connection db = store::open_database(path, true);
     const std::vector<std::string> f = split(features, ',');
@@ -101,7 +102,16 @@ void attach_model(CLI::App& app, Context& ctx) {
     const auto bodies = sel.bodies.rows();
     m.model = model::build_model_in_place(sel.bodies, o, &w);
     if (!f.empty()) m.features = model::fit_feature_map(w, sel.features, f);
-    store::save_model(db, m);
+    {
+      store::Transaction tx(db);
+      if (replace) {
+        store::Statement del = db.prepare("DELETE FROM models WHERE name = ?");
+        del.bind(1, name);
+        del.run("replacing model '" + name + "'");
+      }
+      store::save_model(db, m);
+      tx.commit();
+    }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "model '" << name << "': " << m.model.component_count() << " components of " << bodies << " bodies ("
               << fixed(100 * m.model.variances.sum() / m.model.total_variance, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
