@@ -10,8 +10,6 @@
 #include "common/file_util.h"
 #include "common/table.h"
 #include "context.h"
-#include "fit/pca_fit.h"
-#include "fit/registration.h"
 #include "mesh/mesh_file.h"
 #include "model/evaluation.h"
 #include "model/synthesis.h"
@@ -19,6 +17,7 @@
 #include "scan/markers.h"
 #include "store/database.h"
 #include "store/export.h"
+#include "store/model_actions.h"
 #include "store/models.h"
 
 namespace bodyspace::cli {
@@ -56,19 +55,9 @@ std::map<std::string, double> assignments(const std::string& s, const char* opti
   return out;
 }
 
-mesh::Mesh with_template(const store::Connection& db, std::int64_t template_id, mesh::Points positions) {
-  const store::TemplateRecord t = store::load_template(db, template_id);
-  mesh::Mesh m;
-  m.positions = std::move(positions);
-  m.triangles = t.triangles;
-  if (t.uvs.rows() == m.positions.rows()) m.uvs = t.uvs;
-  return m;
-}
-
-fit::PcaModelView view(const model::ShapeModel& m) { return {&m.mean, &m.components, &m.variances}; }
 }  // namespace
 
-void attach_model(CLI::App& app, Context& ctx) {
+void attach_model(CLI::App& app, Context& /*ctx*/) {
   app.require_subcommand(1);
   static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with, plot;
   static int components = 0, count = 10, max_k = 30, samples = 1000;
@@ -191,15 +180,7 @@ void attach_model(CLI::App& app, Context& ctx) {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
     if (!with.empty()) {
-      if (!m.features) throw_usage("model '" + name + "' has no feature map (build it with --features)");
-      const auto a = assignments(with, "--features");
-      Eigen::VectorXd f(static_cast<Eigen::Index>(m.features->names.size()));
-      for (size_t i = 0; i < m.features->names.size(); ++i) {
-        const auto it = a.find(m.features->names[i]);
-        if (it == a.end()) throw_usage("--features: give a value for '" + m.features->names[i] + "' (the model's features are " + features + ")");
-        f(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
-      }
-      const mesh::Mesh body = with_template(db, m.template_id, m.model.body(model::weights_for(*m.features, f)));
+      const mesh::Mesh body = store::person_with_features(db, m, assignments(with, "--features"));
       mesh::write_mesh(body, out);
       std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4) << " m\n";
       return;
@@ -231,27 +212,9 @@ void attach_model(CLI::App& app, Context& ctx) {
   edit->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    if (!m.features) throw_usage("model '" + name + "' has no feature map (build it with --features)");
-    const auto a = assignments(delta, "--delta");
     store::CodecCache codecs(db);
     const mesh::Mesh person = store::subject_body(db, codecs, subject);
-    Eigen::VectorXd df = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.features->names.size()));
-    for (const auto& [feature, change] : a) {
-      const auto it = std::find(m.features->names.begin(), m.features->names.end(), feature);
-      if (it == m.features->names.end()) throw_usage("--delta: the model has no feature '" + feature + "'");
-      const auto j = it - m.features->names.begin();
-      const std::string column = model::feature_column(feature);
-      store::Statement st = db.prepare("SELECT " + column + " FROM subjects WHERE external_id = ?");
-      st.bind(1, subject);
-      st.step();
-      const double now = st.real(0);
-      df(j) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
-    }
-    const Eigen::VectorXd dp = model::delta_weights(*m.features, df);
-    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(person.positions.data(), person.positions.size()) +
-                              m.model.components.leftCols(dp.size()) * dp;
-    mesh::Mesh edited = person;
-    edited.positions = model::as_body(x);
+    const mesh::Mesh edited = store::edit_subject(db, m, subject, assignments(delta, "--delta"));
     mesh::write_mesh(edited, out);
     std::cout << "wrote " << out << ": stature " << fixed(body::measure(person.positions, person.triangles).stature_m, 4) << " -> "
               << fixed(body::measure(edited.positions, edited.triangles).stature_m, 4) << " m\n";
@@ -266,58 +229,24 @@ void attach_model(CLI::App& app, Context& ctx) {
   fm->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    const store::TemplateRecord t = store::load_template(db, m.template_id);
     const auto ms = scan::parse_markers(read_file(markers), markers);
-    std::map<std::string, int> vertex;
-    for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
-    std::vector<int> ids;
-    std::vector<Eigen::Vector3d> pos;
-    std::string unknown;
-    for (const auto& mk : ms) {
-      const auto it = vertex.find(mk.name);
-      if (it == vertex.end()) unknown += (unknown.empty() ? "" : ", ") + mk.name;
-      else ids.push_back(it->second), pos.push_back(mk.position);
-    }
-    if (!unknown.empty()) throw_input(markers + ": markers the template '" + t.name + "' does not know: " + unknown);
-    fit::PcaFitOptions o;
-    o.marker_sigma_m = sigma_mm / 1000;
-    const fit::PcaFitResult r = fit::fit_markers_pca(view(m.model), ids, pos, o);
-    mesh::write_mesh(with_template(db, m.template_id, r.positions), out);
-    std::cout << "wrote " << out << ": " << ids.size() << " markers, residual " << fixed(1000 * r.rms_m, 2) << " mm RMS\n";
+    double rms = 0;
+    mesh::write_mesh(store::fit_model_to_markers(db, m, ms, sigma_mm / 1000, &rms), out);
+    std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * rms, 2) << " mm RMS\n";
   });
-
   CLI::App* fs = app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
   fs->add_option("DB", path)->required();
   fs->add_option("NAME", name)->required();
   fs->add_option("--scan", scan)->required()->check(CLI::ExistingFile);
   fs->add_flag("--no-refine", no_refine, "Stop after the PCA search");
   fs->add_option("--out,-o", out)->required();
-  fs->callback([&ctx] {
+  fs->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    const store::TemplateRecord t = store::load_template(db, m.template_id);
-    const mesh::Mesh s = mesh::read_mesh(scan);
-    const fit::PcaFitResult r = fit::fit_scan_pca(view(m.model), t.triangles, s);
-    mesh::Points result = r.positions;
-    if (!no_refine) {
-      fit::FitInput in;
-      in.template_positions = &r.positions;
-      in.template_triangles = &t.triangles;
-      in.landmarks = &t.landmarks;
-      in.scan = &s;
-      const std::vector<scan::Marker> none;
-      in.markers = &none;
-      in.poor_region = t.poor_region;
-      fit::FitOptions fo;
-      fo.use_markers = false;
-      fo.threads = 0;
-      (void)ctx;
-      result = fit::fit_template(in, fo).positions;
-    }
-    mesh::write_mesh(with_template(db, m.template_id, result), out);
-    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * r.rms_m, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";
+    double rms = 0;
+    mesh::write_mesh(store::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
+    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";
   });
-
   CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");
   mo->add_option("DB", path)->required();
   mo->add_option("--from", from)->required();

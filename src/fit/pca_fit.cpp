@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include "common/errors.h"
+#include "fit/registration.h"
 #include "mesh/geometry.h"
 
 namespace bodyspace::fit {
@@ -136,6 +137,28 @@ PcaFitResult fit_scan_pca(const PcaModelView& m, const mesh::Triangles& triangle
   r.positions = (body * r.rotation.transpose()).rowwise() + r.translation.transpose();
   r.rms_m = std::sqrt(ss / sw);
   return r;
+}
+
+MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                const mesh::Mesh& scan, bool refine, const PcaFitOptions& options) {
+  MarkerlessResult out;
+  out.search = fit_scan_pca(model, triangles, scan, options);
+  out.positions = out.search.positions;
+  if (!refine) return out;
+  const std::vector<body::Landmark> no_landmarks;
+  const std::vector<scan::Marker> no_markers;
+  FitInput in;
+  in.template_positions = &out.search.positions;
+  in.template_triangles = &triangles;
+  in.landmarks = &no_landmarks;
+  in.scan = &scan;
+  in.markers = &no_markers;
+  in.poor_region = poor_region;
+  FitOptions fo;
+  fo.use_markers = false;
+  fo.threads = options.threads;
+  out.positions = fit_template(in, fo).positions;
+  return out;
 }
 
 }  // namespace bodyspace::fit

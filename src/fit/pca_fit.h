@@ -47,4 +47,15 @@ PcaFitResult fit_markers_pca(const PcaModelView& model, const std::vector<int>& 
 PcaFitResult fit_scan_pca(const PcaModelView& model, const mesh::Triangles& triangles, const mesh::Mesh& scan,
                           const PcaFitOptions& options = {});
 
+struct MarkerlessResult {
+  PcaFitResult search;           ///< the PCA-space search alone
+  mesh::Points positions;        ///< after the non-rigid refinement (or the search's, without it)
+};
+
+/// The markerless path of section 4.4: the PCA search, then its result as the template of
+/// the non-rigid registration without the marker term (skipped when `refine` is false).
+/// `poor_region`: template vertices that scan poorly (see poor_regions.h).
+MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                const mesh::Mesh& scan, bool refine = true, const PcaFitOptions& options = {});
+
 }  // namespace bodyspace::fit

@@ -1,0 +1,95 @@
+#include "store/model_actions.h"
+
+#include <algorithm>
+
+#include "common/errors.h"
+#include "fit/pca_fit.h"
+#include "store/export.h"
+
+namespace bodyspace::store {
+namespace {
+fit::PcaModelView view(const model::ShapeModel& m) { return {&m.mean, &m.components, &m.variances}; }
+
+const model::FeatureMap& feature_map(const StoredModel& m) {
+  if (!m.features) throw_usage("model '" + m.name + "' has no feature map (build it with --features)");
+  return *m.features;
+}
+}  // namespace
+
+mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points positions) {
+  const TemplateRecord t = load_template(db, m.template_id);
+  mesh::Mesh out;
+  out.positions = std::move(positions);
+  out.triangles = t.triangles;
+  if (t.uvs.rows() == out.positions.rows()) out.uvs = t.uvs;
+  return out;
+}
+
+mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, const std::map<std::string, double>& features) {
+  const model::FeatureMap& f = feature_map(m);
+  for (const auto& [name, value] : features)
+    if (std::find(f.names.begin(), f.names.end(), name) == f.names.end())
+      throw_usage("model '" + m.name + "' has no feature '" + name + "'");
+  Eigen::VectorXd x(static_cast<Eigen::Index>(f.names.size()));
+  for (size_t i = 0; i < f.names.size(); ++i) {
+    const auto it = features.find(f.names[i]);
+    if (it == features.end()) throw_usage("give a value for the feature '" + f.names[i] + "' of model '" + m.name + "'");
+    x(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
+  }
+  return model_mesh(db, m, m.model.body(model::weights_for(f, x)));
+}
+
+mesh::Mesh edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
+                        const std::map<std::string, double>& changes) {
+  const model::FeatureMap& f = feature_map(m);
+  CodecCache codecs(db);
+  const mesh::Mesh person = subject_body(db, codecs, subject);
+  Eigen::VectorXd df = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(f.names.size()));
+  for (const auto& [feature, change] : changes) {
+    const auto it = std::find(f.names.begin(), f.names.end(), feature);
+    if (it == f.names.end()) throw_usage("model '" + m.name + "' has no feature '" + feature + "'");
+    // The feature's current value, to turn a change in kilograms into one of cube roots.
+    const std::string column = model::feature_column(feature);
+    const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
+    Statement st = db.prepare(std::string("SELECT ") + (is_column ? column : "json_extract(attributes, '$." + column + "')") +
+                              " FROM subjects WHERE external_id = ?");
+    st.bind(1, subject);
+    if (!st.step() || st.is_null(0)) throw_usage("subject '" + subject + "' has no value for '" + feature + "'");
+    const double now = st.real(0);
+    df(it - f.names.begin()) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
+  }
+  const Eigen::VectorXd dp = model::delta_weights(f, df);
+  mesh::Mesh edited = person;
+  edited.positions += model::as_body(m.model.components.leftCols(dp.size()) * dp);
+  return edited;
+}
+
+mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
+                                double marker_sigma_m, double* rms_m) {
+  const TemplateRecord t = load_template(db, m.template_id);
+  std::map<std::string, int> vertex;
+  for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
+  std::vector<int> ids;
+  std::vector<Eigen::Vector3d> positions;
+  std::string unknown;
+  for (const auto& mk : markers) {
+    const auto it = vertex.find(mk.name);
+    if (it == vertex.end()) unknown += (unknown.empty() ? "" : ", ") + mk.name;
+    else ids.push_back(it->second), positions.push_back(mk.position);
+  }
+  if (!unknown.empty()) throw_input("markers the template '" + t.name + "' does not know: " + unknown);
+  fit::PcaFitOptions o;
+  o.marker_sigma_m = marker_sigma_m;
+  const fit::PcaFitResult r = fit::fit_markers_pca(view(m.model), ids, positions, o);
+  if (rms_m) *rms_m = r.rms_m;
+  return model_mesh(db, m, r.positions);
+}
+
+mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m) {
+  const TemplateRecord t = load_template(db, m.template_id);
+  const fit::MarkerlessResult r = fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine);
+  if (search_rms_m) *search_rms_m = r.search.rms_m;
+  return model_mesh(db, m, r.positions);
+}
+
+}  // namespace bodyspace::store

@@ -1,0 +1,36 @@
+// What `bodyspace model` (and later the query language) does with a stored model, on
+// records of the database: the average person with given features, a subject edited by
+// delta-features, fits to markers or to a scan. The CLI only parses and prints.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "scan/markers.h"
+#include "store/models.h"
+
+namespace bodyspace::store {
+
+/// The model's template as a mesh around these positions (triangles, UVs).
+mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points positions);
+
+/// The average person with these features (every feature of the model's map must be given;
+/// "weight" in kilograms, "height" in metres, "age" in years, others as stored).
+/// \throw Error(usage) naming a missing or unknown feature, or a model without a feature map.
+mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, const std::map<std::string, double>& features);
+
+/// The subject's latest fit moved by delta p = M delta f, for feature changes in the
+/// subjects' units (height +0.05 m, weight +10 kg). \throw Error(usage) as above.
+mesh::Mesh edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
+                        const std::map<std::string, double>& changes);
+
+/// Markers by landmark name onto the model (pose + weights under the prior).
+/// \throw Error(input) listing the markers the template's landmarks do not know.
+mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
+                                double marker_sigma_m, double* rms_m = nullptr);
+
+/// A scan with no markers: the PCA search, then (with `refine`) the non-rigid fit from it.
+mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m = nullptr);
+
+}  // namespace bodyspace::store
