@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/progress.h"
@@ -116,7 +117,10 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   }
   fit::FitOptions fit_options = o.fit;
   const int jobs = std::max(1, o.jobs);
-  if (jobs > 1) fit_options.threads = 1;  // parallel over rows, not inside each fit
+  if (jobs > 1) {
+    fit_options.threads = 1;  // parallel over rows, not inside each fit
+    limit_blas_threads(1);    // nor inside each factorisation
+  }
 
   // Workers prepare rows in any order; the writer (this thread) commits them in manifest order.
   std::vector<std::optional<Prepared>> ready(n);

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "body/population.h"
+#include "common/blas_threads.h"
 #include "common/errors.h"
 #include "helpers.h"
 #include "mesh/mesh_file.h"
@@ -284,4 +285,13 @@ TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan 
   const mesh::Mesh fitted = store::subject_body(db, codecs, "scanned");
   const double mean_error = (fitted.positions - truth).rowwise().norm().mean();
   CHECK(mean_error < 0.012);  // the registration's accuracy (issue 4), not the codec's
+}
+
+TEST_CASE("OpenBLAS's threads can be capped for parallel imports", "[store][import]") {
+  // ./run installs libopenblas0-pthread, which Debian's alternatives make the BLAS; with
+  // another BLAS there is nothing to cap and the call says so.
+  const bool openblas = std::filesystem::exists("/usr/lib/x86_64-linux-gnu/openblas-pthread/libblas.so.3") &&
+                        std::filesystem::canonical("/usr/lib/x86_64-linux-gnu/libblas.so.3").string().find("openblas") != std::string::npos;
+  CHECK(limit_blas_threads(1) == openblas);
+  limit_blas_threads(2);
 }
