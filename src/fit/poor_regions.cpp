@@ -20,7 +20,12 @@ std::vector<int> default_poor_regions(body::MakeHuman& model) {
   for (int v = 0; v < t.vertex_count(); ++v) {
     double finger = 0;
     for (int k = w.offsets[static_cast<size_t>(v)]; k < w.offsets[static_cast<size_t>(v) + 1]; ++k)
-      if (sk.bones[static_cast<size_t>(w.bone[static_cast<size_t>(k)])].name.rfind("finger", 0) == 0) finger += w.weight[static_cast<size_t>(k)];
+      // Fingers and toes: thin, close together, scanned ragged or fused (toes in the poor
+      // region took a fit's flipped triangles on the feet from ~80 to ~20; MakeHuman's toes
+      // hold some 2400 vertices, most of the feet's).
+      if (const std::string& bone = sk.bones[static_cast<size_t>(w.bone[static_cast<size_t>(k)])].name;
+          bone.rfind("finger", 0) == 0 || bone.rfind("toe", 0) == 0)
+        finger += w.weight[static_cast<size_t>(k)];
     if (finger > 0.5) in[static_cast<size_t>(v)] = 1;
   }
   for (const char* ear : {"tragion_l", "tragion_r"}) {

@@ -12,7 +12,7 @@
 
 namespace bodyspace::fit {
 
-/// The MakeHuman template's fingers (vertices weighted mostly to finger bones), ears (near
+/// The MakeHuman template's fingers and toes (vertices weighted mostly to their bones), ears (near
 /// the tragion landmarks, lateral of them), eyes and lips (within 2.2 cm of the eyeballs'
 /// centres and 2.8 cm of the mouth) and the hidden insides of the face (mouth, nostrils,
 /// eyelids: head vertices whose normal ray runs back into the head within 8 cm).

@@ -163,7 +163,7 @@ TEST_CASE("poor regions fade the data weight from their border inwards", "[fit][
   CHECK_THROWS_WITH(fit::read_region_file(dir / "bad.txt", 10), Contains("bad.txt:2") && Contains("'x'"));
 }
 
-TEST_CASE("the default poor regions cover the fingers, ears and the mouth's inside", "[fit][regions][data]") {
+TEST_CASE("the default poor regions cover the fingers, toes, ears and the mouth's inside", "[fit][regions][data]") {
   auto& model = test::makehuman();
   const auto region = fit::default_poor_regions(model);
   const auto& t = model.body_template();
@@ -172,8 +172,11 @@ TEST_CASE("the default poor regions cover the fingers, ears and the mouth's insi
   CHECK(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("dactylion_l"))].vertex)]);
   CHECK_FALSE(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("navel"))].vertex)]);
   CHECK_FALSE(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("pronasale"))].vertex)]);
+  CHECK(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("toe_tip_l"))].vertex)]);
+  CHECK_FALSE(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("lateral_malleolus_l"))].vertex)]);
+  CHECK_FALSE(in[static_cast<size_t>(t.landmarks[static_cast<size_t>(t.landmark_index("pternion_l"))].vertex)]);
   CHECK(region.size() > 500);
-  CHECK(region.size() < 5000);
+  CHECK(region.size() < 7000);  // about half the template: MakeHuman's hands and feet are finely meshed
 }
 
 TEST_CASE("bad fitting input gets clear errors", "[fit][registration][errors]") {
