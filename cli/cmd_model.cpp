@@ -212,9 +212,9 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   edit->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    store::CodecCache codecs(db);
-    const mesh::Mesh person = store::subject_body(db, codecs, subject);
-    const mesh::Mesh edited = store::edit_subject(db, m, subject, assignments(delta, "--delta"));
+    const store::EditedBody e = store::edit_subject(db, m, subject, assignments(delta, "--delta"));
+    const mesh::Mesh& person = e.before;
+    const mesh::Mesh& edited = e.after;
     mesh::write_mesh(edited, out);
     std::cout << "wrote " << out << ": stature " << fixed(body::measure(person.positions, person.triangles).stature_m, 4) << " -> "
               << fixed(body::measure(edited.positions, edited.triangles).stature_m, 4) << " m\n";

@@ -14,6 +14,7 @@
 #include "common/file_util.h"
 #include "common/random.h"
 #include "common/table.h"
+#include "common/text.h"
 #include "mesh/ply_io.h"
 
 namespace bodyspace::body {
@@ -191,27 +192,20 @@ std::string demographics_csv(const std::vector<Person>& people) {
 }
 
 std::string manifest_csv(const std::vector<Person>& people) {
-  // The demographics with the import manifest's column names; the body files are beside it.
-  const std::string demographics = demographics_csv(people);
+  // The demographics with the import manifest's column names: each line's first field (id)
+  // becomes subject, ethnicity and fitted; the body files are beside it.
   std::string out;
-  size_t at = 0;
-  bool header = true;
-  size_t person = 0;
-  while (at < demographics.size()) {
-    const size_t end = demographics.find('\n', at);
-    const std::string line = demographics.substr(at, end - at);
-    at = end + 1;
-    const size_t comma = line.find(',');
-    if (header) {
-      out += "subject,ethnicity,fitted" + line.substr(comma) + "\n";
-      header = false;
-      continue;
+  for_each_line(demographics_csv(people), [&](std::string_view line, int line_no) {
+    const std::string_view rest = line.substr(line.find(','));
+    if (line_no == 1) {
+      out += "subject,ethnicity,fitted" + std::string(rest) + "\n";
+      return;
     }
-    const Person& p = people[person++];
+    const Person& p = people[static_cast<size_t>(line_no - 2)];
     const MacroParameters& m = p.macro;
     const char* ethnicity = m.african >= m.asian && m.african >= m.caucasian ? "african" : m.asian >= m.caucasian ? "asian" : "caucasian";
-    out += p.id + "," + ethnicity + ",bodies/" + p.id + ".ply" + line.substr(comma) + "\n";
-  }
+    out += p.id + "," + ethnicity + ",bodies/" + p.id + ".ply" + std::string(rest) + "\n";
+  });
   return out;
 }
 

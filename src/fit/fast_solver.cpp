@@ -24,7 +24,6 @@ struct QuadraticSolver::Impl {
   bool analysed = false;
   bool factored = false;  // llt holds the factor of A for these term weights
   double factored_terms[3] = {0, 0, 0};
-  int factorizations = 0;
 
   void add_block(int i, int j, const Eigen::Matrix4d& m) {
     double* v = A.valuePtr();
@@ -127,7 +126,6 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
     s.factored_terms[0] = alpha;
     s.factored_terms[1] = beta;
     s.factored_terms[2] = gamma;
-    ++s.factorizations;
     if (times) {
       times->factorize_s += since(t0);
       ++times->factorizations;

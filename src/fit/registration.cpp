@@ -94,6 +94,19 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     t.markers = constraint_energy(level.markers, level.source, T, nullptr);
     return t;
   };
+  // Closest points for every vertex, the weights frozen (renewed by `correspond` between
+  // runs): what both solvers iterate on, since weights that jump between 0 and 1 inside a
+  // run break a line search and change the fast solver's matrix.
+  CorrespondenceOptions closest = co;
+  closest.closest_only = true;
+  auto frozen_data = [&](const Transforms& T, const Eigen::VectorXd& frozen) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const mesh::Points p = apply_transforms(level.source, T);
+    auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
+    for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
+    report.closest_points_s += since(t0);
+    return cs;
+  };
   std::vector<PointConstraint> data = correspond(X, &weights);
   if (o.solver == SolverKind::fast) {
     // Iterative closest points in two loops. Inner: the data weights frozen, solve with the
@@ -104,16 +117,6 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     // as vertices enter and leave the data term; keep the best state and stop after a
     // renewal that does not improve on it.
     report.stopped = "iteration limit";
-    CorrespondenceOptions closest = co;
-    closest.closest_only = true;
-    auto frozen_data = [&](const Transforms& T, const Eigen::VectorXd& frozen) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const mesh::Points p = apply_transforms(level.source, T);
-      auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
-      for (size_t i = 0; i < cs.size(); ++i) cs[i].weight = frozen(static_cast<Eigen::Index>(i));
-      report.closest_points_s += since(t0);
-      return cs;
-    };
     double best_energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
     Transforms best_X = X;
     std::vector<PointConstraint> best_data = data;
@@ -176,16 +179,7 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     report.stopped = "";
     for (int outer = 0; outer < 4; ++outer) {
       const Eigen::VectorXd frozen = weights;
-      CorrespondenceOptions closest = co;
-      closest.closest_only = true;
-      auto data_fn = [&](const Transforms& T) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const mesh::Points p = apply_transforms(level.source, T);
-        auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
-        for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
-        report.closest_points_s += since(t0);
-        return cs;
-      };
+      auto data_fn = [&](const Transforms& T) { return frozen_data(T, frozen); };
       const auto t0 = std::chrono::steady_clock::now();
       const LbfgsbResult r = minimise_lbfgsb(level.source, level.edges, data_fn, level.markers, stage.alpha, stage.beta,
                                              stage.gamma, X, 10 * stage.max_iterations, o.tolerance);

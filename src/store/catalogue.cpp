@@ -160,6 +160,14 @@ std::int64_t insert_fit(Connection& db, const FitRecord& f, const BodyCodec& cod
   return db.last_insert_id();
 }
 
+mesh::Mesh template_mesh(const TemplateRecord& t, mesh::Points positions) {
+  mesh::Mesh m;
+  m.positions = std::move(positions);
+  m.triangles = t.triangles;
+  if (t.uvs.rows() == m.positions.rows()) m.uvs = t.uvs;
+  return m;
+}
+
 const TemplateRecord& CodecCache::template_record(std::int64_t template_id) {
   codec(template_id);
   return cache_.at(template_id).first;

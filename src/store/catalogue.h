@@ -72,6 +72,9 @@ std::int64_t insert_scan(Connection& db, const ScanRecord& s);
 std::int64_t insert_fit(Connection& db, const FitRecord& f, const BodyCodec& codec, const mesh::Points& positions,
                         const CodecOptions& options = {});
 
+/// A body of the template as a mesh: these positions with its triangles and UVs.
+mesh::Mesh template_mesh(const TemplateRecord& t, mesh::Points positions);
+
 /// Decoders per template, built on first use (a template's codec needs its triangles).
 class CodecCache {
  public:

@@ -6,14 +6,6 @@
 
 namespace bodyspace::store {
 namespace {
-mesh::Mesh as_mesh(const TemplateRecord& t, mesh::Points positions) {
-  mesh::Mesh m;
-  m.positions = std::move(positions);
-  m.triangles = t.triangles;
-  if (t.uvs.rows() == m.positions.rows()) m.uvs = t.uvs;
-  return m;
-}
-
 // A subject id becomes a file name: anything but letters, digits, '-', '_' and '.' is '_'.
 std::string file_stem(const std::string& subject) {
   std::string s = subject;
@@ -32,7 +24,7 @@ mesh::Mesh subject_body(const Connection& db, CodecCache& codecs, const std::str
     throw Error(ErrorKind::database, db.path().string() + ": no subject '" + subject + "'");
   }
   const std::int64_t fit = st.int64(0), tmpl = st.int64(1);
-  return as_mesh(codecs.template_record(tmpl), load_fit_positions(db, codecs, fit));
+  return template_mesh(codecs.template_record(tmpl), load_fit_positions(db, codecs, fit));
 }
 
 void export_subject(const Connection& db, const std::string& subject, const std::filesystem::path& out) {
@@ -53,7 +45,7 @@ int export_selection(const Connection& db, const std::string& where, const std::
   int written = 0;
   while (st.step()) {
     const std::string subject = st.text(0);
-    mesh::write_mesh(as_mesh(codecs.template_record(st.int64(2)), load_fit_positions(db, codecs, st.int64(1))),
+    mesh::write_mesh(template_mesh(codecs.template_record(st.int64(2)), load_fit_positions(db, codecs, st.int64(1))),
                      dir / (file_stem(subject) + extension));
     ++written;
   }

@@ -17,12 +17,7 @@ const model::FeatureMap& feature_map(const StoredModel& m) {
 }  // namespace
 
 mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points positions) {
-  const TemplateRecord t = load_template(db, m.template_id);
-  mesh::Mesh out;
-  out.positions = std::move(positions);
-  out.triangles = t.triangles;
-  if (t.uvs.rows() == out.positions.rows()) out.uvs = t.uvs;
-  return out;
+  return template_mesh(load_template(db, m.template_id), std::move(positions));
 }
 
 mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, const std::map<std::string, double>& features) {
@@ -39,29 +34,28 @@ mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, cons
   return model_mesh(db, m, m.model.body(model::weights_for(f, x)));
 }
 
-mesh::Mesh edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
+EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
                         const std::map<std::string, double>& changes) {
   const model::FeatureMap& f = feature_map(m);
   CodecCache codecs(db);
-  const mesh::Mesh person = subject_body(db, codecs, subject);
+  EditedBody out;
+  out.before = subject_body(db, codecs, subject);
   Eigen::VectorXd df = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(f.names.size()));
   for (const auto& [feature, change] : changes) {
     const auto it = std::find(f.names.begin(), f.names.end(), feature);
     if (it == f.names.end()) throw_usage("model '" + m.name + "' has no feature '" + feature + "'");
     // The feature's current value, to turn a change in kilograms into one of cube roots.
-    const std::string column = model::feature_column(feature);
-    const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
-    Statement st = db.prepare(std::string("SELECT ") + (is_column ? column : "json_extract(attributes, '$." + column + "')") +
-                              " FROM subjects WHERE external_id = ?");
+    Statement st = db.prepare("SELECT " + feature_sql(db, model::feature_column(feature), "s") +
+                              " FROM subjects s WHERE s.external_id = ?");
     st.bind(1, subject);
     if (!st.step() || st.is_null(0)) throw_usage("subject '" + subject + "' has no value for '" + feature + "'");
     const double now = st.real(0);
     df(it - f.names.begin()) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
   }
   const Eigen::VectorXd dp = model::delta_weights(f, df);
-  mesh::Mesh edited = person;
-  edited.positions += model::as_body(m.model.components.leftCols(dp.size()) * dp);
-  return edited;
+  out.after = out.before;
+  out.after.positions += model::as_body(m.model.components.leftCols(dp.size()) * dp);
+  return out;
 }
 
 mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,

@@ -20,9 +20,12 @@ mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points p
 /// \throw Error(usage) naming a missing or unknown feature, or a model without a feature map.
 mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, const std::map<std::string, double>& features);
 
-/// The subject's latest fit moved by delta p = M delta f, for feature changes in the
-/// subjects' units (height +0.05 m, weight +10 kg). \throw Error(usage) as above.
-mesh::Mesh edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
+/// The subject's latest fit (`before`) moved by delta p = M delta f (`after`), for feature
+/// changes in the subjects' units (height +0.05 m, weight +10 kg). \throw Error(usage) as above.
+struct EditedBody {
+  mesh::Mesh before, after;
+};
+EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
                         const std::map<std::string, double>& changes);
 
 /// Markers by landmark name onto the model (pose + weights under the prior).

@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <cctype>
-#include <map>
 #include <mutex>
 #include <thread>
 
@@ -12,29 +11,27 @@
 
 namespace bodyspace::store {
 
+std::string feature_sql(const Connection& db, const std::string& column, const std::string& alias) {
+  bool ok = !column.empty();
+  for (char ch : column) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+  if (!ok) throw_usage("feature '" + column + "' is not a column name");
+  const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
+  return is_column ? alias + "." + column : "json_extract(" + alias + ".attributes, '$." + column + "')";
+}
+
 Selection read_selection(const Connection& db, const std::string& where, const std::vector<std::string>& features) {
-  // Feature columns are read by name from subjects (or its free attributes); names are
-  // checked against the columns SQLite knows, so no user text becomes SQL here but `where`.
-  std::vector<std::string> columns;
-  for (const auto& f : features) {
-    const std::string c = model::feature_column(f);
-    bool ok = !c.empty();
-    for (char ch : c) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
-    if (!ok) throw_usage("feature '" + f + "' is not a column name");
-    columns.push_back(c);
-  }
-  std::string sql = "SELECT b.fit_id, b.subject, b.template_id, s.attributes";
-  for (const auto& c : columns) {
-    const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + c + "'") > 0;
-    sql += is_column ? ", s." + c : ", json_extract(s.attributes, '$." + c + "')";
-  }
+  std::string sql = "SELECT b.fit_id, b.subject, b.template_id, f.positions";
+  for (const auto& name : features) sql += ", " + feature_sql(db, model::feature_column(name), "s");
   // The condition sees the bodies view's columns alone (no ambiguity with subjects').
   sql += " FROM (SELECT * FROM bodies" + (where.empty() ? std::string() : " WHERE " + where) +
-         ") b JOIN subjects s ON s.id = b.subject_id ORDER BY b.subject_id";
+         ") b JOIN subjects s ON s.id = b.subject_id JOIN fits f ON f.id = b.fit_id ORDER BY b.subject_id";
   Statement st = db.prepare(sql);
   Selection out;
   std::vector<Eigen::RowVectorXd> feats;
   std::vector<std::string> missing;
+  // The blobs are copied out here (SQLite is single-threaded on one connection), then
+  // decoded on every core straight into their rows (the codec is const and keeps no scratch).
+  std::vector<std::string> blobs;
   CodecCache codecs(db);
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
@@ -42,6 +39,7 @@ Selection read_selection(const Connection& db, const std::string& where, const s
     else if (tmpl != out.template_id) throw_usage("the selection spans several templates; choose bodies of one");
     out.fit_ids.push_back(fit);
     out.subjects.push_back(st.text(1));
+    blobs.emplace_back(st.blob(3));
     Eigen::RowVectorXd f(static_cast<Eigen::Index>(features.size()));
     for (size_t j = 0; j < features.size(); ++j) {
       const int col = 4 + static_cast<int>(j);
@@ -67,19 +65,6 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   out.bodies.resize(rows, 3 * n);
   out.features.resize(rows, static_cast<Eigen::Index>(features.size()));
   for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
-  // The blobs in one pass (SQLite is single-threaded here), then decoded on every core
-  // straight into their rows (the codec is const and keeps no scratch).
-  std::vector<std::string> blobs(static_cast<size_t>(rows));
-  {
-    std::map<std::int64_t, size_t> row_of;
-    for (size_t i = 0; i < out.fit_ids.size(); ++i) row_of[out.fit_ids[i]] = i;
-    Statement b = db.prepare("SELECT f.id, f.positions FROM fits f JOIN (SELECT fit_id FROM bodies" +
-                             (where.empty() ? std::string() : " WHERE " + where) + ") s ON s.fit_id = f.id");
-    while (b.step()) {
-      const auto it = row_of.find(b.int64(0));
-      if (it != row_of.end()) blobs[it->second] = std::string(b.blob(1));
-    }
-  }
   std::atomic<Eigen::Index> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;

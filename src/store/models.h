@@ -12,6 +12,12 @@
 
 namespace bodyspace::store {
 
+/// The SQL that reads a feature's subject column (`column` of subjects, or the free
+/// attribute of that name) from the subjects table aliased `alias`. Only names of letters,
+/// digits and '_' pass, so no user text becomes SQL here.
+/// \throw Error(usage) for any other name.
+std::string feature_sql(const Connection& db, const std::string& column, const std::string& alias);
+
 /// The bodies a selection names, read into one matrix, with their subjects' features.
 struct Selection {
   std::vector<std::int64_t> fit_ids;
