@@ -17,6 +17,7 @@
 #include "store/export.h"
 #include "store/import.h"
 #include "store/inspect.h"
+#include "store/manifest.h"
 #include "store/merge.h"
 #include "store/template_record.h"
 
@@ -294,4 +295,23 @@ TEST_CASE("OpenBLAS's threads can be capped for parallel imports", "[store][impo
                         std::filesystem::canonical("/usr/lib/x86_64-linux-gnu/libblas.so.3").string().find("openblas") != std::string::npos;
   CHECK(limit_blas_threads(1) == openblas);
   limit_blas_threads(2);
+}
+
+TEST_CASE("malformed manifests are refused naming the file and line", "[store][import]") {
+  test::TempDir dir;
+  test::write_text(dir / "empty.csv", "");
+  CHECK_THROWS_WITH(store::read_manifest(dir / "empty.csv"), Contains("empty.csv") && Contains("empty manifest"));
+  test::write_text(dir / "h.csv", "subject,sex\n");
+  CHECK_THROWS_WITH(store::read_manifest(dir / "h.csv"), Contains("h.csv:1") && Contains("'age_years'"));
+  test::write_text(dir / "nobody.csv", "subject,sex,age_years,height_m,weight_kg\n");
+  CHECK_THROWS_WITH(store::read_manifest(dir / "nobody.csv"), Contains("'fitted' column"));
+  test::write_text(dir / "twice.csv", "subject,sex,sex,age_years,height_m,weight_kg,fitted\n");
+  CHECK_THROWS_WITH(store::read_manifest(dir / "twice.csv"), Contains("'sex' appears twice"));
+  // Row-level problems stay with their row.
+  test::write_text(dir / "q.csv", "subject,sex,age_years,height_m,weight_kg,fitted\n\"a,F,30,1.6,50,x.ply\nb,F,30,1.6,50\n");
+  const store::Manifest m = store::read_manifest(dir / "q.csv");
+  REQUIRE(m.rows.size() == 2);
+  CHECK(m.rows[0].line == 2);
+  CHECK_THAT(m.rows[0].error, Contains("quoted field is not closed"));
+  CHECK_THAT(m.rows[1].error, Contains("5 fields, the header has 6"));
 }
