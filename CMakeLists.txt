@@ -43,6 +43,9 @@ find_package(Spectra REQUIRED)
 # CHOLMOD (SuiteSparse) has no CMake package in Debian 12; find the library and headers.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+# libedit (BSD licence) gives the query shell line editing and history; no CMake package.
+find_library(EDIT_LIBRARY edit REQUIRED)
+find_path(EDIT_INCLUDE_DIR editline/readline.h REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
@@ -84,7 +87,7 @@ add_library(bodyspace_core STATIC
   "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp"
   "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
 target_include_directories(bodyspace_core PUBLIC "${CMAKE_SOURCE_DIR}/src")
-target_include_directories(bodyspace_core SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}")
+target_include_directories(bodyspace_core SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}" "${EDIT_INCLUDE_DIR}")
 target_compile_options(bodyspace_core PRIVATE ${BODYSPACE_WARNINGS})
 target_compile_definitions(bodyspace_core PRIVATE
   BODYSPACE_VERSION="${PROJECT_VERSION}"
@@ -92,7 +95,7 @@ target_compile_definitions(bodyspace_core PRIVATE
   _USE_MATH_DEFINES)
 target_link_libraries(bodyspace_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES} ${EDIT_LIBRARY})
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})

@@ -41,5 +41,6 @@ void attach_db(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);
 void attach_export(CLI::App& sub, Context& ctx);
 void attach_model(CLI::App& sub, Context& ctx);
+void attach_query(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

@@ -29,6 +29,7 @@ const Command kCommands[] = {
     {"import", "Import a manifest of subjects (fitted bodies, or scans to fit) into a database", attach_import},
     {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
     {"model", "PCA shape models: build, list, show, drop, synthesize, edit, fit-markers, fit-scan, morph, evaluate", attach_model},
+    {"query", "SQL over the shape database, with model statements and body functions (a shell on a terminal)", attach_query},
 };
 }  // namespace
 

@@ -17,6 +17,13 @@ std::string feature_column(const std::string& name) {
   return name;
 }
 
+std::string feature_expression(const std::string& name) {
+  if (name == "height") return "height_m";
+  if (name == "weight") return "cbrt(weight_kg)";
+  if (name == "age") return "age_years";
+  return name;
+}
+
 FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& features, std::vector<std::string> names) {
   const auto m = weights.rows(), f = features.cols();
   if (features.rows() != m) throw_internal("fit_feature_map: rows differ");
@@ -39,6 +46,7 @@ FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd
   const Eigen::MatrixXd residual = weights - F * out.map.transpose();
   const double total = (weights.rowwise() - weights.colwise().mean()).squaredNorm();
   out.weights_r2 = total > 0 ? 1 - residual.squaredNorm() / total : 0;
+  out.residual_covariance = residual.transpose() * residual / static_cast<double>(std::max<Eigen::Index>(1, m - f - 1));
   // How well the body determines each feature: regress the feature on [weights, 1].
   Eigen::MatrixXd W(m, weights.cols() + 1);
   W.leftCols(weights.cols()) = weights;

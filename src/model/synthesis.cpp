@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "common/errors.h"
 #include "common/random.h"
 
@@ -10,19 +12,59 @@ extern "C" void dgemm_(const char* ta, const char* tb, const int* m, const int* 
 
 namespace bodyspace::model {
 
-Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o) {
+namespace {
+void check(const SynthesisOptions& o) {
   if (o.count < 0) throw_usage("--count must be >= 0");
   if (o.truncate_sigma < 0) throw_usage("--truncate must be >= 0");
-  const int k = o.components > 0 ? std::min(o.components, m.component_count()) : m.component_count();
-  Eigen::MatrixXd w(o.count, k);
-  Random rng(o.seed);
-  for (int i = 0; i < o.count; ++i)
-    for (int j = 0; j < k; ++j) {
-      double z = rng.normal(0, 1);
-      if (o.truncate_sigma > 0)
-        while (std::abs(z) > o.truncate_sigma) z = rng.normal(0, 1);
-      w(i, j) = z * std::sqrt(m.variances(j));
-    }
+}
+int components_of(const ShapeModel& m, const SynthesisOptions& o) {
+  return o.components > 0 ? std::min(o.components, m.component_count()) : m.component_count();
+}
+}  // namespace
+
+WeightSampler::WeightSampler(const ShapeModel& m, const SynthesisOptions& o) : rng_(o.seed), truncate_(o.truncate_sigma) {
+  check(o);
+  const int k = components_of(m, o);
+  mean_ = Eigen::VectorXd::Zero(k);
+  scale_ = m.variances.head(k).cwiseSqrt();
+  z_.resize(k);
+}
+
+WeightSampler::WeightSampler(const ShapeModel& m, const FeatureMap& f, const Eigen::VectorXd& features, const SynthesisOptions& o)
+    : rng_(o.seed), truncate_(o.truncate_sigma), diagonal_(false) {
+  check(o);
+  if (f.residual_covariance.size() == 0)
+    throw_usage("this model keeps no residual covariance (it was built by an older bodyspace); rebuild it to synthesize with features");
+  mean_ = weights_for(f, features);
+  const auto k = mean_.size();
+  if (f.residual_covariance.rows() != k || k > m.component_count()) throw_internal("WeightSampler: feature map and model differ");
+  // scale = V sqrt(L): a square root of the (positive semi-definite) residual covariance.
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(f.residual_covariance);
+  scale_ = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal();
+  z_.resize(k);
+}
+
+double WeightSampler::draw() {
+  double z = rng_.normal(0, 1);
+  if (truncate_ > 0)
+    while (std::abs(z) > truncate_) z = rng_.normal(0, 1);
+  return z;
+}
+
+void WeightSampler::next(Eigen::Ref<Eigen::VectorXd> out) {
+  for (Eigen::Index j = 0; j < z_.size(); ++j) z_(j) = draw();
+  if (diagonal_) out = mean_ + scale_.col(0).cwiseProduct(z_);
+  else out = mean_ + scale_ * z_;
+}
+
+Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o) {
+  WeightSampler s(m, o);
+  Eigen::MatrixXd w(o.count, s.components());
+  Eigen::VectorXd row(s.components());
+  for (int i = 0; i < o.count; ++i) {
+    s.next(row);
+    w.row(i) = row.transpose();
+  }
   return w;
 }
 

@@ -60,6 +60,13 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
 
 mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
                                 double marker_sigma_m, double* rms_m) {
+  fit::PcaFitResult r = fit_markers_result(db, m, markers, marker_sigma_m);
+  if (rms_m) *rms_m = r.rms_m;
+  return model_mesh(db, m, std::move(r.positions));
+}
+
+fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
+                                     double marker_sigma_m) {
   const TemplateRecord t = load_template(db, m.template_id);
   std::map<std::string, int> vertex;
   for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
@@ -74,16 +81,18 @@ mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, cons
   if (!unknown.empty()) throw_input("markers the template '" + t.name + "' does not know: " + unknown);
   fit::PcaFitOptions o;
   o.marker_sigma_m = marker_sigma_m;
-  const fit::PcaFitResult r = fit::fit_markers_pca(view(m.model), ids, positions, o);
-  if (rms_m) *rms_m = r.rms_m;
-  return model_mesh(db, m, r.positions);
+  return fit::fit_markers_pca(view(m.model), ids, positions, o);
 }
 
 mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m) {
-  const TemplateRecord t = load_template(db, m.template_id);
-  const fit::MarkerlessResult r = fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine);
+  fit::MarkerlessResult r = fit_scan_result(db, m, scan, refine);
   if (search_rms_m) *search_rms_m = r.search.rms_m;
-  return model_mesh(db, m, r.positions);
+  return model_mesh(db, m, std::move(r.positions));
+}
+
+fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine) {
+  const TemplateRecord t = load_template(db, m.template_id);
+  return fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine);
 }
 
 }  // namespace bodyspace::store

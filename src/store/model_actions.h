@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/pca_fit.h"
 #include "mesh/mesh.h"
 #include "scan/markers.h"
 #include "store/models.h"
@@ -33,7 +34,13 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
 mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
                                 double marker_sigma_m, double* rms_m = nullptr);
 
+/// The same, with the fit's weights and pose.
+fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
+                                     double marker_sigma_m);
+
 /// A scan with no markers: the PCA search, then (with `refine`) the non-rigid fit from it.
 mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m = nullptr);
+/// The same, with the search's weights and pose.
+fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine);
 
 }  // namespace bodyspace::store

@@ -98,8 +98,15 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
       for (Eigen::Index j = 0; j < m.features->map.cols(); ++j) row.push_back(m.features->map(i, j));
       map.push_back(row);
     }
+    nlohmann::json residual = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < m.features->residual_covariance.rows(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (Eigen::Index j = 0; j < m.features->residual_covariance.cols(); ++j) row.push_back(m.features->residual_covariance(i, j));
+      residual.push_back(row);
+    }
     features = {{"names", m.features->names},
                 {"map", map},
+                {"residual_covariance", residual},
                 {"r2", std::vector<double>(m.features->r2.data(), m.features->r2.data() + m.features->r2.size())},
                 {"weights_r2", m.features->weights_r2}};
   }
@@ -108,17 +115,17 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
   if (clash.step()) throw Error(ErrorKind::database, db.path().string() + ": a model named '" + m.name + "' exists (drop it first)");
   Statement st = db.prepare(
       "INSERT INTO models (name, template_id, selection, options, members, data, features, component_count, member_count) "
-      "VALUES (?, ?, ?, '{}', ?, ?, ?, ?, ?)");
-  st.bind(1, m.name).bind(2, m.template_id).bind(3, m.selection).bind(4, nlohmann::json(m.members).dump());
-  st.bind_blob(5, model::serialize_model(m.model)).bind(6, features.dump());
-  st.bind(7, static_cast<std::int64_t>(m.model.component_count())).bind(8, static_cast<std::int64_t>(m.members.size()));
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  st.bind(1, m.name).bind(2, m.template_id).bind(3, m.selection).bind(4, m.options_json).bind(5, nlohmann::json(m.members).dump());
+  st.bind_blob(6, model::serialize_model(m.model)).bind(7, features.dump());
+  st.bind(8, static_cast<std::int64_t>(m.model.component_count())).bind(9, static_cast<std::int64_t>(m.members.size()));
   st.run("storing model '" + m.name + "'");
   m.id = db.last_insert_id();
   return m.id;
 }
 
 StoredModel load_model(const Connection& db, const std::string& name) {
-  Statement st = db.prepare("SELECT id, template_id, selection, members, data, features, created_at FROM models WHERE name = ?");
+  Statement st = db.prepare("SELECT id, template_id, selection, members, data, features, created_at, options FROM models WHERE name = ?");
   st.bind(1, name);
   if (!st.step()) throw_usage(db.path().string() + ": no model named '" + name + "' (bodyspace model list shows them)");
   StoredModel m;
@@ -127,6 +134,7 @@ StoredModel load_model(const Connection& db, const std::string& name) {
   m.template_id = st.int64(1);
   m.selection = st.text(2);
   m.created_at = st.text(6);
+  m.options_json = st.text(7);
   const std::string what = db.path().string() + ": model '" + name + "'";
   m.model = model::deserialize_model(st.blob(4), what);
   try {
@@ -142,9 +150,18 @@ StoredModel load_model(const Connection& db, const std::string& name) {
       const auto r2 = f.at("r2").get<std::vector<double>>();
       fm.r2 = Eigen::Map<const Eigen::VectorXd>(r2.data(), static_cast<Eigen::Index>(r2.size()));
       fm.weights_r2 = f.value("weights_r2", 0.0);
+      if (f.contains("residual_covariance")) {
+        const auto& rc = f.at("residual_covariance");
+        const auto k = static_cast<Eigen::Index>(rc.size());
+        fm.residual_covariance.resize(k, k);
+        for (Eigen::Index i = 0; i < k; ++i) {
+          if (static_cast<Eigen::Index>(rc[static_cast<size_t>(i)].size()) != k) throw std::runtime_error("residual_covariance is not square");
+          for (Eigen::Index j = 0; j < k; ++j) fm.residual_covariance(i, j) = rc[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
+        }
+      }
       m.features = fm;
     }
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const std::exception& e) {
     throw Error(ErrorKind::database, what + ": malformed members or features: " + e.what());
   }
   return m;

@@ -35,6 +35,7 @@ Selection read_selection(const Connection& db, const std::string& where, const s
 struct StoredModel {
   std::int64_t id = 0;
   std::string name, selection, created_at;
+  std::string options_json = "{}";  ///< how it was built (components, variance, features), a JSON object
   std::int64_t template_id = 0;
   std::vector<std::int64_t> members;
   model::ShapeModel model;

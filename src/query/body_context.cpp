@@ -1,0 +1,50 @@
+#include "query/body_context.h"
+
+#include <cstring>
+
+#include "common/errors.h"
+
+namespace bodyspace::query {
+
+const mesh::Points& BodyContext::positions(std::string_view value, const std::string& what, MeshHeader* header) {
+  const MeshHeader h = read_mesh_header(value, what);
+  if (header) *header = h;
+  const store::TemplateRecord& t = template_record(h.template_id);
+  if (static_cast<Eigen::Index>(h.vertex_count) != t.rest_positions.rows())
+    throw_usage(what + " has " + std::to_string(h.vertex_count) + " vertices; its template '" + t.name + "' has " +
+                std::to_string(t.rest_positions.rows()));
+  const std::string_view payload = mesh_payload(value);
+  if (h.encoding == MeshEncoding::positions) {
+    scratch_.resize(h.vertex_count, 3);
+    std::memcpy(scratch_.data(), payload.data(), payload.size());
+    return scratch_;
+  }
+  // The codec's header (the first 32 bytes) holds the grid and a checksum of the body.
+  std::string key = std::to_string(h.template_id) + ":" + std::to_string(payload.size()) + ":";
+  key.append(payload.substr(0, std::min<std::size_t>(32, payload.size())));
+  for (const auto& d : decoded_)
+    if (d.key == key) return d.positions;
+  Decoded& slot = decoded_[next_slot_];
+  next_slot_ = (next_slot_ + 1) % decoded_.size();
+  slot.key.clear();
+  codecs_.codec(h.template_id).decode(payload, slot.positions, what);
+  slot.key = std::move(key);
+  return slot.positions;
+}
+
+const store::StoredModel& BodyContext::model(const std::string& name) {
+  auto it = models_.find(name);
+  if (it != models_.end()) return *it->second;
+  store::Statement exists = db_.prepare("SELECT count(*) FROM models WHERE name = ?");
+  exists.bind(1, name);
+  exists.step();
+  if (exists.int64(0) == 0) {
+    std::string names;
+    for (const auto& s : store::list_models(db_)) names += (names.empty() ? "" : ", ") + s.name;
+    throw_usage("no model named '" + name + "' (" + (names.empty() ? "the database has none; CREATE MODEL makes one" : "models: " + names) + ")");
+  }
+  auto m = std::make_unique<store::StoredModel>(store::load_model(db_, name));
+  return *models_.emplace(name, std::move(m)).first->second;
+}
+
+}  // namespace bodyspace::query

@@ -1,0 +1,59 @@
+// What the query functions share on one connection: the templates and their codecs, the
+// models (loaded once per statement run), and mesh values turned into positions (a stored
+// fit is decoded once even when several functions of a row read it).
+#pragma once
+#include <array>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "mesh/mesh.h"
+#include "query/mesh_value.h"
+#include "store/catalogue.h"
+#include "store/models.h"
+
+namespace bodyspace::query {
+
+class BodyContext {
+ public:
+  explicit BodyContext(const store::Connection& db) : db_(db), codecs_(db) {}
+
+  /// Where relative file names in statements are found (default: the working folder).
+  std::filesystem::path base_dir = ".";
+  /// The most bodies one synthesize() call may make.
+  std::int64_t max_synthesize = 1000000;
+  std::filesystem::path resolve(const std::string& file) const {
+    const std::filesystem::path p(file);
+    return p.is_absolute() ? p : base_dir / p;
+  }
+
+  const store::Connection& db() const { return db_; }
+  /// \throw Error(database) naming the template when there is none.
+  const store::TemplateRecord& template_record(std::int64_t id) { return codecs_.template_record(id); }
+
+  /// The positions of a mesh value; `what` names it in errors ("stature(): argument 1").
+  /// The reference stays valid until the next call.
+  const mesh::Points& positions(std::string_view value, const std::string& what, MeshHeader* header = nullptr);
+
+  /// \throw Error(usage) naming the model (and those there are) when there is none.
+  const store::StoredModel& model(const std::string& name);
+  /// Forgets loaded models (after CREATE or DROP MODEL).
+  void forget_models() { models_.clear(); }
+
+ private:
+  const store::Connection& db_;
+  store::CodecCache codecs_;
+  std::map<std::string, std::unique_ptr<store::StoredModel>> models_;
+  // The last stored fits decoded, keyed by their codec header (which holds a checksum).
+  struct Decoded {
+    std::string key;
+    mesh::Points positions;
+  };
+  std::array<Decoded, 4> decoded_;
+  std::size_t next_slot_ = 0;
+  mesh::Points scratch_;
+};
+
+}  // namespace bodyspace::query

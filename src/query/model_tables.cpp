@@ -1,0 +1,271 @@
+#include "query/model_tables.h"
+
+#include <cmath>
+
+#include <sqlite3.h>
+
+#include "common/errors.h"
+#include "common/file_util.h"
+#include "mesh/mesh_file.h"
+#include "model/synthesis.h"
+#include "query/body_context.h"
+#include "query/feature_values.h"
+#include "store/export.h"
+#include "store/model_actions.h"
+
+namespace bodyspace::query {
+namespace {
+
+// Weights in standard deviations of their components (what a user compares across models).
+std::string z_scores(const store::StoredModel& m, const Eigen::VectorXd& w) {
+  Eigen::VectorXd z = w.head(std::min(w.size(), m.model.variances.size()));
+  z = z.cwiseQuotient(m.model.variances.head(z.size()).cwiseSqrt());
+  return json_numbers(z.data(), static_cast<std::size_t>(z.size()));
+}
+
+// One row, made when the function is opened.
+class SingleRow : public RowSource {
+ public:
+  bool next() override {
+    const bool first = !done_;
+    done_ = true;
+    return first;
+  }
+
+ private:
+  bool done_ = false;
+};
+
+class ModelTable : public TableFunction {
+ public:
+  explicit ModelTable(BodyContext& c) : c_(c) {}
+
+ protected:
+  const store::StoredModel& model(const Arguments& a) { return c_.model(text_argument(name(), a, 0)); }
+  BodyContext& c_;
+};
+
+// ---- synthesize(model, count [, seed] [, truncate => s] [, <feature column> => value ...])
+class Synthesis : public RowSource {
+ public:
+  Synthesis(const store::StoredModel& m, std::int64_t count, model::WeightSampler sampler)
+      : m_(m), count_(count), sampler_(std::move(sampler)) {}
+  bool next() override {
+    if (++index_ > count_) return false;
+    const Eigen::Index in_block = (index_ - 1) % kBlock;
+    if (in_block == 0) {
+      const Eigen::Index rows = std::min<Eigen::Index>(kBlock, count_ - index_ + 1);
+      weights_.resize(rows, sampler_.components());
+      Eigen::VectorXd w(sampler_.components());
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        sampler_.next(w);
+        weights_.row(i) = w.transpose();
+      }
+      model::synthesize_into(m_.model, weights_, bodies_);
+    }
+    row_ = in_block;
+    return true;
+  }
+  void column(sqlite3_context* ctx, int i) override {
+    if (i == 0) sqlite3_result_int64(ctx, index_);
+    else if (i == 1) result_mesh(ctx, m_.template_id, bodies_.row(row_).data(), static_cast<std::size_t>(bodies_.cols() / 3));
+    else result_text(ctx, z_scores(m_, weights_.row(row_).transpose()));
+  }
+
+ private:
+  static constexpr Eigen::Index kBlock = 64;  // bodies made at once: one GEMM, 20 MB
+  const store::StoredModel& m_;
+  std::int64_t count_, index_ = 0;
+  model::WeightSampler sampler_;
+  Eigen::MatrixXd weights_;
+  model::BodyMatrix bodies_;
+  Eigen::Index row_ = 0;
+};
+
+class SynthesizeTable : public ModelTable {
+ public:
+  using ModelTable::ModelTable;
+  std::string name() const override { return "synthesize"; }
+  std::vector<std::string> columns() const override { return {"id INTEGER", "mesh BLOB", "weights TEXT"}; }
+  std::vector<std::string> parameters() const override { return {"model", "count", "seed"}; }
+  std::size_t required() const override { return 2; }
+  std::unique_ptr<RowSource> open(const Arguments& a) override {
+    const store::StoredModel& m = model(a);
+    const double count = number_argument(name(), a, 1);
+    if (count < 0 || count != std::floor(count)) throw_usage("synthesize(): the count must be a whole number >= 0");
+    if (count > static_cast<double>(c_.max_synthesize))
+      throw_usage("synthesize(): " + std::to_string(static_cast<std::int64_t>(count)) + " bodies is more than the limit of " +
+                  std::to_string(c_.max_synthesize) + " a call (--max-synthesize)");
+    model::SynthesisOptions o;
+    o.seed = a.positional.size() > 2 ? static_cast<std::uint64_t>(number_argument(name(), a, 2)) : 1;
+    o.truncate_sigma = named_number(name(), a, "truncate", 0);
+    if (o.truncate_sigma < 0) throw_usage("synthesize(): truncate must be >= 0 (standard deviations)");
+    std::map<std::string, double> features;
+    for (const auto& [key, v] : a.named) {
+      if (key == "truncate") continue;
+      if (!v.is_number()) throw_usage("synthesize(): " + key + " must be a number, not " + v.type_name());
+      features[key] = v.number();
+    }
+    if (features.empty()) return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), model::WeightSampler(m.model, o));
+    const Eigen::VectorXd f = features_at(c_.db(), m, features, name());
+    return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), model::WeightSampler(m.model, *m.features, f, o));
+  }
+};
+
+// ---- edit(model, subject, <column> => change ...)
+class EditTable : public ModelTable {
+ public:
+  using ModelTable::ModelTable;
+  std::string name() const override { return "edit"; }
+  std::vector<std::string> columns() const override { return {"subject TEXT", "mesh BLOB", "original BLOB", "weights TEXT"}; }
+  std::vector<std::string> parameters() const override { return {"model", "subject"}; }
+  std::size_t required() const override { return 2; }
+  std::unique_ptr<RowSource> open(const Arguments& a) override {
+    const store::StoredModel& m = model(a);
+    const std::string subject = text_argument(name(), a, 1);
+    std::map<std::string, double> changes;
+    for (const auto& [key, v] : a.named) {
+      if (!v.is_number()) throw_usage("edit(): the change to " + key + " must be a number, not " + v.type_name());
+      changes[key] = v.number();
+    }
+    if (changes.empty()) throw_usage("edit(): name the changes, e.g. edit('model', 'subject', height_m => 0.05)");
+    const FeatureChange f = features_changed(c_.db(), m, subject, changes, name());
+    auto row = std::make_unique<Row>();
+    row->subject = subject;
+    row->template_id = m.template_id;
+    store::CodecCache codecs(c_.db());
+    row->original = store::subject_body(c_.db(), codecs, subject).positions;
+    if (row->original.rows() != m.model.vertex_count()) throw_usage("edit(): subject '" + subject + "' is not of model '" + m.name + "''s template");
+    const Eigen::VectorXd dp = model::delta_weights(*m.features, f.after - f.before);
+    row->edited = row->original + model::as_body(m.model.components.leftCols(dp.size()) * dp);
+    row->weights = z_scores(m, m.model.project(row->edited));
+    return row;
+  }
+
+ private:
+  struct Row : SingleRow {
+    std::string subject, weights;
+    std::int64_t template_id = 0;
+    mesh::Points original, edited;
+    void column(sqlite3_context* ctx, int i) override {
+      if (i == 0) result_text(ctx, subject);
+      else if (i == 1) result_mesh(ctx, template_id, edited.data(), static_cast<std::size_t>(edited.rows()));
+      else if (i == 2) result_mesh(ctx, template_id, original.data(), static_cast<std::size_t>(original.rows()));
+      else result_text(ctx, weights);
+    }
+  };
+};
+
+// ---- fit_markers(model, 'markers.csv' [, sigma_mm => 5]) and fit_scan(model, 'scan.ply' [, refine => 1])
+struct FitRow : SingleRow {
+  std::int64_t template_id = 0;
+  mesh::Points positions;
+  std::string weights;
+  double rms_mm = 0;
+  std::int64_t count = 0;
+  void column(sqlite3_context* ctx, int i) override {
+    if (i == 0) result_mesh(ctx, template_id, positions.data(), static_cast<std::size_t>(positions.rows()));
+    else if (i == 1) result_text(ctx, weights);
+    else if (i == 2) sqlite3_result_double(ctx, rms_mm);
+    else sqlite3_result_int64(ctx, count);
+  }
+};
+
+class FitMarkersTable : public ModelTable {
+ public:
+  using ModelTable::ModelTable;
+  std::string name() const override { return "fit_markers"; }
+  std::vector<std::string> columns() const override { return {"mesh BLOB", "weights TEXT", "rms_mm REAL", "markers INTEGER"}; }
+  std::vector<std::string> parameters() const override { return {"model", "markers_csv"}; }
+  std::size_t required() const override { return 2; }
+  std::unique_ptr<RowSource> open(const Arguments& a) override {
+    check_named(name(), a, {"sigma_mm"});
+    const store::StoredModel& m = model(a);
+    const auto path = c_.resolve(text_argument(name(), a, 1));
+    const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
+    if (!(sigma_mm > 0)) throw_usage("fit_markers(): sigma_mm must be > 0");
+    const auto markers = scan::parse_markers(read_file(path), path.string());
+    const fit::PcaFitResult r = store::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000);
+    auto row = std::make_unique<FitRow>();
+    row->template_id = m.template_id;
+    row->positions = r.positions;
+    row->weights = z_scores(m, r.weights);
+    row->rms_mm = 1000 * r.rms_m;
+    row->count = static_cast<std::int64_t>(markers.size());
+    return row;
+  }
+};
+
+class FitScanTable : public ModelTable {
+ public:
+  using ModelTable::ModelTable;
+  std::string name() const override { return "fit_scan"; }
+  std::vector<std::string> columns() const override { return {"mesh BLOB", "weights TEXT", "search_rms_mm REAL", "refined INTEGER"}; }
+  std::vector<std::string> parameters() const override { return {"model", "scan"}; }
+  std::size_t required() const override { return 2; }
+  std::unique_ptr<RowSource> open(const Arguments& a) override {
+    check_named(name(), a, {"refine"});
+    const store::StoredModel& m = model(a);
+    const auto path = c_.resolve(text_argument(name(), a, 1));
+    const bool refine = named_number(name(), a, "refine", 1) != 0;
+    const fit::MarkerlessResult r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine);
+    auto row = std::make_unique<FitRow>();
+    row->template_id = m.template_id;
+    row->positions = r.positions;
+    row->weights = z_scores(m, r.search.weights);
+    row->rms_mm = 1000 * r.search.rms_m;
+    row->count = refine ? 1 : 0;
+    return row;
+  }
+};
+
+// ---- components(model): one row per principal component.
+class ComponentsTable : public ModelTable {
+ public:
+  using ModelTable::ModelTable;
+  std::string name() const override { return "components"; }
+  std::vector<std::string> columns() const override {
+    return {"component INTEGER", "sigma_mm REAL", "variance_share REAL", "cumulative_share REAL"};
+  }
+  std::vector<std::string> parameters() const override { return {"model"}; }
+  std::size_t required() const override { return 1; }
+  std::unique_ptr<RowSource> open(const Arguments& a) override {
+    check_named(name(), a, {});
+    return std::make_unique<Rows>(model(a));
+  }
+
+ private:
+  struct Rows : RowSource {
+    explicit Rows(const store::StoredModel& model) : m(model) {}
+    const store::StoredModel& m;
+    Eigen::Index i = -1;
+    double cumulative = 0;
+    bool next() override {
+      if (++i >= m.model.component_count()) return false;
+      cumulative += m.model.variances(i);
+      return true;
+    }
+    void column(sqlite3_context* ctx, int c) override {
+      const double total = m.model.total_variance > 0 ? m.model.total_variance : 1;
+      if (c == 0) sqlite3_result_int64(ctx, i + 1);
+      // The RMS displacement of a vertex at one standard deviation along the component.
+      else if (c == 1) sqlite3_result_double(ctx, 1000 * std::sqrt(m.model.variances(i) / m.model.vertex_count()));
+      else if (c == 2) sqlite3_result_double(ctx, m.model.variances(i) / total);
+      else sqlite3_result_double(ctx, cumulative / total);
+    }
+  };
+};
+
+}  // namespace
+
+std::vector<std::unique_ptr<TableFunction>> make_model_tables(BodyContext& context) {
+  std::vector<std::unique_ptr<TableFunction>> out;
+  out.push_back(std::make_unique<SynthesizeTable>(context));
+  out.push_back(std::make_unique<EditTable>(context));
+  out.push_back(std::make_unique<FitMarkersTable>(context));
+  out.push_back(std::make_unique<FitScanTable>(context));
+  out.push_back(std::make_unique<ComponentsTable>(context));
+  return out;
+}
+
+}  // namespace bodyspace::query

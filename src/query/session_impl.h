@@ -1,0 +1,272 @@
+// The inside of a query session, shared by the files that run its kinds of statement
+// (session.cpp: SQL and EXPLAIN; model_statements.cpp; export_bodies.cpp).
+#pragma once
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <memory>
+
+#include <sqlite3.h>
+
+#include "common/errors.h"
+#include "common/table.h"
+#include "query/body_context.h"
+#include "query/functions.h"
+#include "query/model_tables.h"
+#include "query/session.h"
+#include "store/database.h"
+
+namespace bodyspace::query {
+namespace detail {
+
+using Clock = std::chrono::steady_clock;
+
+struct Finalizer {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+using Stmt = std::unique_ptr<sqlite3_stmt, Finalizer>;
+
+inline std::vector<std::string> column_names(sqlite3_stmt* s) {
+  std::vector<std::string> out;
+  for (int i = 0; i < sqlite3_column_count(s); ++i) out.emplace_back(sqlite3_column_name(s, i));
+  return out;
+}
+
+inline void read_cells(sqlite3_stmt* s, std::vector<Cell>& cells) {
+  cells.resize(static_cast<std::size_t>(sqlite3_column_count(s)));
+  for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
+    Cell& c = cells[static_cast<std::size_t>(i)];
+    switch (sqlite3_column_type(s, i)) {
+      case SQLITE_INTEGER: c = {Cell::integer, sqlite3_column_int64(s, i), 0, {}}; break;
+      case SQLITE_FLOAT: c = {Cell::real, 0, sqlite3_column_double(s, i), {}}; break;
+      case SQLITE_TEXT: {
+        const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
+        c = {Cell::text, 0, 0, std::string_view(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i)))};
+        break;
+      }
+      case SQLITE_BLOB: {
+        const auto* b = static_cast<const char*>(sqlite3_column_blob(s, i));
+        c = {Cell::blob, 0, 0, std::string_view(b, static_cast<std::size_t>(sqlite3_column_bytes(s, i)))};
+        break;
+      }
+      default: c = {}; break;
+    }
+  }
+}
+
+// A sink that keeps rows of text for EXPLAIN and statement summaries.
+inline void emit(ResultSink& sink, const std::vector<std::string>& columns, const std::vector<std::vector<std::string>>& rows) {
+  sink.begin(columns);
+  std::vector<Cell> cells;
+  for (const auto& r : rows) {
+    cells.clear();
+    for (const auto& v : r) {
+      // Counts and shares go out as numbers (JSON gets 20, not "20").
+      char* end = nullptr;
+      const long long i = v.empty() ? 0 : std::strtoll(v.c_str(), &end, 10);
+      if (!v.empty() && end && *end == '\0') {
+        cells.push_back({Cell::integer, i, 0, {}});
+        continue;
+      }
+      const double d = v.empty() ? 0 : std::strtod(v.c_str(), &end);
+      if (!v.empty() && end && *end == '\0' && v.find_first_not_of("0123456789.-") == std::string::npos) cells.push_back({Cell::real, 0, d, {}});
+      else cells.push_back({Cell::text, 0, 0, v});
+    }
+    sink.row(cells);
+  }
+  sink.end();
+}
+
+inline const char* const kReadablePragmas[] = {"table_info", "table_xinfo", "table_list", "index_list", "index_info", "index_xinfo",
+                                         "foreign_key_list", "user_version", "application_id", "schema_version", "page_count",
+                                         "page_size", "freelist_count", "encoding", "collation_list", "function_list",
+                                         "module_list", "pragma_list", "compile_options", "database_list", "data_version"};
+
+}  // namespace detail
+
+using namespace detail;
+
+struct Session::Impl {
+  SessionOptions options;
+  store::Connection db;
+  BodyContext context;
+  std::vector<std::unique_ptr<TableFunction>> tables;
+  std::string denied;  // why the authorizer refused, for the error message
+  Clock::time_point deadline{};
+  bool limited = false, timed_out = false;
+
+  Impl(const std::filesystem::path& path, SessionOptions o)
+      : options(std::move(o)), db(store::open_database(path, false)), context(db) {
+    context.base_dir = options.base_dir;
+    context.max_synthesize = options.max_synthesize;
+    sqlite3* h = db.handle();
+    sqlite3_limit(h, SQLITE_LIMIT_ATTACHED, 0);
+    sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
+    sqlite3_db_config(h, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+    register_functions(h, context);
+    sqlite3_create_function_v2(h, "_stored_mesh", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, this, &stored_mesh, nullptr,
+                               nullptr, nullptr);
+    tables = make_model_tables(context);
+    for (auto& t : tables) register_table_function(h, *t);
+    // `bodies` with a `mesh` column (the stored blob, decoded only where a function reads it):
+    // a temporary view of this connection, so that the file stays an ordinary database.
+    db.exec("CREATE TEMP VIEW bodies AS SELECT b.*, _stored_mesh(b.template_id, f.positions) AS mesh "
+            "FROM main.bodies b JOIN main.fits f ON f.id = b.fit_id",
+            "adding the mesh column");
+    sqlite3_set_authorizer(h, &authorize, this);
+    sqlite3_progress_handler(h, 10000, &progress, this);
+  }
+
+  static void stored_mesh(sqlite3_context* ctx, int, sqlite3_value** argv) {
+    auto* self = static_cast<Impl*>(sqlite3_user_data(ctx));
+    try {
+      const std::int64_t tmpl = sqlite3_value_int64(argv[0]);
+      const auto n = static_cast<std::uint32_t>(self->context.template_record(tmpl).rest_positions.rows());
+      const auto bytes = static_cast<std::size_t>(sqlite3_value_bytes(argv[1]));
+      char* out = static_cast<char*>(sqlite3_malloc64(kMeshHeaderBytes + bytes));
+      if (!out) return sqlite3_result_error_nomem(ctx);
+      write_mesh_header({MeshEncoding::stored_fit, tmpl, n}, out);
+      if (bytes) std::memcpy(out + kMeshHeaderBytes, sqlite3_value_blob(argv[1]), bytes);
+      sqlite3_result_blob64(ctx, out, kMeshHeaderBytes + bytes, sqlite3_free);
+    } catch (const std::exception& e) {
+      sqlite3_result_error(ctx, e.what(), -1);
+    }
+  }
+
+  static int authorize(void* user, int action, const char* a, const char* b, const char*, const char*) {
+    auto* self = static_cast<Impl*>(user);
+    switch (action) {
+      case SQLITE_SELECT:
+      case SQLITE_READ:
+      case SQLITE_RECURSIVE:
+        return SQLITE_OK;
+      case SQLITE_FUNCTION:
+        if (b && std::strcmp(b, "load_extension") == 0) {
+          self->denied = "load_extension() is not allowed";
+          return SQLITE_DENY;
+        }
+        return SQLITE_OK;
+      case SQLITE_PRAGMA: {
+        const std::string name = a ? a : "";
+        for (const char* p : kReadablePragmas)
+          if (name == p && (!b || std::strstr(name.c_str(), "info") || std::strstr(name.c_str(), "list"))) return SQLITE_OK;
+        self->denied = "PRAGMA " + name + (b ? " with a value" : "") + " is not allowed (pragmas that read are: table_info, index_list, user_version, ...)";
+        return SQLITE_DENY;
+      }
+      case SQLITE_ATTACH:
+      case SQLITE_DETACH:
+        self->denied = "ATTACH and DETACH are not allowed: a session queries one database";
+        return SQLITE_DENY;
+      default:
+        // SQLite compiles the declaration of every table function it connects (json_each,
+        // pragma_table_info, synthesize, ...) under the authorizer too, as an UPDATE of the
+        // schema table; it writes nothing (the connection is read-only, and defensive).
+        if (action == SQLITE_UPDATE && a && (std::strcmp(a, "sqlite_master") == 0 || std::strcmp(a, "sqlite_temp_master") == 0))
+          return SQLITE_OK;
+        self->denied =
+            "statements that change the database are not allowed here (only SELECT, and CREATE MODEL, DROP MODEL, EXPORT); "
+            "bodies enter with `bodyspace import`";
+        return SQLITE_DENY;
+    }
+  }
+
+  static int progress(void* user) {
+    auto* self = static_cast<Impl*>(user);
+    if (self->limited && Clock::now() > self->deadline) {
+      self->timed_out = true;
+      return 1;
+    }
+    return 0;
+  }
+
+  void start_clock() {
+    timed_out = false;
+    limited = options.max_seconds > 0;
+    if (limited) deadline = Clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(options.max_seconds * 1e6));
+  }
+
+  // Compiles one statement. Errors point into the source through the SQL's map.
+  Stmt prepare(const SqlText& sql, const Source& src, std::size_t statement_at) {
+    sqlite3_stmt* raw = nullptr;
+    const char* tail = nullptr;
+    denied.clear();
+    const int rc = sqlite3_prepare_v2(db.handle(), sql.sql().c_str(), static_cast<int>(sql.sql().size()), &raw, &tail);
+    Stmt st(raw);
+    if (rc != SQLITE_OK) {
+      const int off = sqlite3_error_offset(db.handle());
+      const std::size_t at = off >= 0 ? sql.source_offset(static_cast<std::size_t>(off)) : statement_at;
+      std::string message = !denied.empty() ? denied : sqlite3_errmsg(db.handle());
+      if (message == "incomplete input") {
+        // SQLite reached the end still expecting more: point there.
+        throw_at(src, sql.source_offset(sql.sql().size() - 1) + 1, "the statement ends too early (incomplete input)");
+      }
+      throw_at(src, at, message);
+    }
+    if (!st) throw_at(src, statement_at, "an empty statement");
+    for (const char* p = tail; p && *p; ++p)
+      if (!std::isspace(static_cast<unsigned char>(*p)))
+        throw_at(src, sql.source_offset(static_cast<std::size_t>(tail - sql.sql().c_str())), "only one statement at a time");
+    if (!sqlite3_stmt_readonly(st.get())) throw_at(src, statement_at, "only statements that read run here");
+    return st;
+  }
+
+  // Steps to the next row; false when done. Errors name the statement's start.
+  bool step(sqlite3_stmt* st, const Source& src, std::size_t statement_at) {
+    const int rc = sqlite3_step(st);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    if (timed_out || rc == SQLITE_INTERRUPT)
+      throw_at(src, statement_at, "the statement ran past its time limit of " + fixed(options.max_seconds, 0) + " s (--max-seconds)");
+    throw_at(src, statement_at, sqlite3_errmsg(db.handle()));
+  }
+
+  void run_sql(const SqlText& sql, const Source& src, std::size_t at, ResultSink& sink) {
+    Stmt st = prepare(sql, src, at);
+    // The header goes out with the first row (or at the end): a statement that fails
+    // before it has a row prints the error alone.
+    bool begun = false;
+    std::vector<Cell> cells;
+    std::int64_t rows = 0;
+    while (step(st.get(), src, at)) {
+      if (!begun) sink.begin(column_names(st.get())), begun = true;
+      if (options.max_rows > 0 && ++rows > options.max_rows)
+        throw_at(src, at, "the result has more than " + std::to_string(options.max_rows) + " rows (--max-rows)");
+      read_cells(st.get(), cells);
+      sink.row(cells);
+    }
+    if (!begun) sink.begin(column_names(st.get()));
+    sink.end();
+  }
+
+  std::vector<std::vector<std::string>> query_plan(const SqlText& sql, const Source& src, std::size_t at) {
+    Stmt st = prepare(sql, src, at);  // checks it first
+    SqlText explain;
+    explain.append("EXPLAIN QUERY PLAN ", at, false);
+    explain.append(sql);
+    sqlite3_stmt* raw = nullptr;
+    if (sqlite3_prepare_v2(db.handle(), explain.sql().c_str(), -1, &raw, nullptr) != SQLITE_OK) throw_at(src, at, sqlite3_errmsg(db.handle()));
+    Stmt plan(raw);
+    std::vector<std::vector<std::string>> rows;
+    std::map<int, int> depth;
+    while (step(plan.get(), src, at)) {
+      const int id = sqlite3_column_int(plan.get(), 0), parent = sqlite3_column_int(plan.get(), 1);
+      depth[id] = depth.count(parent) ? depth[parent] + 1 : 1;
+      rows.push_back({std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.get(), 3))});
+    }
+    return rows;
+  }
+
+  void explain(const ParsedStatement& ps, const Source& src, ResultSink& sink);
+  void create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
+  void drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only);
+  void export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
+  bool model_exists(const std::string& name) {
+    store::Statement st = db.prepare("SELECT count(*) FROM models WHERE name = ?");
+    st.bind(1, name);
+    st.step();
+    return st.int64(0) > 0;
+  }
+  SqlText member_query(const CreateModel& c, const Source& src, std::size_t at, bool& has_fit_id);
+};
+
+}  // namespace bodyspace::query

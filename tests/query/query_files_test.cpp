@@ -1,0 +1,160 @@
+// The data-driven query tests: tests/queries/*.test, in the spirit of SQLite's sqllogictest.
+//
+// A file is a list of records separated by blank lines; '#' lines are comments.
+//   query table|csv|json     a script (statements, dot commands); after '----', exactly
+//                            what it prints
+//   error                    a script that must fail; after '----', lines that must appear
+//                            in its output, in that order
+//   contains table|csv|json   a script that must succeed; after '----', lines that must
+//                            appear in its output, in that order (for query plans)
+//   statement ok             a script that must succeed (its output is not checked)
+//   files DIR                after '----', the names of the files in DIR, sorted
+//   missing PATH             PATH must not exist
+//   limits NAME=VALUE ...    reopens the session with limits (max_seconds, max_rows,
+//                            max_synthesize)
+// A file whose first line is '# requires: scan' gets the fixture's virtual scan.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "common/file_util.h"
+#include "query_fixture.h"
+
+using namespace bodyspace;
+
+namespace {
+
+struct Record {
+  int line = 0;
+  std::string directive;
+  std::vector<std::string> input, expected;
+};
+
+std::vector<Record> parse_records(const std::string& text) {
+  std::vector<Record> out;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  Record cur;
+  bool in_expected = false;
+  auto flush = [&] {
+    if (!cur.directive.empty()) out.push_back(cur);
+    cur = Record{};
+    in_expected = false;
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) {
+      flush();
+      continue;
+    }
+    if (cur.directive.empty()) {
+      if (line[0] == '#') continue;
+      cur.directive = line;
+      cur.line = number;
+      continue;
+    }
+    if (line == "----" && !in_expected) {
+      in_expected = true;
+      continue;
+    }
+    (in_expected ? cur.expected : cur.input).push_back(line);
+  }
+  flush();
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string s;
+  for (const auto& l : lines) s += l + "\n";
+  return s;
+}
+
+void run_file(const std::string& name) {
+  const std::filesystem::path file = std::filesystem::path(BODYSPACE_SOURCE_DIR) / "tests" / "queries" / name;
+  const std::string text = read_file(file);
+  const bool scan = text.rfind("# requires: scan", 0) == 0;
+  test::QueryFixture fixture(scan);
+  query::SessionOptions options;
+  options.base_dir = fixture.dir();
+  auto session = std::make_unique<query::Session>(fixture.database(), options);
+  for (const Record& r : parse_records(text)) {
+    INFO(name << ":" << r.line << ": " << r.directive << "\n" << joined(r.input));
+    const std::string script = joined(r.input);
+    std::istringstream words(r.directive);
+    std::string kind, arg;
+    words >> kind >> arg;
+    if (kind == "query") {
+      const auto got = test::run_query_script(*session, script, query::parse_output_format(arg));
+      CHECK_FALSE(got.failed);
+      CHECK(got.text == joined(r.expected));
+    } else if (kind == "error" || kind == "contains") {
+      const auto got = test::run_query_script(*session, script, kind == "error" ? query::OutputFormat::csv : query::parse_output_format(arg));
+      CHECK(got.failed == (kind == "error"));
+      std::size_t at = 0;
+      for (const auto& want : r.expected) {
+        INFO("expected line: " << want << "\nin:\n" << got.text);
+        const auto found = got.text.find(want, at);
+        CHECK(found != std::string::npos);
+        if (found != std::string::npos) at = found + want.size();
+      }
+    } else if (kind == "statement") {
+      const auto got = test::run_query_script(*session, script, query::OutputFormat::csv);
+      INFO(got.text);
+      CHECK_FALSE(got.failed);
+    } else if (kind == "files") {
+      std::vector<std::string> names;
+      if (std::filesystem::exists(fixture.dir() / arg))
+        for (const auto& e : std::filesystem::directory_iterator(fixture.dir() / arg)) names.push_back(e.path().filename().string());
+      std::sort(names.begin(), names.end());
+      CHECK(joined(names) == joined(r.expected));
+    } else if (kind == "missing") {
+      CHECK_FALSE(std::filesystem::exists(fixture.dir() / arg));
+    } else if (kind == "limits") {
+      query::SessionOptions o = options;
+      std::string setting = arg;
+      do {
+        const auto eq = setting.find('=');
+        REQUIRE(eq != std::string::npos);
+        const std::string key = setting.substr(0, eq);
+        const double v = std::stod(setting.substr(eq + 1));
+        if (key == "max_seconds") o.max_seconds = v;
+        else if (key == "max_rows") o.max_rows = static_cast<std::int64_t>(v);
+        else if (key == "max_synthesize") o.max_synthesize = static_cast<std::int64_t>(v);
+        else FAIL("unknown limit " << key);
+      } while (words >> setting);
+      session.reset();
+      session = std::make_unique<query::Session>(fixture.database(), o);
+    } else {
+      FAIL("unknown directive '" << r.directive << "'");
+    }
+  }
+}
+
+// One test case a file, so that ctest runs them side by side.
+const char* const kFiles[] = {"catalogue.test", "functions.test", "models.test", "synthesis.test",
+                              "fitting.test",   "export.test",    "safety.test", "shell.test"};
+
+}  // namespace
+
+TEST_CASE("query files: every tests/queries/*.test is listed here", "[query]") {
+  std::vector<std::string> found;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(BODYSPACE_SOURCE_DIR) / "tests" / "queries"))
+    if (e.path().extension() == ".test") found.push_back(e.path().filename().string());
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> listed(std::begin(kFiles), std::end(kFiles));
+  std::sort(listed.begin(), listed.end());
+  CHECK(found == listed);
+}
+
+TEST_CASE("query file: catalogue.test", "[query]") { run_file("catalogue.test"); }
+TEST_CASE("query file: functions.test", "[query]") { run_file("functions.test"); }
+TEST_CASE("query file: models.test", "[query]") { run_file("models.test"); }
+TEST_CASE("query file: synthesis.test", "[query]") { run_file("synthesis.test"); }
+TEST_CASE("query file: fitting.test", "[query]") { run_file("fitting.test"); }
+TEST_CASE("query file: export.test", "[query]") { run_file("export.test"); }
+TEST_CASE("query file: safety.test", "[query]") { run_file("safety.test"); }
+TEST_CASE("query file: shell.test", "[query]") { run_file("shell.test"); }
