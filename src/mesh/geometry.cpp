@@ -59,6 +59,10 @@ Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles
 }
 
 double enclosed_volume(const Points& positions, const Triangles& triangles) {
+  return enclosed_volume(positions, triangles, boundary_loops(triangles, static_cast<int>(positions.rows())));
+}
+
+double enclosed_volume(const Points& positions, const Triangles& triangles, const std::vector<std::vector<int>>& boundary) {
   // Divergence theorem: V = 1/6 sum over triangles of a . (b x c), taken about the
   // centroid so that large coordinates do not cost precision.
   const Eigen::Vector3d origin = positions.rows() ? Eigen::Vector3d(positions.colwise().mean().transpose())
@@ -72,7 +76,7 @@ double enclosed_volume(const Points& positions, const Triangles& triangles) {
                          row3(positions, triangles(f, 2)));
   // A boundary loop runs along the boundary half-edges, which are oriented like their
   // faces; the cap must run the other way to close the surface consistently.
-  for (const std::vector<int>& loop : boundary_loops(triangles, static_cast<int>(positions.rows()))) {
+  for (const std::vector<int>& loop : boundary) {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int v : loop) centre += row3(positions, v);
     centre /= static_cast<double>(loop.size());

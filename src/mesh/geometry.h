@@ -1,6 +1,7 @@
 // Differential and integral geometry of a triangle mesh: normals, areas, enclosed volume,
 // bounding boxes, and the closest point on a triangle (the kernel of every closest-point query).
 #pragma once
+#include <vector>
 #include <Eigen/Core>
 
 #include "mesh/mesh.h"
@@ -23,6 +24,9 @@ Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles
 /// centroid first (so a body open at the eyes and mouth, or a scan with holes, still has
 /// a volume). Positive for outward-oriented surfaces.
 double enclosed_volume(const Points& positions, const Triangles& triangles);
+/// The same with the boundary loops known (boundary_loops of the triangles): for many bodies
+/// of one template, where finding the loops each time would cost more than the volume.
+double enclosed_volume(const Points& positions, const Triangles& triangles, const std::vector<std::vector<int>>& boundary);
 
 struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();

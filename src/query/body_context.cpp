@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "common/errors.h"
+#include "mesh/topology.h"
 
 namespace bodyspace::query {
 
@@ -30,6 +31,15 @@ const mesh::Points& BodyContext::positions(std::string_view value, const std::st
   codecs_.codec(h.template_id).decode(payload, slot.positions, what);
   slot.key = std::move(key);
   return slot.positions;
+}
+
+const std::vector<std::vector<int>>& BodyContext::boundary_loops(std::int64_t template_id) {
+  auto it = loops_.find(template_id);
+  if (it == loops_.end()) {
+    const auto& t = template_record(template_id);
+    it = loops_.emplace(template_id, mesh::boundary_loops(t.triangles, static_cast<int>(t.rest_positions.rows()))).first;
+  }
+  return it->second;
 }
 
 const store::StoredModel& BodyContext::model(const std::string& name) {

@@ -33,6 +33,9 @@ class BodyContext {
   /// \throw Error(database) naming the template when there is none.
   const store::TemplateRecord& template_record(std::int64_t id) { return codecs_.template_record(id); }
 
+  /// The template's boundary loops (holes at eyes and mouth, capped by volume()), found once.
+  const std::vector<std::vector<int>>& boundary_loops(std::int64_t template_id);
+
   /// The positions of a mesh value; `what` names it in errors ("stature(): argument 1").
   /// The reference stays valid until the next call.
   const mesh::Points& positions(std::string_view value, const std::string& what, MeshHeader* header = nullptr);
@@ -46,6 +49,7 @@ class BodyContext {
   const store::Connection& db_;
   store::CodecCache codecs_;
   std::map<std::string, std::unique_ptr<store::StoredModel>> models_;
+  std::map<std::int64_t, std::vector<std::vector<int>>> loops_;
   // The last stored fits decoded, keyed by their codec header (which holds a checksum).
   struct Decoded {
     std::string key;

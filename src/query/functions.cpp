@@ -104,7 +104,8 @@ const std::vector<Registration>& registrations() {
       {"volume", 1, true,
        [](const Call& c) {
          const auto& t = c.template_of(0);
-         c.result(mesh::enclosed_volume(c.positions(0), t.triangles));
+         const auto& loops = c.context().boundary_loops(c.template_id(0));
+         c.result(mesh::enclosed_volume(c.positions(0), t.triangles, loops));
        }},
       {"weight_estimate", 1, true,
        [](const Call& c) {

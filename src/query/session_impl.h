@@ -194,7 +194,8 @@ struct Session::Impl {
     Stmt st(raw);
     if (rc != SQLITE_OK) {
       const int off = sqlite3_error_offset(db.handle());
-      const std::size_t at = off >= 0 ? sql.source_offset(static_cast<std::size_t>(off)) : statement_at;
+      std::size_t at = off >= 0 ? sql.source_offset(static_cast<std::size_t>(off)) : statement_at;
+      if (off < 0) at = guess_offset(sql, sqlite3_errmsg(db.handle()), statement_at);
       std::string message = !denied.empty() ? denied : sqlite3_errmsg(db.handle());
       if (message == "incomplete input") {
         // SQLite reached the end still expecting more: point there.
@@ -208,6 +209,20 @@ struct Session::Impl {
         throw_at(src, sql.source_offset(static_cast<std::size_t>(tail - sql.sql().c_str())), "only one statement at a time");
     if (!sqlite3_stmt_readonly(st.get())) throw_at(src, statement_at, "only statements that read run here");
     return st;
+  }
+
+  // SQLite gives no offset for some errors ("no such table: x"): point at the name's first
+  // appearance as a word in the statement, if there is one.
+  static std::size_t guess_offset(const SqlText& sql, const std::string& message, std::size_t fallback) {
+    const auto colon = message.rfind(": ");
+    if (message.rfind("no such ", 0) != 0 || colon == std::string::npos) return fallback;
+    std::string name = message.substr(colon + 2);
+    if (const auto dot = name.rfind('.'); dot != std::string::npos) name = name.substr(dot + 1);
+    const std::string& text = sql.sql();
+    auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1))
+      if ((at == 0 || !word(text[at - 1])) && (at + name.size() >= text.size() || !word(text[at + name.size()]))) return sql.source_offset(at);
+    return fallback;
   }
 
   // Steps to the next row; false when done. Errors name the statement's start.

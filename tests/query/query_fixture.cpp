@@ -20,11 +20,12 @@ QueryFixture::QueryFixture(bool with_scan) {
   }
 }
 
-QueryOutput run_query_script(query::Session& session, const std::string& text, query::OutputFormat format) {
+QueryOutput run_query_script(query::Session& session, const std::string& text, query::OutputFormat format,
+                             const std::string& source_name) {
   std::ostringstream out, err;
   query::Shell shell(session, format, out, err);
   QueryOutput r;
-  r.failed = !shell.run_script(query::Source(text, "<test>"));
+  r.failed = !shell.run_script(query::Source(text, source_name));
   r.text = out.str() + err.str();
   return r;
 }

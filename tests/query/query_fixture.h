@@ -27,6 +27,8 @@ struct QueryOutput {
   bool failed = false;
 };
 /// Runs `text` as a script (statements and dot commands) in `format`.
-QueryOutput run_query_script(query::Session& session, const std::string& text, query::OutputFormat format);
+/// `source_name` is what errors call the text.
+QueryOutput run_query_script(query::Session& session, const std::string& text, query::OutputFormat format,
+                             const std::string& source_name = "<test>");
 
 }  // namespace bodyspace::test
