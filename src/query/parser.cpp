@@ -114,7 +114,7 @@ class Rewriter {
           out.append(", ", t_[b].begin, false);
         }
         check_unique(a, args);
-        out.append(sql_string(t_[b].value) + ", ", t_[b].begin, false);
+        out.append(sql_string(t_[b].value) + ",", t_[b].begin, false);  // the value brings its own space
         range(b + 2, e, out);
         named = true;
       } else {

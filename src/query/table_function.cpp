@@ -111,6 +111,16 @@ int filter(sqlite3_vtab_cursor* cur, int, const char*, int argc, sqlite3_value**
     std::vector<SqlValue> values;
     for (int i = 0; i < argc; ++i) values.push_back(SqlValue::from(argv[i]));
     Arguments args = split_arguments(std::move(values));
+    // Parameters may also be named (synthesize('m', 10, seed => 3)), in their order.
+    const auto params = t->function->parameters();
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const auto it = args.named.find(params[i]);
+      if (it == args.named.end()) continue;
+      if (i < args.positional.size()) throw_usage(t->function->name() + "(): " + params[i] + " is given twice");
+      if (i > args.positional.size()) throw_usage(t->function->name() + "(): " + params[i] + " is named, but the arguments before it are missing");
+      args.positional.push_back(it->second);
+      args.named.erase(it);
+    }
     if (args.positional.size() > t->function->parameters().size() || args.positional.size() < t->function->required())
       throw_usage(t->function->name() + "() was given " + std::to_string(args.positional.size()) +
                   " positional arguments: " + t->function->signature());

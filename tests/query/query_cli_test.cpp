@@ -2,6 +2,7 @@
 // output formats, exit codes, and the files it refuses.
 #include <catch2/catch.hpp>
 
+#include "common/file_util.h"
 #include "helpers.h"
 #include "query_fixture.h"
 
@@ -31,6 +32,13 @@ TEST_CASE("bodyspace query: argument, file and stdin; formats; errors exit non-z
   const auto piped = test::run_cli("query " + db + " < " + (fixture.dir() / "script.sql").string());
   CHECK(piped.code != 0);  // the model exists now: the script stops at its first statement
   CHECK_THAT(piped.output, Contains("<stdin>:2:14: a model named 'm' exists"));
+
+  // .output sends results to a file, and back.
+  test::write_text(fixture.dir() / "to-file.sql", ".output " + (fixture.dir() / "result.csv").string() +
+                                                      "\nSELECT count(*) AS n FROM bodies;\n.output\nSELECT 'back' AS here;\n");
+  const auto redirected = test::run_cli("query " + db + " --file " + (fixture.dir() / "to-file.sql").string());
+  CHECK(redirected.output == "here\nback\n");
+  CHECK(read_file(fixture.dir() / "result.csv") == "n\n20\n");
 
   const auto bad = test::run_cli("query " + db + " \"SELECT * FROM nowhere\"");
   CHECK(bad.code == 1);
