@@ -66,6 +66,8 @@ bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" landmarks
                      "${CMAKE_SOURCE_DIR}/data/landmarks.csv")
 bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp" landmark_rules_csv
                      "${CMAKE_SOURCE_DIR}/data/landmark_rules.csv")
+bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp" joint_regressor_csv
+                     "${CMAKE_SOURCE_DIR}/data/joint_regressor.csv")
 
 # The database migrations, compiled in (in name order) so that a binary always carries the
 # schema it writes.
@@ -85,6 +87,7 @@ add_library(bodyspace_core STATIC
   ${BODYSPACE_CORE_SOURCES}
   "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp"
   "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp"
+  "${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp"
   "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
 target_include_directories(bodyspace_core PUBLIC "${CMAKE_SOURCE_DIR}/src")
 target_include_directories(bodyspace_core SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}" "${EDIT_INCLUDE_DIR}")

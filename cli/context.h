@@ -42,5 +42,7 @@ void attach_import(CLI::App& sub, Context& ctx);
 void attach_export(CLI::App& sub, Context& ctx);
 void attach_model(CLI::App& sub, Context& ctx);
 void attach_query(CLI::App& sub, Context& ctx);
+void attach_skeleton(CLI::App& sub, Context& ctx);
+void attach_repose(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

@@ -30,6 +30,8 @@ const Command kCommands[] = {
     {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
     {"model", "PCA shape models: build, list, show, drop, synthesize, edit, fit-markers, fit-scan, morph, evaluate", attach_model},
     {"query", "SQL over the shape database, with model statements and body functions (a shell on a terminal)", attach_query},
+    {"skeleton", "Skeleton transfer: learn the joint regressor, or give the joints of a body", attach_skeleton},
+    {"repose", "Pose a body with the template's skeleton and skin weights (BVH poses)", attach_repose},
 };
 }  // namespace
 

@@ -96,7 +96,7 @@ Person draw_person(const PopulationOptions& options, int index) {
   return p;
 }
 
-mesh::Points realise_person(MakeHuman& model, Person& person) {
+mesh::Points realise_person(MakeHuman& model, Person& person, ComposedBody* rest) {
   std::vector<LocalTarget> locals;
   const auto& mods = population_modifiers();
   for (size_t k = 0; k < mods.size(); ++k) {
@@ -127,6 +127,7 @@ mesh::Points realise_person(MakeHuman& model, Person& person) {
   solve(&MacroParameters::height, person.target_stature_m, stature);
   ComposedBody body = model.compose(person.macro, locals);
   person.measured = measure(model.body_positions(body.full), triangles);
+  if (rest) *rest = body;
   mesh::Points positions;
   if (!person.pose.empty()) {
     const Skeleton& sk = model.skeleton();

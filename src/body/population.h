@@ -57,7 +57,9 @@ Person draw_person(const PopulationOptions& options, int index);
 /// solves macro.height and macro.weight so that the rest-pose body meets the drawn stature
 /// and BMI (MakeHuman's targets are piecewise linear in each parameter, so a secant step
 /// per side of 0.5 lands within millimetres), and fills person.measured from the rest pose.
-mesh::Points realise_person(MakeHuman& model, Person& person);
+/// `rest` (optional) receives the composed body in rest pose: all base-mesh vertices and
+/// its bones, for the joints of the person.
+mesh::Points realise_person(MakeHuman& model, Person& person, ComposedBody* rest = nullptr);
 
 /// Generates the population into `out_dir`: bodies/<id>.ply (binary PLY, template
 /// topology), demographics.csv, manifest.csv (the same, ready for `bodyspace import`) and

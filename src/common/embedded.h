@@ -7,4 +7,6 @@ namespace bodyspace::embedded {
 std::string_view landmarks_csv();
 /// data/landmark_rules.csv: the rules that derive data/landmarks.csv from the template.
 std::string_view landmark_rules_csv();
+/// data/joint_regressor.csv: joints as weighted template vertices (joint,vertex,weight).
+std::string_view joint_regressor_csv();
 }  // namespace bodyspace::embedded
