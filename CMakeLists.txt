@@ -46,6 +46,8 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 # libedit (BSD licence) gives the query shell line editing and history; no CMake package.
 find_library(EDIT_LIBRARY edit REQUIRED)
 find_path(EDIT_INCLUDE_DIR editline/readline.h REQUIRED)
+# tinygltf (Debian's libtinygltf-dev: a shared library with a CMake package) writes .glb.
+find_package(TinyGLTF REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
@@ -98,7 +100,7 @@ target_compile_definitions(bodyspace_core PRIVATE
   _USE_MATH_DEFINES)
 target_link_libraries(bodyspace_core
   PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES} ${EDIT_LIBRARY})
+  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES} ${EDIT_LIBRARY} TinyGLTF::TinyGLTF)
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})

@@ -44,5 +44,7 @@ void attach_model(CLI::App& sub, Context& ctx);
 void attach_query(CLI::App& sub, Context& ctx);
 void attach_skeleton(CLI::App& sub, Context& ctx);
 void attach_repose(CLI::App& sub, Context& ctx);
+void attach_convert(CLI::App& sub, Context& ctx);
+void attach_texture_transfer(CLI::App& sub, Context& ctx);
 
 }  // namespace bodyspace::cli

@@ -32,6 +32,8 @@ const Command kCommands[] = {
     {"query", "SQL over the shape database, with model statements and body functions (a shell on a terminal)", attach_query},
     {"skeleton", "Skeleton transfer: learn the joint regressor, or give the joints of a body", attach_skeleton},
     {"repose", "Pose a body with the template's skeleton and skin weights (BVH poses)", attach_repose},
+    {"convert", "Convert a body file; .glb gets the skeleton, skin weights and texture, ready to animate", attach_convert},
+    {"texture-transfer", "A scan's colours onto its fitted body (per vertex, and baked into the template's UV space)", attach_texture_transfer},
 };
 }  // namespace
 

@@ -40,7 +40,9 @@ Image read_png(const std::filesystem::path& path) {
   return out;
 }
 
-void write_png(const Image& image, const std::filesystem::path& path) {
+void write_png(const Image& image, const std::filesystem::path& path) { write_file_atomic(path, encode_png(image, path.string())); }
+
+std::string encode_png(const Image& image, const std::string& what) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) throw_internal("libpng could not start");
@@ -49,7 +51,7 @@ void write_png(const Image& image, const std::filesystem::path& path) {
   // the writes below except `bytes`, which outlives the jump target.
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_write_struct(&png, &info);
-    throw_input(path.string() + ": PNG encoding failed");
+    throw_input(what + ": PNG encoding failed");
   }
   png_set_write_fn(
       png, &bytes,
@@ -64,7 +66,7 @@ void write_png(const Image& image, const std::filesystem::path& path) {
     png_write_row(png, reinterpret_cast<png_const_bytep>(&image.at(0, y)));
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  write_file_atomic(path, bytes);
+  return bytes;
 }
 
 }  // namespace bodyspace

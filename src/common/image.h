@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace bodyspace {
@@ -32,5 +33,7 @@ Image read_png(const std::filesystem::path& path);
 /// Writes `image` as an 8-bit RGB PNG, atomically.
 /// \throw Error(input) naming the file when it cannot be written.
 void write_png(const Image& image, const std::filesystem::path& path);
+/// The PNG file's bytes; `what` names it in errors.
+std::string encode_png(const Image& image, const std::string& what);
 
 }  // namespace bodyspace
