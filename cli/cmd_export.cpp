@@ -5,10 +5,11 @@
 #include "context.h"
 #include "store/database.h"
 #include "store/export.h"
+#include "transfer/gltf_export.h"
 
 namespace bodyspace::cli {
 
-void attach_export(CLI::App& sub, Context& /*ctx*/) {
+void attach_export(CLI::App& sub, Context& ctx) {
   static std::string path, subject, where, out, format = "ply";
   static bool all = false;
   sub.add_option("DB", path, "The database")->required();
@@ -16,11 +17,19 @@ void attach_export(CLI::App& sub, Context& /*ctx*/) {
   sub.add_option("--where", where, "An SQL condition over the bodies view (e.g. \"sex = 'F' AND height_m > 1.7\"); --out is a folder");
   sub.add_flag("--all", all, "Every subject; --out is a folder");
   sub.add_option("--format", format, "File format for a selection")->check(CLI::IsMember({"ply", "obj", "drc"}))->capture_default_str();
-  sub.add_option("--out,-o", out, "Output file (one subject) or folder (a selection)")->required();
-  sub.callback([] {
+  sub.add_option("--out,-o", out, "Output file (one subject: .ply, .obj, .drc, or .glb with skeleton and skin) or folder (a selection)")
+      ->required();
+  sub.callback([&ctx] {
     const int modes = !subject.empty() + !where.empty() + all;
     if (modes != 1) throw_usage("give exactly one of --subject, --where and --all");
     const store::Connection db = store::open_database(path, false);
+    if (!subject.empty() && std::filesystem::path(out).extension() == ".glb") {
+      store::CodecCache codecs(db);
+      const mesh::Mesh body = store::subject_body(db, codecs, subject);
+      transfer::write_glb(transfer::makehuman_gltf_body(ctx.model(), body.positions), out);
+      std::cout << "wrote " << out << " (skinned: " << ctx.model().skeleton().bones.size() << " joints)\n";
+      return;
+    }
     if (!subject.empty()) {
       store::export_subject(db, subject, out);
       std::cout << "wrote " << out << "\n";

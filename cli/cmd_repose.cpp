@@ -21,10 +21,13 @@ void attach_repose(CLI::App& app, Context& ctx) {
     body::MakeHuman& model = ctx.model();
     mesh::Mesh m = mesh::read_mesh(body_file);
     const transfer::Pose pose = transfer::read_bvh(pose_file, frame);
-    m.positions = transfer::repose(m.positions, pose, pose_file, model.skeleton(), model.skin_weights(), transfer::default_joint_regressor());
     m.triangles = model.body_template().mesh.triangles;
+    const transfer::Reposed r = transfer::repose_checked(m.positions, m.triangles, pose, pose_file, model.skeleton(), model.skin_weights(),
+                                                         transfer::default_joint_regressor());
+    m.positions = r.positions;
     mesh::write_mesh(m, out);
-    std::cout << "wrote " << out << " (" << pose.rotations.size() << " bones posed)\n";
+    std::cout << "wrote " << out << " (" << pose.rotations.size() << " bones posed; " << r.inverted << " of " << m.triangles.rows()
+              << " triangles turned inside out by the skinning)\n";
   });
 }
 

@@ -133,8 +133,8 @@ SkinWeights read_skin_weights(const std::filesystem::path& path, const Skeleton&
   return sw;
 }
 
-mesh::Points skin(const Skeleton& skeleton, const SkinWeights& weights, const BonePositions& rest_bones,
-                  const std::vector<Eigen::Matrix3d>& rotations, const mesh::Points& rest) {
+std::vector<Eigen::Affine3d> bone_transforms(const Skeleton& skeleton, const BonePositions& rest_bones,
+                                             const std::vector<Eigen::Matrix3d>& rotations) {
   if (rotations.size() != skeleton.bones.size()) throw_internal("skin: one rotation per bone is needed");
   std::vector<Eigen::Affine3d> global(skeleton.bones.size());
   for (size_t b = 0; b < skeleton.bones.size(); ++b) {
@@ -146,6 +146,12 @@ mesh::Points skin(const Skeleton& skeleton, const SkinWeights& weights, const Bo
     const int p = skeleton.bones[b].parent;
     global[b] = p < 0 ? local : global[static_cast<size_t>(p)] * local;
   }
+  return global;
+}
+
+mesh::Points skin(const Skeleton& skeleton, const SkinWeights& weights, const BonePositions& rest_bones,
+                  const std::vector<Eigen::Matrix3d>& rotations, const mesh::Points& rest) {
+  const std::vector<Eigen::Affine3d> global = bone_transforms(skeleton, rest_bones, rotations);
   mesh::Points posed = rest;
   const int n = std::min(weights.vertex_count(), static_cast<int>(rest.rows()));
   for (int v = 0; v < n; ++v) {

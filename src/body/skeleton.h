@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "mesh/mesh.h"
 
@@ -56,6 +57,10 @@ struct SkinWeights {
 /// vertex. Bones the skeleton lacks are an error.
 /// \throw Error(input) naming the file and the bone or vertex at fault.
 SkinWeights read_skin_weights(const std::filesystem::path& path, const Skeleton& skeleton, int vertex_count);
+
+/// Each bone's motion for the rotations (G_b below), in bone order.
+std::vector<Eigen::Affine3d> bone_transforms(const Skeleton& skeleton, const BonePositions& rest_bones,
+                                             const std::vector<Eigen::Matrix3d>& rotations);
 
 /// Linear blend skinning. Each bone b turns by `rotations[b]` (world axes, rest pose)
 /// about its rest head, after its parent's motion: G_b = G_parent * T(h_b) R_b T(-h_b).

@@ -58,6 +58,18 @@ Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles
   return areas;
 }
 
+int flipped_triangles(const Points& before, const Points& after, const Triangles& triangles) {
+  int flipped = 0;
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    auto normal = [&](const Points& p) {
+      const Eigen::Vector3d a = p.row(triangles(f, 0)).transpose(), b = p.row(triangles(f, 1)).transpose(), c = p.row(triangles(f, 2)).transpose();
+      return Eigen::Vector3d((b - a).cross(c - a));
+    };
+    flipped += normal(before).dot(normal(after)) < 0;
+  }
+  return flipped;
+}
+
 double enclosed_volume(const Points& positions, const Triangles& triangles) {
   return enclosed_volume(positions, triangles, boundary_loops(triangles, static_cast<int>(positions.rows())));
 }

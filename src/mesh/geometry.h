@@ -24,6 +24,9 @@ Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles
 /// centroid first (so a body open at the eyes and mouth, or a scan with holes, still has
 /// a volume). Positive for outward-oriented surfaces.
 double enclosed_volume(const Points& positions, const Triangles& triangles);
+/// Triangles whose normal in `after` points against their normal in `before` (same topology):
+/// the faces a deformation turned inside out.
+int flipped_triangles(const Points& before, const Points& after, const Triangles& triangles);
 /// The same with the boundary loops known (boundary_loops of the triangles): for many bodies
 /// of one template, where finding the loops each time would cost more than the volume.
 double enclosed_volume(const Points& positions, const Triangles& triangles, const std::vector<std::vector<int>>& boundary);

@@ -31,4 +31,36 @@ mesh::Points repose(const mesh::Points& body, const Pose& pose, const std::strin
   return body::skin(skeleton, weights, body_bones(skeleton, regressor, body), rotations, body);
 }
 
+Reposed repose_checked(const mesh::Points& body, const mesh::Triangles& triangles, const Pose& pose, const std::string& source,
+                       const body::Skeleton& skeleton, const body::SkinWeights& weights, const JointRegressor& regressor) {
+  if (body.rows() != regressor.vertex_count)
+    throw_usage("the body has " + std::to_string(body.rows()) + " vertices; the template has " + std::to_string(regressor.vertex_count) +
+                " (only bodies in template topology can be reposed)");
+  const auto rotations = pose_rotations(pose, skeleton, source);
+  const body::BonePositions bones = body_bones(skeleton, regressor, body);
+  Reposed r;
+  r.positions = body::skin(skeleton, weights, bones, rotations, body);
+  const auto global = body::bone_transforms(skeleton, bones, rotations);
+  // The blended linear part at each vertex (what LBS does to a small neighbourhood of it).
+  const auto n = body.rows();
+  std::vector<Eigen::Matrix3d> blend(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
+  for (Eigen::Index v = 0; v < n && v < weights.vertex_count(); ++v) {
+    const int b0 = weights.offsets[static_cast<std::size_t>(v)], b1 = weights.offsets[static_cast<std::size_t>(v) + 1];
+    if (b0 == b1) continue;
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    for (int k = b0; k < b1; ++k) a += weights.weight[static_cast<std::size_t>(k)] * global[static_cast<std::size_t>(weights.bone[static_cast<std::size_t>(k)])].linear();
+    blend[static_cast<std::size_t>(v)] = a;
+  }
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    auto normal = [&](const mesh::Points& p) {
+      const Eigen::Vector3d a = p.row(triangles(f, 0)).transpose(), b = p.row(triangles(f, 1)).transpose(), c = p.row(triangles(f, 2)).transpose();
+      return Eigen::Vector3d((b - a).cross(c - a));
+    };
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k) a += blend[static_cast<std::size_t>(triangles(f, k))];
+    r.inverted += normal(r.positions).dot(a * normal(body)) < 0;
+  }
+  return r;
+}
+
 }  // namespace bodyspace::transfer

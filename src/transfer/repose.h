@@ -17,4 +17,14 @@ body::BonePositions body_bones(const body::Skeleton& skeleton, const JointRegres
 mesh::Points repose(const mesh::Points& body, const Pose& pose, const std::string& source, const body::Skeleton& skeleton,
                     const body::SkinWeights& weights, const JointRegressor& regressor);
 
+/// A reposed body with what it took: the skinning's own count of triangles it turned inside
+/// out (a face is inverted when its posed normal points against its rest normal carried by
+/// the blended motion of its corners, so that a turned limb is not counted).
+struct Reposed {
+  mesh::Points positions;
+  int inverted = 0;
+};
+Reposed repose_checked(const mesh::Points& body, const mesh::Triangles& triangles, const Pose& pose, const std::string& source,
+                       const body::Skeleton& skeleton, const body::SkinWeights& weights, const JointRegressor& regressor);
+
 }  // namespace bodyspace::transfer

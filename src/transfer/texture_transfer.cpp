@@ -22,9 +22,11 @@ VertexColors transfer_scan_colors(const mesh::Points& fitted, const mesh::Triang
   for (Eigen::Index v = 0; v < n; ++v) {
     const spatial::ClosestPoint cp = bvh.closest_point(fitted.row(v).transpose(), max_distance_m);
     if (!cp.found() || cp.on_boundary) continue;
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) c += cp.barycentric(k) * scan.colors.row(scan.triangles(cp.triangle, k)).cast<double>().transpose();
-    for (int k = 0; k < 3; ++k) out.colors(v, k) = static_cast<std::uint8_t>(std::clamp(std::lround(c(k)), 0L, 255L));
+    // The nearest corner's colour, not a blend: a scan's colours are already an average
+    // over its fused samples, and blending once more smears every edge of the pattern.
+    int corner = 0;
+    cp.barycentric.maxCoeff(&corner);
+    out.colors.row(v) = scan.colors.row(scan.triangles(cp.triangle, corner));
     out.seen[static_cast<std::size_t>(v)] = 1;
   }
   // Holes take the colour of the seen skin around them: rings of neighbours, outwards.
