@@ -188,3 +188,29 @@ TEST_CASE("render: the heat map carries its colour bar; the model sheet has a ro
   const Image sheet = render::model_sheet(m, s.triangles, 5, 3, 100);
   CHECK(sheet.height() == 200);  // two components, though five were asked for
 }
+
+TEST_CASE("transfer commands: repose, convert, export --subject X.glb, render --errors-against and --model", "[transfer][cli][data]") {
+  test::TempDir dir;
+  const std::string d = dir.path().string();
+  REQUIRE(test::run_cli("-q makehuman -n 6 --seed 8 --no-table -o " + d + "/pop").code == 0);
+  REQUIRE(test::run_cli("-q import " + d + "/b.bodydb --create --manifest " + d + "/pop/manifest.csv").code == 0);
+  const std::string body = d + "/pop/bodies/mh8_0001.ply";
+  const auto posed = test::run_cli("repose " + body + " --pose " + (poses() / "tpose.bvh").string() + " --out " + d + "/t.ply");
+  CHECK(posed.code == 0);
+  CHECK_THAT(posed.output, Contains("triangles turned inside out"));
+  CHECK(mesh::read_mesh(d + "/t.ply").vertex_count() == 13380);
+  test::write_text(dir / "bad.bvh", "HIERARCHY\nROOT root\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n");
+  const auto short_motion = test::run_cli("repose " + body + " --pose " + d + "/bad.bvh --out " + d + "/x.ply");
+  CHECK(short_motion.code != 0);
+  CHECK_THAT(short_motion.output, Contains("bad.bvh:") && Contains("too few values"));
+  CHECK(test::run_cli("convert " + body + " " + d + "/b.glb").code == 0);
+  CHECK(std::filesystem::file_size(d + "/b.glb") > 100000);
+  CHECK(test::run_cli("export " + d + "/b.bodydb --subject mh8_0002 --out " + d + "/s.glb").code == 0);
+  CHECK(read_file(d + "/s.glb").rfind("glTF", 0) == 0);
+  CHECK(test::run_cli("render " + d + "/t.ply --errors-against " + body + " --out " + d + "/heat.png").code == 0);
+  CHECK(test::run_cli("query " + d + "/b.bodydb \"CREATE MODEL m OPTIONS (components = 3) AS SELECT * FROM bodies\"").code == 0);
+  const auto sheet = test::run_cli("render --db " + d + "/b.bodydb --model m --height 400 --out " + d + "/sheet.png");
+  CHECK(sheet.code == 0);
+  CHECK(read_png(d + "/sheet.png").height() == 3 * 200);
+  CHECK_THAT(test::run_cli("render --model m --out " + d + "/x.png").output, Contains("need --db"));
+}
