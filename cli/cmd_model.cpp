@@ -239,10 +239,21 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   fs->add_option("NAME", name)->required();
   fs->add_option("--scan", scan)->required()->check(CLI::ExistingFile);
   fs->add_flag("--no-refine", no_refine, "Stop after the PCA search");
+  fs->add_option("--markers", markers, "The scan's markers: start from the model's fit to them instead of a search (the model as the prior)")
+      ->check(CLI::ExistingFile);
   fs->add_option("--out,-o", out)->required();
   fs->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
+    if (!markers.empty()) {
+      if (no_refine) throw_usage("--no-refine is for the markerless search; with --markers, model fit-markers gives the fit alone");
+      const auto ms = scan::parse_markers(read_file(markers), markers);
+      fit::MarkerlessResult r = store::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000);
+      mesh::write_mesh(store::model_mesh(db, m, std::move(r.positions)), out);
+      std::cout << "wrote " << out << ": from the model's fit to " << ms.size() << " markers (" << fixed(1000 * r.search.rms_m, 2)
+                << " mm RMS), refined on the scan\n";
+      return;
+    }
     double rms = 0;
     mesh::write_mesh(store::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
     std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";

@@ -139,16 +139,14 @@ PcaFitResult fit_scan_pca(const PcaModelView& m, const mesh::Triangles& triangle
   return r;
 }
 
-MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
-                                const mesh::Mesh& scan, bool refine, const PcaFitOptions& options) {
-  MarkerlessResult out;
-  out.search = fit_scan_pca(model, triangles, scan, options);
-  out.positions = out.search.positions;
-  if (!refine) return out;
+namespace {
+// The non-rigid registration without the marker term, from a body already close to the scan.
+mesh::Points refine_without_markers(const mesh::Points& start, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                    const mesh::Mesh& scan, int threads) {
   const std::vector<body::Landmark> no_landmarks;
   const std::vector<scan::Marker> no_markers;
   FitInput in;
-  in.template_positions = &out.search.positions;
+  in.template_positions = &start;
   in.template_triangles = &triangles;
   in.landmarks = &no_landmarks;
   in.scan = &scan;
@@ -156,8 +154,26 @@ MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles
   in.poor_region = poor_region;
   FitOptions fo;
   fo.use_markers = false;
-  fo.threads = options.threads;
-  out.positions = fit_template(in, fo).positions;
+  fo.threads = threads;
+  return fit_template(in, fo).positions;
+}
+}  // namespace
+
+MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                const mesh::Mesh& scan, bool refine, const PcaFitOptions& options) {
+  MarkerlessResult out;
+  out.search = fit_scan_pca(model, triangles, scan, options);
+  out.positions = out.search.positions;
+  if (refine) out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options.threads);
+  return out;
+}
+
+MarkerlessResult fit_scan_from_markers(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                       const mesh::Mesh& scan, const std::vector<int>& marker_vertices,
+                                       const std::vector<Eigen::Vector3d>& marker_positions, const PcaFitOptions& options) {
+  MarkerlessResult out;
+  out.search = fit_markers_pca(model, marker_vertices, marker_positions, options);
+  out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options.threads);
   return out;
 }
 

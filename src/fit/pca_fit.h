@@ -58,4 +58,13 @@ struct MarkerlessResult {
 MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
                                 const mesh::Mesh& scan, bool refine = true, const PcaFitOptions& options = {});
 
+/// A scan with markers, fitted with the model as the prior: the model's marker-only fit (the
+/// person's shape and pose from the markers), then the non-rigid registration without the
+/// marker term from it. The model knows how bodies slide along their surface where markers
+/// are sparse, which the template's warp cannot (on MakeHuman scans: 3.4-4.7 mm mean error
+/// against 6.8 mm for the registration from the template).
+MarkerlessResult fit_scan_from_markers(const PcaModelView& model, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
+                                       const mesh::Mesh& scan, const std::vector<int>& marker_vertices,
+                                       const std::vector<Eigen::Vector3d>& marker_positions, const PcaFitOptions& options = {});
+
 }  // namespace bodyspace::fit

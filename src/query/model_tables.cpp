@@ -204,11 +204,22 @@ class FitScanTable : public ModelTable {
   std::vector<std::string> parameters() const override { return {"model", "scan"}; }
   std::size_t required() const override { return 2; }
   std::unique_ptr<RowSource> open(const Arguments& a) override {
-    check_named(name(), a, {"refine"});
+    check_named(name(), a, {"refine", "markers", "sigma_mm"});
     const store::StoredModel& m = model(a);
     const auto path = c_.resolve(text_argument(name(), a, 1));
     const bool refine = named_number(name(), a, "refine", 1) != 0;
-    const fit::MarkerlessResult r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine);
+    fit::MarkerlessResult r;
+    if (const auto mk = a.named.find("markers"); mk != a.named.end()) {
+      // With the scan's markers, the model's fit to them is the start (no search).
+      if (mk->second.type != SqlValue::text) throw_usage("fit_scan(): markers must be a file name, not " + mk->second.type_name());
+      if (!refine) throw_usage("fit_scan(): refine => 0 is for the markerless search; fit_markers() gives the markers' fit alone");
+      const auto mpath = c_.resolve(mk->second.s);
+      const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
+      if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
+      r = store::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000);
+    } else {
+      r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine);
+    }
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
     row->positions = r.positions;

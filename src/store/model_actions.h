@@ -42,5 +42,9 @@ fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m,
 mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m = nullptr);
 /// The same, with the search's weights and pose.
 fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine);
+/// A scan with markers, the model as the prior (fit::fit_scan_from_markers): `search` is the
+/// marker-only fit. \throw Error(input) listing markers the template's landmarks do not know.
+fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan,
+                                              const std::vector<scan::Marker>& markers, double marker_sigma_m);
 
 }  // namespace bodyspace::store
