@@ -159,6 +159,20 @@ TEST_CASE("texture transfer: a scan's checkerboard lands on the right squares; b
   test::write_text(dir / "not.png", "hello");
   CHECK_THAT(test::run_cli("convert " + (dir / "truth.ply").string() + " " + (dir / "x.glb").string() + " --texture " + (dir / "not.png").string()).output,
              Contains("not.png"));
+  Image tiny(8, 8);
+  write_png(tiny, dir / "tiny.png");
+  CHECK_THAT(test::run_cli("convert " + (dir / "truth.ply").string() + " " + (dir / "x.glb").string() + " --texture " + (dir / "tiny.png").string()).output,
+             Contains("16 to 8192 pixels"));
+  // Body to body: the colours of one fitted body on another (the shared parameterisation).
+  REQUIRE(test::run_cli("texture-transfer --scan " + (dir / "scan" / "scan.ply").string() + " --fitted " + (dir / "truth.ply").string() +
+                        " --out " + (dir / "coloured.ply").string()).code == 0);
+  const auto cube_from = test::run_cli("texture-transfer --from " + (dir / "not.png").string() + " --fitted " + (dir / "truth.ply").string() + " --out x.ply");
+  CHECK(cube_from.code != 0);
+  mesh::Mesh other = t.mesh;
+  mesh::write_mesh(other, dir / "other.ply");
+  REQUIRE(test::run_cli("texture-transfer --from " + (dir / "coloured.ply").string() + " --fitted " + (dir / "other.ply").string() + " --out " +
+                        (dir / "other_coloured.ply").string()).code == 0);
+  CHECK(mesh::read_mesh(dir / "other_coloured.ply").colors == mesh::read_mesh(dir / "coloured.ply").colors);
   mesh::write_mesh(test::unit_cube(), dir / "cube.ply");
   CHECK_THAT(test::run_cli("texture-transfer --scan " + (dir / "scan" / "scan.ply").string() + " --fitted " + (dir / "cube.ply").string() +
                            " --out " + (dir / "o.ply").string()).output,
