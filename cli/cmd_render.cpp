@@ -18,7 +18,7 @@ void attach_render(CLI::App& sub, Context& /*ctx*/) {
   static std::vector<std::string> files, subjects;
   static std::string out, db_path, model_name, truth;
   static std::vector<std::string> views = {"front", "side"};
-  static int height = 600, components = 5;
+  static int height = 600, components = 5, columns = 0;
   static double max_mm = 20, sigma = 3;
   static bool use_colors = false;
   sub.add_flag("--colors", use_colors, "Use the files' vertex colours (PLY red green blue)");
@@ -32,7 +32,8 @@ void attach_render(CLI::App& sub, Context& /*ctx*/) {
   sub.add_option("--max-mm", max_mm, "Top of the heat map's colour bar")->capture_default_str();
   sub.add_option("--out,-o", out, "PNG to write")->required();
   sub.add_option("--views", views, "Views per body: front, side, back")->delimiter(',')->check(CLI::IsMember({"front", "side", "back"}));
-  sub.add_option("--height", height, "Picture height in pixels")->capture_default_str();
+  sub.add_option("--height", height, "Picture height in pixels (a row's, in a grid)")->capture_default_str();
+  sub.add_option("--columns", columns, "Bodies a row: a grid of them (0: all in one row)")->capture_default_str();
   sub.callback([] {
     const auto t0 = std::chrono::steady_clock::now();
     render::ViewOptions o;
@@ -72,7 +73,7 @@ void attach_render(CLI::App& sub, Context& /*ctx*/) {
           throw_usage(truth + ": " + std::to_string(t.vertex_count()) + " vertices; the body has " + std::to_string(bodies[0].rows()));
         img = render::error_heat_map(bodies[0], t.positions, triangles, max_mm, o);
       } else {
-        img = render::render_bodies(bodies, triangles, o, colors);
+        img = render::render_grid(bodies, triangles, columns, o, colors);
       }
     }
     write_png(img, out);

@@ -35,6 +35,7 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
   // One scale for all: the tallest body fills 90% of the height.
   double tallest = 0;
   for (const auto& b : bodies) tallest = std::max(tallest, mesh::bounding_box(b).extent()(1));
+  if (o.scale_height_m > 0) tallest = o.scale_height_m;
   const double scale = 0.9 * o.height / std::max(tallest, 1e-9);
   struct Panel {
     const mesh::Points* body;
@@ -118,6 +119,33 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
     x0 += p.width;
   }
   return img;
+}
+
+Image render_grid(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, int columns, const ViewOptions& options,
+                  const std::vector<mesh::Colors>& colors) {
+  if (columns <= 0 || columns >= static_cast<int>(bodies.size())) return render_bodies(bodies, triangles, options, colors);
+  // One scale for every row: the tallest body of all sets it.
+  ViewOptions o = options;
+  if (o.scale_height_m <= 0)
+    for (const auto& b : bodies) o.scale_height_m = std::max(o.scale_height_m, mesh::bounding_box(b).extent()(1));
+  std::vector<Image> rows;
+  for (std::size_t first = 0; first < bodies.size(); first += static_cast<std::size_t>(columns)) {
+    const std::size_t last = std::min(bodies.size(), first + static_cast<std::size_t>(columns));
+    std::vector<mesh::Points> row(bodies.begin() + static_cast<long>(first), bodies.begin() + static_cast<long>(last));
+    std::vector<mesh::Colors> row_colors;
+    if (!colors.empty()) row_colors.assign(colors.begin() + static_cast<long>(first), colors.begin() + static_cast<long>(last));
+    rows.push_back(render_bodies(row, triangles, o, row_colors));
+  }
+  int width = 0, height = 0;
+  for (const auto& r : rows) width = std::max(width, r.width()), height += r.height();
+  Image out(width, height, options.background);
+  int y0 = 0;
+  for (const auto& r : rows) {
+    for (int y = 0; y < r.height(); ++y)
+      for (int x = 0; x < r.width(); ++x) out.at(x, y0 + y) = r.at(x, y);
+    y0 += r.height();
+  }
+  return out;
 }
 
 }  // namespace bodyspace::render

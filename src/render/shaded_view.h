@@ -15,6 +15,7 @@ struct ViewOptions {
   std::vector<View> views = {View::front, View::side};  ///< one column per view, per body
   Rgb background = {255, 255, 255};
   Rgb color = {205, 170, 150};      ///< skin-like base colour
+  double scale_height_m = 0;        ///< the height that fills 90 % of the picture (0: the tallest body shown)
 };
 
 /// Renders each body (positions in the shared triangles' topology) once per view, side by
@@ -23,5 +24,10 @@ struct ViewOptions {
 /// `colors`, when given, holds per-vertex colours for each body (empty entries: the base colour).
 Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles,
                     const ViewOptions& options = {}, const std::vector<mesh::Colors>& colors = {});
+
+/// The same in rows of `columns` bodies (each body in all its views), rows stacked top to
+/// bottom, all at one scale; columns <= 0 puts every body in one row.
+Image render_grid(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, int columns, const ViewOptions& options = {},
+                  const std::vector<mesh::Colors>& colors = {});
 
 }  // namespace bodyspace::render

@@ -67,11 +67,12 @@ std::vector<std::string> split_csv_line(std::string_view line, const std::string
   return out;
 }
 
-Manifest read_manifest(const std::filesystem::path& path) {
+Manifest read_manifest(const std::filesystem::path& path) { return parse_manifest(read_file(path), path); }
+
+Manifest parse_manifest(std::string_view text, const std::filesystem::path& path) {
   Manifest m;
   m.path = path;
   const std::string src = path.string();
-  const std::string text = read_file(path);
   const std::filesystem::path base = path.parent_path();
   std::vector<std::string> header;
   std::map<std::string, size_t> column;

@@ -33,5 +33,7 @@ std::vector<std::string> split_csv_line(std::string_view line, const std::string
 /// a required column missing, neither `fitted` nor `scan`+`markers` columns) throw
 /// Error(input) naming the file; problems with one row are kept in that row's `error`.
 Manifest read_manifest(const std::filesystem::path& path);
+/// The same from the file's text (`path` names it in errors; relative paths are under its folder).
+Manifest parse_manifest(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace bodyspace::store

@@ -190,6 +190,10 @@ TEST_CASE("render: the heat map carries its colour bar; the model sheet has a ro
   const Image heat = render::error_heat_map(moved, s.positions, s.triangles, 20, o);
   CHECK(heat.width() > plain.width() + 50);
   CHECK(heat.height() == plain.height());
+  // A grid: three bodies, two a row, one scale.
+  const Image grid = render::render_grid({s.positions, moved, s.positions}, s.triangles, 2, o);
+  CHECK(grid.height() == 2 * plain.height());
+  CHECK(grid.width() >= 2 * plain.width() - 2);
   const mesh::Colors c = render::value_colors((Eigen::VectorXd(3) << 0, 10, 40).finished(), 20);
   CHECK(int(c(0, 2)) > int(c(0, 0)));  // low values blue
   CHECK(int(c(2, 0)) > int(c(2, 2)));  // beyond the top red
