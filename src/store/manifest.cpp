@@ -80,6 +80,7 @@ Manifest parse_manifest(std::string_view text, const std::filesystem::path& path
     const std::string where = src + ":" + std::to_string(line_no);
     if (trim(raw).empty() || trim(raw)[0] == '#') return;
     if (header.empty()) {
+      if (!valid_utf8(raw)) throw_input(where + ": the header is not valid UTF-8 text");
       header = split_csv_line(raw, where);
       for (size_t i = 0; i < header.size(); ++i) {
         if (header[i].empty()) throw_input(where + ": column " + std::to_string(i + 1) + " of the header has no name");
@@ -109,6 +110,9 @@ Manifest parse_manifest(std::string_view text, const std::filesystem::path& path
     auto bad = [&](const std::string& why) {
       if (row.error.empty()) row.error = why;
     };
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (!valid_utf8(f[i])) bad("field " + std::to_string(i + 1) + " is not valid UTF-8 text");
+    if (!valid_utf8(row.subject)) row.subject = "(not UTF-8)";
     if (f.size() != header.size())
       bad(std::to_string(f.size()) + " fields, the header has " + std::to_string(header.size()));
     SubjectRecord& s = row.record;
@@ -145,7 +149,12 @@ Manifest parse_manifest(std::string_view text, const std::filesystem::path& path
                                                 "fitted", "scan", "markers"};
     for (size_t i = 0; i < header.size() && i < f.size(); ++i)
       if (!known.count(header[i]) && !f[i].empty()) attributes[header[i]] = attribute_value(f[i]);
-    s.attributes_json = attributes.dump();
+    try {
+      s.attributes_json = attributes.dump();
+    } catch (const nlohmann::json::exception& e) {
+      bad(std::string("the attributes cannot be JSON: ") + e.what());
+      s.attributes_json = "{}";
+    }
     m.rows.push_back(std::move(row));
   });
   if (header.empty()) throw_input(src + ": an empty manifest (a CSV header is expected)");

@@ -38,7 +38,11 @@ JointRegressor learn_joint_regressor(const std::vector<mesh::Points>& bodies,
   r.offsets.push_back(0);
   const int k = std::min<int>(options.candidates, r.vertex_count);
   std::vector<int> order(static_cast<std::size_t>(r.vertex_count));
-  for (const auto& [name, at] : reference_joints) {
+  for (const auto& entry : reference_joints) {
+    // Named copies, not structured bindings: the lambdas below capture them (clang 14
+    // cannot capture a binding).
+    const std::string& name = entry.first;
+    const Eigen::Vector3d at = entry.second;
     // Candidates: the template vertices nearest the joint, and the nearest one in each of
     // many directions around it (a joint inside the trunk has the nearest vertices all on
     // one side; the directions give it the far side too).

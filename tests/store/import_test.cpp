@@ -10,7 +10,9 @@
 #include "body/population.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
+#include "common/text.h"
 #include "helpers.h"
+#include "store/manifest.h"
 #include "mesh/mesh_file.h"
 #include "store/catalogue.h"
 #include "store/database.h"
@@ -314,4 +316,20 @@ TEST_CASE("malformed manifests are refused naming the file and line", "[store][i
   CHECK(m.rows[0].line == 2);
   CHECK_THAT(m.rows[0].error, Contains("quoted field is not closed"));
   CHECK_THAT(m.rows[1].error, Contains("5 fields, the header has 6"));
+}
+
+TEST_CASE("manifests: text that is not UTF-8 is a row's error, not a crash (found by fuzz_manifest)", "[store]") {
+  const std::string text = "subject,sex,age_years,height_m,weight_kg,fitted,shoe\n"
+                           "a,F,30,1.6,60,a.ply,\x8a\x9b\n"
+                           "b,M,40,1.8,80,b.ply,44\n";
+  const store::Manifest m = store::parse_manifest(text, "dir/manifest.csv");
+  REQUIRE(m.rows.size() == 2);
+  CHECK_THAT(m.rows[0].error, Catch::Matchers::Contains("field 7 is not valid UTF-8"));
+  CHECK(m.rows[1].error.empty());
+  CHECK(m.rows[1].record.attributes_json == "{\"shoe\":44.0}");
+  CHECK_THROWS_WITH(store::parse_manifest("subj\xff" "ect,sex\n", "m.csv"), Catch::Matchers::Contains("m.csv:1: the header is not valid UTF-8"));
+  CHECK(valid_utf8("plain, caf\xc3\xa9, \xe2\x82\xac, \xf0\x9f\x98\x80"));
+  CHECK_FALSE(valid_utf8("\xc0\xaf"));          // overlong
+  CHECK_FALSE(valid_utf8("\xed\xa0\x80"));      // a surrogate
+  CHECK_FALSE(valid_utf8("ok\xe2\x82"));        // cut short
 }
