@@ -97,7 +97,12 @@ class SynthesizeTable : public ModelTable {
       throw_usage("synthesize(): " + std::to_string(static_cast<std::int64_t>(count)) + " bodies is more than the limit of " +
                   std::to_string(c_.max_synthesize) + " a call (--max-synthesize)");
     model::SynthesisOptions o;
-    o.seed = a.positional.size() > 2 ? static_cast<std::uint64_t>(number_argument(name(), a, 2)) : 1;
+    o.seed = 1;
+    if (a.positional.size() > 2) {
+      const double seed = number_argument(name(), a, 2);
+      if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15) throw_usage("synthesize(): the seed must be a whole number from 0 to 9e15");
+      o.seed = static_cast<std::uint64_t>(seed);
+    }
     o.truncate_sigma = named_number(name(), a, "truncate", 0);
     if (o.truncate_sigma < 0) throw_usage("synthesize(): truncate must be >= 0 (standard deviations)");
     std::map<std::string, double> features;

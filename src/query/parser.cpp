@@ -240,7 +240,9 @@ class Parser {
         expect_symbol("=");
         if (option == "components") {
           const double k = number("components");
-          if (k != std::floor(k) || k < 1) throw_at(src_, at, "components must be a whole number >= 1");
+          // Checked before the cast: a number past int's range would be undefined behaviour
+          // (found by fuzz_query).
+          if (k != std::floor(k) || k < 1 || k > 100000) throw_at(src_, at, "components must be a whole number from 1 to 100000");
           c.components = static_cast<int>(k);
         } else if (option == "variance") {
           const double v = number("variance");
