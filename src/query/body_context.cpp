@@ -28,7 +28,7 @@ const mesh::Points& BodyContext::positions(std::string_view value, const std::st
   Decoded& slot = decoded_[next_slot_];
   next_slot_ = (next_slot_ + 1) % decoded_.size();
   slot.key.clear();
-  codecs_.codec(h.template_id).decode(payload, slot.positions, what);
+  codec(h.template_id).decode(payload, slot.positions, what);
   slot.key = std::move(key);
   return slot.positions;
 }

@@ -32,6 +32,10 @@ class BodyContext {
   const store::Connection& db() const { return db_; }
   /// \throw Error(database) naming the template when there is none.
   const store::TemplateRecord& template_record(std::int64_t id) { return codecs_.template_record(id); }
+  /// The template's body codec (built on first use).
+  const store::BodyCodec& codec(std::int64_t template_id) { return codecs_.codec(template_id); }
+  /// The session's codecs, for the store's readers (subject_body, ...).
+  store::CodecCache& codecs() { return codecs_; }
 
   /// The template's boundary loops (holes at eyes and mouth, capped by volume()), found once.
   const std::vector<std::vector<int>>& boundary_loops(std::int64_t template_id);

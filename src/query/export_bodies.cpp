@@ -49,7 +49,7 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
     for (auto& r : query_plan(e.select, src, at)) rows.push_back(std::move(r));
     rows.push_back({"write one ." + e.format + " file a row into " + e.folder +
                     (e.overwrite ? ", replacing files of the same names" : ", refusing to overwrite files")});
-    return emit(sink, {"plan"}, rows);
+    return emit_plan(sink, rows);
   }
   Stmt st = prepare(e.select, src, at);
   const auto cols = column_names(st.get());
@@ -95,7 +95,7 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
     if (!e.overwrite && std::filesystem::exists(folder / f)) throw_at(src, e.folder_at, "EXPORT: " + (folder / f).string() + " exists (add OVERWRITE to replace it)");
   for (const auto& f : files) std::filesystem::rename(staging.dir() / f, folder / f);
   staging.done();
-  emit(sink, {"files", "folder", "format"}, {{std::to_string(files.size()), e.folder, e.format}});
+  emit(sink, {"files", "folder", "format"}, {{static_cast<std::int64_t>(files.size()), e.folder, e.format}});
 }
 
 }  // namespace bodyspace::query

@@ -20,11 +20,8 @@ void decode_rows(BodyContext& context, const std::vector<std::string>& values, s
   const store::TemplateRecord& t = context.template_record(template_id);
   const auto n = t.rest_positions.rows();
   out.resize(static_cast<Eigen::Index>(values.size()), 3 * n);
-  // The codec is built here, on this thread; decoding with it is const.
-  store::CodecCache codecs(context.db());
-  const store::BodyCodec* codec = nullptr;
-  for (const auto& v : values)
-    if (read_mesh_header(v, "a mesh").encoding == MeshEncoding::stored_fit) codec = &codecs.codec(template_id);
+  // The session's codec, built (once) here on this thread; decoding with it is const.
+  const store::BodyCodec& codec = context.codec(template_id);
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -40,7 +37,7 @@ void decode_rows(BodyContext& context, const std::vector<std::string>& values, s
         if (h.encoding == MeshEncoding::positions) {
           std::memcpy(row.data(), mesh_payload(values[i]).data(), static_cast<std::size_t>(24 * n));
         } else {
-          codec->decode(mesh_payload(values[i]), p, what);
+          codec.decode(mesh_payload(values[i]), p, what);
           row = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
         }
       } catch (...) {
@@ -102,9 +99,9 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
                                            : c.if_not_exists ? "nothing: a model '" + c.name + "' exists"
                                                              : "fail: a model '" + c.name + "' exists")
                            : "store the model '" + c.name + "' in one transaction"});
-    return emit(sink, {"plan"}, rows);
+    return emit_plan(sink, rows);
   }
-  if (exists && c.if_not_exists) return emit(sink, {"model", "created"}, {{c.name, "0"}});
+  if (exists && c.if_not_exists) return emit(sink, {"model", "created"}, {{c.name, std::int64_t{0}}});
   if (exists && !c.or_replace)
     throw_at(src, c.name_at, "a model named '" + c.name + "' exists (CREATE OR REPLACE MODEL replaces it; DROP MODEL removes it)");
   Stmt st = prepare(members, src, at);
@@ -175,7 +172,7 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   context.forget_models();
   const double explained = m.model.total_variance > 0 ? m.model.variances.sum() / m.model.total_variance : 1;
   emit(sink, {"model", "bodies", "components", "variance_explained"},
-       {{c.name, std::to_string(count), std::to_string(m.model.component_count()), fixed(explained, 4)}});
+       {{c.name, static_cast<std::int64_t>(count), static_cast<std::int64_t>(m.model.component_count()), std::round(explained * 1e4) / 1e4}});
 }
 
 void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only) {
@@ -186,7 +183,7 @@ void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink
     throw_at(src, d.name_at, "no model named '" + d.name + "'" + (names.empty() ? "" : " (models: " + names + ")"));
   }
   if (explain_only)
-    return emit(sink, {"plan"}, {{exists ? "delete the model '" + d.name + "' in one transaction" : "nothing: there is no model '" + d.name + "'"}});
+    return emit_plan(sink, {{exists ? "delete the model '" + d.name + "' in one transaction" : "nothing: there is no model '" + d.name + "'"}});
   if (exists) {
     store::Connection writer = store::open_database(db.path(), true);
     store::Transaction tx(writer);
@@ -194,7 +191,7 @@ void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink
     tx.commit();
     context.forget_models();
   }
-  emit(sink, {"model", "dropped"}, {{d.name, exists ? "1" : "0"}});
+  emit(sink, {"model", "dropped"}, {{d.name, std::int64_t{exists ? 1 : 0}}});
 }
 
 }  // namespace bodyspace::query

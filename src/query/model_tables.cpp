@@ -138,8 +138,7 @@ class EditTable : public ModelTable {
     auto row = std::make_unique<Row>();
     row->subject = subject;
     row->template_id = m.template_id;
-    store::CodecCache codecs(c_.db());
-    row->original = store::subject_body(c_.db(), codecs, subject).positions;
+    row->original = store::subject_body(c_.db(), c_.codecs(), subject).positions;
     if (row->original.rows() != m.model.vertex_count()) throw_usage("edit(): subject '" + subject + "' is not of model '" + m.name + "''s template");
     const Eigen::VectorXd dp = model::delta_weights(*m.features, f.after - f.before);
     row->edited = row->original + model::as_body(m.model.components.leftCols(dp.size()) * dp);

@@ -28,7 +28,7 @@ void Session::Impl::explain(const ParsedStatement& ps, const Source& src, Result
     case ParsedStatement::sql: {
       std::vector<std::vector<std::string>> rows = {{"SQL: " + ps.text.sql().substr(ps.text.sql().find_first_not_of(" \t\n"))}};
       for (auto& r : query_plan(ps.text, src, ps.begin)) rows.push_back(std::move(r));
-      return emit(sink, {"plan"}, rows);
+      return emit_plan(sink, rows);
     }
     case ParsedStatement::create_model: return create_model(ps.create, src, ps.begin, sink, true);
     case ParsedStatement::drop_model: return drop_model(ps.drop, src, sink, true);

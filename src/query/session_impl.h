@@ -5,6 +5,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <variant>
 
 #include <sqlite3.h>
 
@@ -54,27 +55,30 @@ inline void read_cells(sqlite3_stmt* s, std::vector<Cell>& cells) {
   }
 }
 
-// A sink that keeps rows of text for EXPLAIN and statement summaries.
-inline void emit(ResultSink& sink, const std::vector<std::string>& columns, const std::vector<std::vector<std::string>>& rows) {
+// One cell of a statement's own result (counts, shares, names), owning its text.
+using Value = std::variant<std::int64_t, double, std::string>;
+
+// The rows of a statement's own result (CREATE MODEL's summary, EXPLAIN's plan, ...).
+inline void emit(ResultSink& sink, const std::vector<std::string>& columns, const std::vector<std::vector<Value>>& rows) {
   sink.begin(columns);
   std::vector<Cell> cells;
   for (const auto& r : rows) {
     cells.clear();
     for (const auto& v : r) {
-      // Counts and shares go out as numbers (JSON gets 20, not "20").
-      char* end = nullptr;
-      const long long i = v.empty() ? 0 : std::strtoll(v.c_str(), &end, 10);
-      if (!v.empty() && end && *end == '\0') {
-        cells.push_back({Cell::integer, i, 0, {}});
-        continue;
-      }
-      const double d = v.empty() ? 0 : std::strtod(v.c_str(), &end);
-      if (!v.empty() && end && *end == '\0' && v.find_first_not_of("0123456789.-") == std::string::npos) cells.push_back({Cell::real, 0, d, {}});
-      else cells.push_back({Cell::text, 0, 0, v});
+      if (const auto* i = std::get_if<std::int64_t>(&v)) cells.push_back({Cell::integer, *i, 0, {}});
+      else if (const auto* d = std::get_if<double>(&v)) cells.push_back({Cell::real, 0, *d, {}});
+      else cells.push_back({Cell::text, 0, 0, std::get<std::string>(v)});
     }
     sink.row(cells);
   }
   sink.end();
+}
+
+// A plan: one text column, a line a row.
+inline void emit_plan(ResultSink& sink, const std::vector<std::vector<std::string>>& lines) {
+  std::vector<std::vector<Value>> rows;
+  for (const auto& l : lines) rows.push_back({l.at(0)});
+  emit(sink, {"plan"}, rows);
 }
 
 inline const char* const kReadablePragmas[] = {"table_info", "table_xinfo", "table_list", "index_list", "index_info", "index_xinfo",

@@ -1,5 +1,6 @@
 #include "query/sql_values.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <nlohmann/json.hpp>
@@ -52,19 +53,18 @@ std::string SqlValue::type_name() const {
 }
 
 std::string type_name(sqlite3_value* v) {
-  if (sqlite3_value_type(v) == SQLITE_BLOB) {
-    const int n = sqlite3_value_bytes(v);
-    const std::string_view head(static_cast<const char*>(sqlite3_value_blob(v)), static_cast<std::size_t>(std::min(n, 24)));
-    if (is_named_arguments(head)) return "named arguments";
-    if (n >= static_cast<int>(kMeshHeaderBytes) && is_mesh_value(head)) return "a mesh";
-    return "a blob";
+  switch (sqlite3_value_type(v)) {
+    case SQLITE_INTEGER: return "an integer";
+    case SQLITE_FLOAT: return "a real";
+    case SQLITE_TEXT: return "text";
+    case SQLITE_NULL: return "NULL";
+    default: break;
   }
-  SqlValue s;
-  s.type = sqlite3_value_type(v) == SQLITE_INTEGER ? SqlValue::integer
-           : sqlite3_value_type(v) == SQLITE_FLOAT ? SqlValue::real
-           : sqlite3_value_type(v) == SQLITE_TEXT  ? SqlValue::text
-                                                   : SqlValue::null;
-  return s.type_name();
+  // A blob: only its head is needed to tell a mesh or named arguments (no copy of a body).
+  const auto n = static_cast<std::size_t>(sqlite3_value_bytes(v));
+  const std::string_view head(static_cast<const char*>(sqlite3_value_blob(v)), std::min(n, kMeshHeaderBytes));
+  if (is_named_arguments(head)) return "named arguments";
+  return head.size() == kMeshHeaderBytes && is_mesh_value(head) ? "a mesh" : "a blob";
 }
 
 bool is_named_arguments(std::string_view bytes) { return bytes.size() >= 4 && std::memcmp(bytes.data(), kNamedMagic, 4) == 0; }

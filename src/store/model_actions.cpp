@@ -66,41 +66,40 @@ mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, cons
 }
 
 namespace {
-// The template vertices of the markers, by landmark name. \throw Error(input) listing unknown ones.
-void marker_vertices(const TemplateRecord& t, const std::vector<scan::Marker>& markers, std::vector<int>& ids,
-                     std::vector<Eigen::Vector3d>& positions) {
+// Markers as the PCA fits take them: template vertices (by landmark name) and positions.
+struct MarkerTargets {
+  std::vector<int> ids;
+  std::vector<Eigen::Vector3d> positions;
+  fit::PcaFitOptions options;
+};
+/// \throw Error(input) listing the markers the template's landmarks do not know.
+MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<scan::Marker>& markers, double marker_sigma_m) {
+  MarkerTargets out;
+  out.options.marker_sigma_m = marker_sigma_m;
   std::map<std::string, int> vertex;
   for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
   std::string unknown;
   for (const auto& mk : markers) {
     const auto it = vertex.find(mk.name);
     if (it == vertex.end()) unknown += (unknown.empty() ? "" : ", ") + mk.name;
-    else ids.push_back(it->second), positions.push_back(mk.position);
+    else out.ids.push_back(it->second), out.positions.push_back(mk.position);
   }
   if (!unknown.empty()) throw_input("markers the template '" + t.name + "' does not know: " + unknown);
+  return out;
 }
 }  // namespace
 
 fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
                                      double marker_sigma_m) {
-  const TemplateRecord t = load_template(db, m.template_id);
-  std::vector<int> ids;
-  std::vector<Eigen::Vector3d> positions;
-  marker_vertices(t, markers, ids, positions);
-  fit::PcaFitOptions o;
-  o.marker_sigma_m = marker_sigma_m;
-  return fit::fit_markers_pca(view(m.model), ids, positions, o);
+  const MarkerTargets mt = marker_targets(load_template(db, m.template_id), markers, marker_sigma_m);
+  return fit::fit_markers_pca(view(m.model), mt.ids, mt.positions, mt.options);
 }
 
 fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan,
                                               const std::vector<scan::Marker>& markers, double marker_sigma_m) {
   const TemplateRecord t = load_template(db, m.template_id);
-  std::vector<int> ids;
-  std::vector<Eigen::Vector3d> positions;
-  marker_vertices(t, markers, ids, positions);
-  fit::PcaFitOptions o;
-  o.marker_sigma_m = marker_sigma_m;
-  return fit::fit_scan_from_markers(view(m.model), t.triangles, t.poor_region, scan, ids, positions, o);
+  const MarkerTargets mt = marker_targets(t, markers, marker_sigma_m);
+  return fit::fit_scan_from_markers(view(m.model), t.triangles, t.poor_region, scan, mt.ids, mt.positions, mt.options);
 }
 
 mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m) {

@@ -22,25 +22,35 @@ body::BonePositions body_bones(const body::Skeleton& skeleton, const JointRegres
   return out;
 }
 
-mesh::Points repose(const mesh::Points& body, const Pose& pose, const std::string& source, const body::Skeleton& skeleton,
-                    const body::SkinWeights& weights, const JointRegressor& regressor) {
+namespace {
+// What skinning a body into a pose needs: its bones and the pose's rotation of each.
+struct Rig {
+  body::BonePositions bones;
+  std::vector<Eigen::Matrix3d> rotations;
+};
+Rig rig(const mesh::Points& body, const Pose& pose, const std::string& source, const body::Skeleton& skeleton, const JointRegressor& regressor) {
   if (body.rows() != regressor.vertex_count)
     throw_usage("the body has " + std::to_string(body.rows()) + " vertices; the template has " + std::to_string(regressor.vertex_count) +
                 " (only bodies in template topology can be reposed)");
-  const auto rotations = pose_rotations(pose, skeleton, source);
-  return body::skin(skeleton, weights, body_bones(skeleton, regressor, body), rotations, body);
+  Rig r;
+  r.rotations = pose_rotations(pose, skeleton, source);
+  r.bones = body_bones(skeleton, regressor, body);
+  return r;
+}
+}  // namespace
+
+mesh::Points repose(const mesh::Points& body, const Pose& pose, const std::string& source, const body::Skeleton& skeleton,
+                    const body::SkinWeights& weights, const JointRegressor& regressor) {
+  const Rig r = rig(body, pose, source, skeleton, regressor);
+  return body::skin(skeleton, weights, r.bones, r.rotations, body);
 }
 
 Reposed repose_checked(const mesh::Points& body, const mesh::Triangles& triangles, const Pose& pose, const std::string& source,
                        const body::Skeleton& skeleton, const body::SkinWeights& weights, const JointRegressor& regressor) {
-  if (body.rows() != regressor.vertex_count)
-    throw_usage("the body has " + std::to_string(body.rows()) + " vertices; the template has " + std::to_string(regressor.vertex_count) +
-                " (only bodies in template topology can be reposed)");
-  const auto rotations = pose_rotations(pose, skeleton, source);
-  const body::BonePositions bones = body_bones(skeleton, regressor, body);
+  const Rig rg = rig(body, pose, source, skeleton, regressor);
   Reposed r;
-  r.positions = body::skin(skeleton, weights, bones, rotations, body);
-  const auto global = body::bone_transforms(skeleton, bones, rotations);
+  r.positions = body::skin(skeleton, weights, rg.bones, rg.rotations, body);
+  const auto global = body::bone_transforms(skeleton, rg.bones, rg.rotations);
   // The blended linear part at each vertex (what LBS does to a small neighbourhood of it).
   const auto n = body.rows();
   std::vector<Eigen::Matrix3d> blend(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
