@@ -14,7 +14,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BODYSPACE_BUILD_TESTS "Build the Catch2 tests" ON)
 option(BODYSPACE_BUILD_BENCH "Build the benchmarks in bench/" ON)
-option(BODYSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(BODYSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang; implies BODYSPACE_SANITIZE)" OFF)
+option(BODYSPACE_SANITIZE "Instrument everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BODYSPACE_WERROR "Treat warnings as errors" OFF)
 
 # Where the MakeHuman assets are expected by default (../shared/data/makehuman beside
@@ -22,10 +23,16 @@ option(BODYSPACE_WERROR "Treat warnings as errors" OFF)
 set(BODYSPACE_DEFAULT_MAKEHUMAN_DATA "${CMAKE_SOURCE_DIR}/../shared/data/makehuman"
     CACHE PATH "Default location of the MakeHuman data folder")
 
-if(BODYSPACE_BUILD_FUZZ)
-  # The whole library is instrumented, so that libFuzzer sees coverage inside the readers.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+if(BODYSPACE_BUILD_FUZZ OR BODYSPACE_SANITIZE)
+  # Any undefined behaviour stops the program (no recovering and carrying on), so a test
+  # or a fuzz run fails on it rather than printing a line nobody reads.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(BODYSPACE_BUILD_FUZZ)
+  # The whole library carries coverage, so that libFuzzer sees inside the readers; the
+  # tests and the CLI of the same build link without libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -50,7 +57,10 @@ find_path(EDIT_INCLUDE_DIR editline/readline.h REQUIRED)
 find_package(TinyGLTF REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
-set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wno-restrict)
+set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND BODYSPACE_WARNINGS -Wno-restrict)
+endif()
 if(BODYSPACE_WERROR)
   list(APPEND BODYSPACE_WARNINGS -Werror)
 endif()
@@ -141,4 +151,8 @@ if(BODYSPACE_BUILD_FUZZ)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(${name} PRIVATE bodyspace_core)
   endforeach()
+  # Writes valid fit blobs as fuzz_body_codec's seeds (not a fuzz target: no fuzz_ prefix).
+  add_executable(make_body_codec_seeds fuzz/tools/make_body_codec_seeds.cpp)
+  target_include_directories(make_body_codec_seeds PRIVATE fuzz)
+  target_link_libraries(make_body_codec_seeds PRIVATE bodyspace_core)
 endif()

@@ -59,7 +59,7 @@ void attach_db(CLI::App& db, Context& /*ctx*/) {
     line("models", std::to_string(i.models));
   });
 
-  CLI::App* check = db.add_subcommand("check", "SQLite's integrity and foreign-key checks, and every fit decoded");
+  CLI::App* check = db.add_subcommand("check", "SQLite's integrity and foreign-key checks, every fit decoded and every model loaded");
   check->add_option("DB", path, "The database")->required();
   check->callback([] {
     const store::Connection c = store::open_database(path, false);
@@ -67,7 +67,7 @@ void attach_db(CLI::App& db, Context& /*ctx*/) {
     for (const auto& p : r.problems) std::cout << "problem: " << p << "\n";
     if (!r.problems.empty())
       throw Error(ErrorKind::database, path + ": " + std::to_string(r.problems.size()) + " problem(s) found");
-    std::cout << path << ": ok (" << r.fits_decoded << " fits decoded)\n";
+    std::cout << path << ": ok (" << r.fits_decoded << " fits decoded, " << r.models_loaded << " models loaded)\n";
   });
 
   CLI::App* migrate = db.add_subcommand("migrate", "Bring an older database to the current schema");

@@ -21,7 +21,7 @@ void attach_import(CLI::App& sub, Context& ctx) {
   sub.add_option("--jobs,-j", jobs, "Rows read and fitted in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   sub.add_flag("--create", create, "Create the database if it does not exist");
   sub.callback([&ctx] {
-    if (create && !std::filesystem::exists(path)) store::create_database(path);
+    if (create && !store::is_bodyspace_database(path)) store::create_database(path);
     store::Connection db = store::open_database(path, true);
     store::ImportOptions o;
     o.jobs = jobs;

@@ -1,39 +1,48 @@
 // libFuzzer target for the fit blob decoder (header + Draco buffer): any bytes decode to a
 // body of the template's vertex count or give a bodyspace::Error, never a crash.
+// Seeds: fuzz/tools/make_body_codec_seeds.cpp writes valid blobs of the same grid.
+//
+// The header holds a checksum of the Draco buffer, so nearly every mutation stops at the
+// checksum test. Each input is therefore decoded twice: as it is, and with the checksum
+// recomputed, which takes the mutated buffer on into Draco and the prediction traversal.
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <string>
 #include <string_view>
 
 #include "common/errors.h"
-#include "store/body_codec.h"
+#include "grid_codec.h"
 
 namespace {
-// A small template: a 12 x 12 grid of vertices in two triangles a cell.
-const bodyspace::store::BodyCodec& codec() {
-  static const bodyspace::store::BodyCodec c = [] {
-    const int n = 12;
-    bodyspace::mesh::Points p(n * n, 3);
-    bodyspace::mesh::Triangles t(2 * (n - 1) * (n - 1), 3);
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) p.row(y * n + x) << 0.01 * x, 0.01 * y, 0;
-    int f = 0;
-    for (int y = 0; y + 1 < n; ++y)
-      for (int x = 0; x + 1 < n; ++x) {
-        const int a = y * n + x;
-        t.row(f++) << a, a + 1, a + n;
-        t.row(f++) << a + 1, a + n + 1, a + n;
-      }
-    return bodyspace::store::BodyCodec(p, t);
-  }();
-  return c;
+constexpr std::size_t kHeaderSize = 32, kChecksumOffset = 28;  // store/body_codec.cpp's Header
+
+std::uint32_t fnv1a32(const char* data, std::size_t size) {
+  std::uint32_t h = 2166136261u;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 16777619u;
+  }
+  return h;
+}
+
+void decode(std::string_view bytes) {
+  try {
+    bodyspace::mesh::Points out;
+    bodyspace::fuzz::grid_codec().decode(bytes, out, "fuzz blob");
+  } catch (const bodyspace::Error&) {
+  }
 }
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  try {
-    bodyspace::mesh::Points out;
-    codec().decode(std::string_view(reinterpret_cast<const char*>(data), size), out, "fuzz blob");
-  } catch (const bodyspace::Error&) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  decode(bytes);
+  if (size >= kHeaderSize) {
+    std::string fixed(bytes);
+    const std::uint32_t sum = fnv1a32(fixed.data() + kHeaderSize, fixed.size() - kHeaderSize);
+    std::memcpy(fixed.data() + kChecksumOffset, &sum, sizeof sum);
+    decode(fixed);
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "mesh/read_limits.h"
 
 namespace bodyspace::mesh {
 namespace {
@@ -57,6 +58,11 @@ Mesh parse_drc(std::string_view bytes, std::string_view source) {
   const draco::PointAttribute* pos = dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!pos || pos->num_components() != 3) throw_input(std::string(source) + ": a Draco file without 3-D positions");
   const draco::PointAttribute* uv = dm->GetNamedAttribute(draco::GeometryAttribute::TEX_COORD);
+  // Draco has allocated its own mesh by now (bounded by the file's size); ours is checked
+  // against the limits before it is allocated.
+  const ReadLimits limits = read_limits();
+  check_vertex_count(dm->num_points(), limits, std::string(source));
+  check_triangle_count(dm->num_faces(), limits, std::string(source));
   Mesh m;
   const auto n = static_cast<Eigen::Index>(dm->num_points());
   m.positions.resize(n, 3);

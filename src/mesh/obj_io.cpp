@@ -7,6 +7,7 @@
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/text.h"
+#include "mesh/read_limits.h"
 
 namespace bodyspace::mesh {
 namespace {
@@ -91,11 +92,13 @@ ObjFile parse_obj(std::string_view bytes, std::string_view source) {
     return g;
   };
 
+  const ReadLimits limits = read_limits();
   for_each_line(bytes, [&](std::string_view line, int line_no) {
     LineParser lp(line, src, line_no);
     const std::string_view key = lp.word();
     if (key.empty() || key[0] == '#') return;
     if (key == "v") {
+      if (pos.size() / 3 == limits.vertices) check_vertex_count(limits.vertices + 1, limits, src + ":" + std::to_string(line_no));
       for (const char* c : {"x", "y", "z"}) pos.push_back(lp.number(c));
       // Optional: w (ignored) or an r g b colour extension.
       std::vector<double> extra;
@@ -139,6 +142,8 @@ ObjFile parse_obj(std::string_view bytes, std::string_view source) {
       if (poly_v.size() < 3)
         lp.fail("a face needs at least 3 corners, this one has " + std::to_string(poly_v.size()));
       if (current_group < 0) current_group = group_index("");
+      if (tri.size() / 3 + poly_v.size() - 2 > limits.triangles)
+        check_triangle_count(tri.size() / 3 + poly_v.size() - 2, limits, src + ":" + std::to_string(line_no));
       for (size_t k = 1; k + 1 < poly_v.size(); ++k) {
         tri.insert(tri.end(), {poly_v[0], poly_v[k], poly_v[k + 1]});
         tri_uv.insert(tri_uv.end(), {poly_t[0], poly_t[k], poly_t[k + 1]});

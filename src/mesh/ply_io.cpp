@@ -1,5 +1,6 @@
 #include "mesh/ply_io.h"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -10,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "mesh/read_limits.h"
 
 namespace bodyspace::mesh {
 namespace {
@@ -55,6 +57,26 @@ struct Header {
   size_t data_offset = 0;  // first byte after "end_header\n"
   int data_line = 0;       // line number of the first data line (ASCII)
 };
+
+size_t scalar_bytes(Scalar s) {
+  switch (s) {
+    case Scalar::i8: case Scalar::u8: return 1;
+    case Scalar::i16: case Scalar::u16: return 2;
+    case Scalar::i32: case Scalar::u32: case Scalar::f32: return 4;
+    case Scalar::f64: return 8;
+  }
+  return 1;
+}
+
+// The fewest bytes one item of the element can take: binary, its fixed properties' sizes
+// and its lists' length fields; ASCII, a digit and a separator a value. A declared count
+// is checked against the bytes left with this, before anything is allocated for it.
+size_t min_item_bytes(const Element& e, PlyFormat format) {
+  size_t bytes = 0;
+  for (const Property& p : e.properties)
+    bytes += format == PlyFormat::ascii ? 2 : scalar_bytes(p.is_list ? p.count_type : p.type);
+  return std::max<size_t>(bytes, 1);
+}
 
 std::vector<std::string_view> split_words(std::string_view line) {
   std::vector<std::string_view> words;
@@ -319,7 +341,7 @@ void read_vertices(Source& in, const Element& e, Mesh& mesh, const Roles& roles,
 
 template <typename Source>
 void read_faces(Source& in, const Element& e, std::vector<int>& corners, std::int64_t vertex_count,
-                const std::string& src) {
+                const std::string& src, const ReadLimits& limits) {
   double value = 0;
   auto ends_early = [&](std::uint64_t i) {
     throw_input(src + ":" + in.where("face", i) + " of " + std::to_string(e.count) +
@@ -354,6 +376,8 @@ void read_faces(Source& in, const Element& e, std::vector<int>& corners, std::in
         poly.push_back(static_cast<int>(value));
       }
       // Fan triangulation keeps the polygon's orientation.
+      if (corners.size() / 3 + poly.size() - 2 > limits.triangles)
+        check_triangle_count(corners.size() / 3 + poly.size() - 2, limits, src + ":" + in.where("face", f));
       for (size_t k = 1; k + 1 < poly.size(); ++k) {
         corners.push_back(poly[0]);
         corners.push_back(poly[k]);
@@ -386,6 +410,7 @@ void skip_element(Source& in, const Element& e, const std::string& src) {
 
 template <typename Source>
 Mesh read_body(Source& in, const Header& header, const std::string& src) {
+  const ReadLimits limits = read_limits();
   Mesh mesh;
   std::vector<int> corners;
   std::int64_t vertex_count = -1;
@@ -396,10 +421,13 @@ Mesh read_body(Source& in, const Header& header, const std::string& src) {
     if (e.properties.empty() && e.name != "vertex") continue;
     // Every other element takes at least one byte per item; a count beyond what is left
     // is a lie (truncation or corruption) and must not drive an allocation or a loop.
-    if (e.count > in.remaining())
+    const size_t item_bytes = min_item_bytes(e, header.format);
+    if (e.count > in.remaining() / item_bytes)
       throw_input(src + ":" + std::to_string(e.header_line) + ": element '" + e.name + "' declares " +
-                  std::to_string(e.count) + " items but only " + std::to_string(in.remaining()) +
-                  " bytes follow the header (truncated?)");
+                  std::to_string(e.count) + " items of at least " + std::to_string(item_bytes) + " bytes but only " +
+                  std::to_string(in.remaining()) + " bytes follow the header (truncated?)");
+    if (e.name == "vertex") check_vertex_count(e.count, limits, src + ":" + std::to_string(e.header_line));
+    if (e.name == "face") check_triangle_count(e.count, limits, src + ":" + std::to_string(e.header_line));
     if (e.name == "vertex" && !saw_vertex) {
       saw_vertex = true;
       if (e.count > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
@@ -429,7 +457,7 @@ Mesh read_body(Source& in, const Header& header, const std::string& src) {
       vertex_count = static_cast<std::int64_t>(e.count);
     } else if (e.name == "face") {
       corners.reserve(corners.size() + static_cast<size_t>(std::min<std::uint64_t>(e.count, in.remaining())) * 3);
-      read_faces(in, e, corners, vertex_count, src);
+      read_faces(in, e, corners, vertex_count, src, limits);
     } else {
       skip_element(in, e, src);
     }

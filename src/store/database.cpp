@@ -30,14 +30,18 @@ int version_of(const Connection& db) {
   return static_cast<int>(version);
 }
 
+void run_migration(Connection& db, int v) {
+  const Migration& m = migrations()[static_cast<size_t>(v)];
+  db.exec(m.sql, "migration " + std::string(m.name));
+  db.exec("PRAGMA application_id = " + std::to_string(kApplicationId));
+  db.exec("PRAGMA user_version = " + std::to_string(v + 1));
+}
+
+// Migrating an existing database: one transaction a migration, so each step is whole.
 void apply(Connection& db, int from) {
-  const auto& all = migrations();
-  for (int v = from; v < static_cast<int>(all.size()); ++v) {
-    const Migration& m = all[static_cast<size_t>(v)];
+  for (int v = from; v < schema_version(); ++v) {
     Transaction tx(db);
-    db.exec(m.sql, "migration " + std::string(m.name));
-    db.exec("PRAGMA application_id = " + std::to_string(kApplicationId));
-    db.exec("PRAGMA user_version = " + std::to_string(v + 1));
+    run_migration(db, v);
     tx.commit();
   }
 }
@@ -48,7 +52,7 @@ int schema_version() { return static_cast<int>(migrations().size()); }
 Connection open_database(const std::filesystem::path& path, bool writable) {
   Connection db(path, writable ? Connection::Mode::read_write : Connection::Mode::read_only);
   const int v = version_of(db);
-  if (v < 0) refuse(path, "an empty file, not a bodyspace database yet (create one with `bodyspace db init`)");
+  if (v < 0) refuse(path, "an empty file, not a bodyspace database yet (create one with `bodyspace db init` or `import --create`)");
   if (v > schema_version())
     refuse(path, "made by a newer bodyspace (schema version " + std::to_string(v) + "; this one knows up to " +
                      std::to_string(schema_version()) + "): upgrade bodyspace to use it");
@@ -61,13 +65,27 @@ Connection open_database(const std::filesystem::path& path, bool writable) {
 
 Connection create_database(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0)
-    refuse(path, "already exists (bodyspace db init only creates new databases)");
-  Connection db(path, Connection::Mode::create);
+  const bool exists = std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0;
+  Connection db(path, exists ? Connection::Mode::read_write : Connection::Mode::create);
+  // A file that is SQLite with nothing in it is a creation that was cut short (killed after
+  // the header was written): it is taken over. Anything else is refused.
+  if (exists && version_of(db) >= 0) refuse(path, "already exists (bodyspace db init only creates new databases)");
   db.exec("PRAGMA journal_mode = WAL", "switching to WAL");  // persistent: readers never wait for the writer
-  apply(db, 0);
+  // Every migration in one transaction: a new database appears whole or not at all.
+  {
+    Transaction tx(db);
+    for (int v = 0; v < schema_version(); ++v) run_migration(db, v);
+    tx.commit();
+  }
   set_session_pragmas(db);
   return db;
+}
+
+bool is_bodyspace_database(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0) return false;
+  const Connection db(path, Connection::Mode::read_only);
+  return version_of(db) >= 0;
 }
 
 int migrate_database(const std::filesystem::path& path) {

@@ -29,9 +29,15 @@ int schema_version();
 /// bodyspace, or older (then the message says to run `bodyspace db migrate`).
 Connection open_database(const std::filesystem::path& path, bool writable);
 
-/// Creates a new database with the current schema. \throw Error(database) when the file
-/// exists and is not empty.
+/// Creates a new database with the current schema, all of it in one transaction. An empty
+/// SQLite file (a creation that was killed) is taken over. \throw Error(database) when the
+/// file exists and holds anything.
 Connection create_database(const std::filesystem::path& path);
+
+/// Whether `path` is a file with bodyspace's schema in it (of any version): what
+/// `import --create` leaves alone. False for a missing, empty or schema-less file.
+/// \throw Error(database) when it is SQLite of another application or not SQLite.
+bool is_bodyspace_database(const std::filesystem::path& path);
 
 /// Applies the pending migrations, each in its own transaction. Returns how many ran.
 int migrate_database(const std::filesystem::path& path);

@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "store/catalogue.h"
+#include "store/models.h"
 
 namespace bodyspace::store {
 
@@ -48,6 +49,27 @@ CheckReport check_database(const Connection& db) {
       const mesh::Points p = load_fit_positions(db, codecs, id);
       if (!p.allFinite()) r.problems.push_back("fit " + std::to_string(id) + ": a decoded coordinate is not finite");
       ++r.fits_decoded;
+    } catch (const Error& e) {
+      r.problems.push_back(e.what());
+    }
+  }
+  // Models: each loads whole (mean, components, variances, members, feature map) and fits
+  // its template.
+  for (const ModelSummary& summary : list_models(db)) {
+    try {
+      const StoredModel m = load_model(db, summary.name);
+      const std::string what = "model '" + summary.name + "': ";
+      const std::int64_t vertices = db.scalar("SELECT vertex_count FROM templates WHERE id = " + std::to_string(m.template_id));
+      if (m.model.vertex_count() != vertices)
+        r.problems.push_back(what + "its mean has " + std::to_string(m.model.vertex_count()) + " vertices, its template " +
+                             std::to_string(vertices));
+      if (m.model.components.rows() != m.model.mean.size() || m.model.variances.size() != m.model.component_count())
+        r.problems.push_back(what + "its components and variances do not match its mean");
+      if (!m.model.mean.allFinite() || !m.model.components.allFinite() || !m.model.variances.allFinite())
+        r.problems.push_back(what + "a value is not finite");
+      if (static_cast<std::int64_t>(m.members.size()) != summary.members)
+        r.problems.push_back(what + std::to_string(m.members.size()) + " members loaded, " + std::to_string(summary.members) + " listed");
+      ++r.models_loaded;
     } catch (const Error& e) {
       r.problems.push_back(e.what());
     }

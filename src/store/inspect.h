@@ -23,9 +23,10 @@ DatabaseInfo database_info(const Connection& db);
 struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the database is sound
   std::int64_t fits_decoded = 0;
+  std::int64_t models_loaded = 0;
 };
 /// SQLite's integrity and foreign-key checks, then every fit decoded (finite positions, the
-/// template's vertex count).
+/// template's vertex count) and every model loaded (whole, finite, of its template's size).
 CheckReport check_database(const Connection& db);
 
 }  // namespace bodyspace::store

@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <cstdlib>
+
 #include "common/errors.h"
 
 namespace bodyspace::store {
@@ -19,8 +21,19 @@ Connection::Connection(const std::filesystem::path& path, Mode mode) : path_(pat
     throw Error(ErrorKind::database, path.string() + ": cannot open: " + msg);
   }
   sqlite3_extended_result_codes(db_, 1);
-  // A writer holds the lock for one subject's transaction at most; readers never block in WAL.
-  sqlite3_busy_timeout(db_, 10000);
+  // A writer holds the lock for one subject's transaction (or one model's) at most, so a
+  // second writer waits that long and then goes on; readers never block in WAL.
+  sqlite3_busy_timeout(db_, busy_timeout_ms());
+}
+
+int busy_timeout_ms() {
+  const char* env = std::getenv("BODYSPACE_BUSY_TIMEOUT_MS");
+  if (!env || !*env) return 10000;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  if (*end != '\0' || v < 0 || v > 86'400'000)
+    throw Error(ErrorKind::usage, std::string("BODYSPACE_BUSY_TIMEOUT_MS='") + env + "': give milliseconds, 0 to 86400000");
+  return static_cast<int>(v);
 }
 
 Connection::~Connection() {
@@ -47,6 +60,9 @@ void Connection::fail(std::string_view doing) const {
   if (!doing.empty()) msg += std::string(doing) + ": ";
   const int code = sqlite3_extended_errcode(db_);
   if ((code & 0xff) == SQLITE_NOTADB) msg += "not an SQLite database (is it a bodyspace .bodydb file?)";
+  else if ((code & 0xff) == SQLITE_BUSY)
+    msg += "another process is writing to this database and did not finish within " + std::to_string(busy_timeout_ms()) +
+           " ms (wait longer with BODYSPACE_BUSY_TIMEOUT_MS)";
   else msg += sqlite3_errmsg(db_);
   throw Error(ErrorKind::database, msg);
 }

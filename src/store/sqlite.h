@@ -14,6 +14,10 @@ struct sqlite3_stmt;
 
 namespace bodyspace::store {
 
+/// How long a writer waits for another one's lock: BODYSPACE_BUSY_TIMEOUT_MS, else 10 s.
+/// \throw Error(usage) when the variable is not a number of milliseconds.
+int busy_timeout_ms();
+
 class Statement;
 
 class Connection {

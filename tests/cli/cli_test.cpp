@@ -30,7 +30,7 @@ TEST_CASE("bodyspace template info reports the template", "[cli][data]") {
 
 TEST_CASE("bad input reaches the user as a one-line error and a non-zero exit", "[cli][errors]") {
   test::TempDir dir;
-  test::write_text(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n");
+  test::write_text(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1.5 2.5\n");
   const auto r = test::run_cli("mesh info " + (dir / "bad.ply").string());
   CHECK(r.code == 1);
   CHECK_THAT(r.output, Contains("bodyspace: error: ") && Contains("bad.ply") && Contains("vertex 1"));

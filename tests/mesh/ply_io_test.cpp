@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <cstring>
 
 #include "common/errors.h"
 #include "helpers.h"
+#include "mesh/obj_io.h"
 #include "mesh/ply_io.h"
 
 using namespace bodyspace;
@@ -111,7 +113,9 @@ TEST_CASE("PLY errors name the file and the place at fault", "[mesh][ply][errors
     const std::string cut = binary.substr(0, binary.size() - 20);
     CHECK_THROWS_WITH(mesh::parse_ply(cut, "cut.ply"), Contains("cut.ply") && Contains("face 10") && Contains("ends early"));
     const size_t body = binary.find("end_header\n") + 11;
-    CHECK_THROWS_WITH(mesh::parse_ply(binary.substr(0, body + 40), "cut.ply"), Contains("vertex 3") && Contains("ends early"));
+    // Too short for its vertices: refused at the header, before anything is read.
+    CHECK_THROWS_WITH(mesh::parse_ply(binary.substr(0, body + 40), "cut.ply"),
+                      Contains("cut.ply:4") && Contains("8 items of at least 12 bytes but only 40 bytes"));
   }
   SECTION("a count larger than the file") {
     std::string big = binary;
@@ -188,4 +192,33 @@ TEST_CASE("write_ply writes atomically and leaves no temporary", "[mesh][ply]") 
   CHECK(files == 1);
   CHECK(mesh::read_ply(dir / "cube.ply").triangle_count() == 12);
   CHECK_THROWS_WITH(mesh::write_ply(test::unit_cube(), dir / "missing-folder" / "x.ply"), Contains("cannot write"));
+}
+
+TEST_CASE("mesh readers check counts against the file's bytes and the limits before allocating", "[mesh][ply][obj][errors][limits]") {
+  const mesh::Mesh cube = test::unit_cube();
+  const std::string binary = mesh::serialize_ply(cube, {mesh::PlyFormat::binary_little_endian, false, ""});
+  // A 2 GB claim (178956971 vertices of 12 bytes) in a file of a few hundred bytes.
+  std::string claim = binary;
+  claim.replace(claim.find("element vertex 8"), 16, "element vertex 178956971");
+  REQUIRE(claim.size() < 1024);
+  CHECK_THROWS_WITH(mesh::parse_ply(claim, "claim.ply"),
+                    Contains("claim.ply:4") && Contains("178956971 items of at least 12 bytes") && Contains("bytes follow the header"));
+  // More vertices than the data holds at 12 bytes each, though at 1 byte each it would.
+  std::string more = binary;
+  more.replace(more.find("element vertex 8"), 16, "element vertex 30");
+  CHECK_THROWS_WITH(mesh::parse_ply(more, "more.ply"), Contains("more.ply:4") && Contains("30 items of at least 12 bytes"));
+
+  const std::string obj = mesh::serialize_obj(cube);
+  setenv("BODYSPACE_MAX_VERTICES", "5", 1);
+  CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"),
+                    Contains("cube.ply:4") && Contains("8 vertices, more than bodyspace reads (5; raise BODYSPACE_MAX_VERTICES"));
+  CHECK_THROWS_WITH(mesh::parse_obj(obj, "cube.obj"), Contains("cube.obj:") && Contains("more than bodyspace reads (5;"));
+  unsetenv("BODYSPACE_MAX_VERTICES");
+  setenv("BODYSPACE_MAX_TRIANGLES", "10", 1);
+  CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"), Contains("12 triangles, more than bodyspace reads (10; raise BODYSPACE_MAX_TRIANGLES"));
+  CHECK_THROWS_WITH(mesh::parse_obj(obj, "cube.obj"), Contains("11 triangles, more than bodyspace reads (10;"));
+  setenv("BODYSPACE_MAX_TRIANGLES", "lots", 1);
+  CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"), Contains("BODYSPACE_MAX_TRIANGLES='lots'"));
+  unsetenv("BODYSPACE_MAX_TRIANGLES");
+  CHECK(mesh::parse_ply(binary, "cube.ply").triangle_count() == 12);
 }

@@ -12,7 +12,9 @@
 //   missing PATH             PATH must not exist
 //   limits NAME=VALUE ...    reopens the session with limits (max_seconds, max_rows,
 //                            max_synthesize)
-// A file whose first line is '# requires: scan' gets the fixture's virtual scan.
+// A file whose first line is '# requires: scan' gets the fixture's virtual scan; one with a
+// line '# database: unchanged' must leave the database's bytes (file and WAL) and the
+// fixture folder's file names exactly as they were (the hostile queries).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -73,6 +75,22 @@ std::string joined(const std::vector<std::string>& lines) {
   return s;
 }
 
+// Everything a statement could have changed: the database's bytes and the files beside it.
+std::string fixture_state(const std::filesystem::path& dir, const std::filesystem::path& db) {
+  std::string state;
+  for (const char* suffix : {"", "-wal"}) {
+    const std::filesystem::path p = db.string() + suffix;
+    state += std::to_string(std::hash<std::string>{}(std::filesystem::exists(p) ? read_file(p) : std::string())) + "\n";
+  }
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    // (A reader may create an empty WAL file; its bytes are compared above.)
+    if (e.path().filename() != db.filename().string() + "-shm" && e.path().filename() != db.filename().string() + "-wal")
+      names.push_back(e.path().lexically_relative(dir).string());
+  std::sort(names.begin(), names.end());
+  return state + joined(names);
+}
+
 void run_file(const std::string& name) {
   const std::filesystem::path file = std::filesystem::path(BODYSPACE_SOURCE_DIR) / "tests" / "queries" / name;
   const std::string text = read_file(file);
@@ -80,8 +98,12 @@ void run_file(const std::string& name) {
   test::QueryFixture fixture(scan);
   query::SessionOptions options;
   options.base_dir = fixture.dir();
+  const bool unchanged = text.find("\n# database: unchanged\n") != std::string::npos;
+  const std::string before = fixture_state(fixture.dir(), fixture.database());
   auto session = std::make_unique<query::Session>(fixture.database(), options);
+  int records = 0;
   for (const Record& r : parse_records(text)) {
+    ++records;
     INFO(name << ":" << r.line << ": " << r.directive << "\n" << joined(r.input));
     const std::string script = joined(r.input);
     std::istringstream words(r.directive);
@@ -131,6 +153,11 @@ void run_file(const std::string& name) {
     } else {
       FAIL("unknown directive '" << r.directive << "'");
     }
+  }
+  if (unchanged) {
+    session.reset();
+    INFO(name << ": " << records << " records; the database or the files beside it changed");
+    CHECK(fixture_state(fixture.dir(), fixture.database()) == before);
   }
 }
 

@@ -1,0 +1,25 @@
+// The largest mesh bodyspace reads. Readers check a file's declared counts against these
+// (and against the bytes the file actually holds) before allocating anything for them, so
+// a hostile header cannot make bodyspace reserve gigabytes. A whole-body scan is 0.1-1
+// million triangles; the defaults leave room for 20x that and keep a read under ~2 GB.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace bodyspace::mesh {
+
+struct ReadLimits {
+  std::uint64_t vertices = 10'000'000;   ///< BODYSPACE_MAX_VERTICES
+  std::uint64_t triangles = 20'000'000;  ///< BODYSPACE_MAX_TRIANGLES (after splitting polygons)
+};
+
+/// The defaults, or the environment's values. \throw Error(usage) when a variable is set
+/// to something that is not a positive whole number.
+ReadLimits read_limits();
+
+/// \throw Error(input) "SRC: N vertices, more than bodyspace reads (LIMIT; raise
+/// BODYSPACE_MAX_VERTICES)" when `count` exceeds the limit. `what` is "vertices" or "triangles".
+void check_vertex_count(std::uint64_t count, const ReadLimits& limits, const std::string& src);
+void check_triangle_count(std::uint64_t count, const ReadLimits& limits, const std::string& src);
+
+}  // namespace bodyspace::mesh
