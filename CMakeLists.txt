@@ -29,10 +29,18 @@ if(BODYSPACE_BUILD_FUZZ OR BODYSPACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+set(BODYSPACE_FUZZ_COVERAGE "full" CACHE STRING
+    "full: libFuzzer's own instrumentation (edges and comparisons); light: edge counters only")
 if(BODYSPACE_BUILD_FUZZ)
   # The whole library carries coverage, so that libFuzzer sees inside the readers; the
-  # tests and the CLI of the same build link without libFuzzer's main.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # tests and the CLI of the same build link without libFuzzer's main. "light" leaves out
+  # the comparison tracing, which slows numerical code (a callback on every compare) several
+  # times over: the build that also runs the test suite uses it.
+  if(BODYSPACE_FUZZ_COVERAGE STREQUAL "light")
+    add_compile_options(-fsanitize-coverage=inline-8bit-counters,pc-table)
+  else()
+    add_compile_options(-fsanitize=fuzzer-no-link)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -128,6 +136,9 @@ if(BODYSPACE_BUILD_TESTS)
     BODYSPACE_CLI_PATH="$<TARGET_FILE:bodyspace>"
     BODYSPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   target_include_directories(bodyspace_tests PRIVATE "${CMAKE_SOURCE_DIR}/tests")
+  # The runner defines Catch's main before including it: never merged with other files in
+  # a unity build (the sanitizer build uses one).
+  set_source_files_properties("${CMAKE_SOURCE_DIR}/tests/main.cpp" PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_link_libraries(bodyspace_tests PRIVATE bodyspace_core Catch2::Catch2 nlohmann_json::nlohmann_json)
   add_dependencies(bodyspace_tests bodyspace)
   catch_discover_tests(bodyspace_tests)

@@ -8,7 +8,7 @@
 using namespace bodyspace;
 using Catch::Matchers::Contains;
 
-TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, evaluate, drop; bad input named", "[model][cli][data]") {
+TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, evaluate, drop, bad input named", "[model][cli][data]") {
   test::TempDir dir;
   const std::string pop = (dir / "pop").string(), db = (dir / "m.bodydb").string();
   REQUIRE(test::run_cli("-q makehuman -n 12 --seed 4 --no-table -o " + pop).code == 0);

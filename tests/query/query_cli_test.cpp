@@ -9,7 +9,7 @@
 using namespace bodyspace;
 using Catch::Matchers::Contains;
 
-TEST_CASE("bodyspace query: argument, file and stdin; formats; errors exit non-zero", "[query][cli]") {
+TEST_CASE("bodyspace query: argument, file and stdin, formats, errors exit non-zero", "[query][cli]") {
   test::QueryFixture fixture(false);
   const std::string db = fixture.database().string();
   const auto one = test::run_cli("query " + db + " \"SELECT sex, count(*) AS n FROM bodies GROUP BY sex ORDER BY sex\"");

@@ -59,7 +59,7 @@ TEST_CASE("render writes a PNG and refuses mixed topologies", "[render]") {
   CHECK_THROWS_AS(render::render_bodies({mesh::Points(0, 3)}, mesh::Triangles(0, 3)), Error);  // an empty mesh: an error, not a crash
 }
 
-TEST_CASE("PNG files read back as written; broken ones name the file", "[common][png]") {
+TEST_CASE("PNG files read back as written, broken ones name the file", "[common][png]") {
   test::TempDir dir;
   Image img(5, 3);
   img.at(2, 1) = {10, 20, 30};

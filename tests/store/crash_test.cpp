@@ -27,9 +27,9 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
-using Clock = std::chrono::steady_clock;
+using SteadyClock = std::chrono::steady_clock;
 
-void write_body(const test::TempDir& dir, const std::string& name, std::uint64_t seed) {
+void write_population_body(const test::TempDir& dir, const std::string& name, std::uint64_t seed) {
   body::PopulationOptions po;
   po.seed = seed;
   body::Person person = body::draw_person(po, 0);
@@ -65,7 +65,7 @@ struct Outcome {
 
 // Runs the CLI and kills it after `delay` seconds, unless it ends first.
 Outcome run_and_kill(const std::vector<std::string>& args, double delay) {
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   const pid_t child = fork();
   REQUIRE(child >= 0);
   if (child == 0) {
@@ -79,10 +79,10 @@ Outcome run_and_kill(const std::vector<std::string>& args, double delay) {
   Outcome o;
   int status = 0;
   const auto deadline = start + std::chrono::duration<double>(delay);
-  while (Clock::now() < deadline) {
+  while (SteadyClock::now() < deadline) {
     if (waitpid(child, &status, WNOHANG) == child) {
       o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      o.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      o.seconds = std::chrono::duration<double>(SteadyClock::now() - start).count();
       return o;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(500));
@@ -91,7 +91,7 @@ Outcome run_and_kill(const std::vector<std::string>& args, double delay) {
   waitpid(child, &status, 0);
   o.killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
   if (!o.killed) o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  o.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  o.seconds = std::chrono::duration<double>(SteadyClock::now() - start).count();
   return o;
 }
 
@@ -102,7 +102,7 @@ double full_run_seconds(const std::vector<std::string>& args) {
   return o.seconds;
 }
 
-std::int64_t scalar(const fs::path& db, const std::string& sql) { return store::open_database(db, false).scalar(sql); }
+std::int64_t scalar_of(const fs::path& db, const std::string& sql) { return store::open_database(db, false).scalar(sql); }
 
 // What must hold after any kill: the database is sound (models included), each subject has
 // exactly one fit, no subject twice. Returns the number of subjects (0 when there is no
@@ -134,7 +134,7 @@ int count_merge_leftovers(const fs::path& dir) {
 TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never leaves a half-stored subject or model",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 6; ++b) write_body(dir, "b" + std::to_string(b), 11 + b);
+  for (int b = 0; b < 6; ++b) write_population_body(dir, "b" + std::to_string(b), 11 + b);
   const int rows = 80;
   write_manifest(dir / "m.csv", "s", rows);
   write_manifest(dir / "other.csv", "t", rows);
@@ -209,7 +209,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
     model_kills += o.killed;
   }
   REQUIRE(full_run_seconds(query("CREATE MODEL IF NOT EXISTS women OPTIONS (components = 6) AS SELECT * FROM bodies WHERE sex = 'F'")) > 0);
-  CHECK(scalar(db, "SELECT count(*) FROM models WHERE name = 'women'") == 1);
+  CHECK(scalar_of(db, "SELECT count(*) FROM models WHERE name = 'women'") == 1);
   CHECK(store::load_model(store::open_database(db, false), "women").members.size() == rows / 2);
   INFO("CREATE MODEL: " << model_kills << " kill points, a whole build " << model_s << " s");
   CHECK(model_kills >= 14);
@@ -220,10 +220,10 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
   CHECK(check_sound(db) == rows);
 }
 
-TEST_CASE("two writers at once: the second waits its turn; a reader never waits; a lock held too long is a clear error",
+TEST_CASE("two writers at once: the second waits its turn, a reader never waits, a lock held too long is a clear error",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 6; ++b) write_body(dir, "b" + std::to_string(b), 21 + b);
+  for (int b = 0; b < 6; ++b) write_population_body(dir, "b" + std::to_string(b), 21 + b);
   write_manifest(dir / "a.csv", "a", 40);
   write_manifest(dir / "b.csv", "b", 40);
   const fs::path db = dir / "w.bodydb";

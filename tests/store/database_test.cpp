@@ -75,7 +75,7 @@ TEST_CASE("foreign, newer, older and non-SQLite files are refused with a clear m
   CHECK_THAT(error_of([&] { store::create_database(dir / "older.bodydb"); }), Contains("already exists"));
 }
 
-TEST_CASE("a statement is one statement; read-only connections do not write", "[store]") {
+TEST_CASE("a statement is one statement, read-only connections do not write", "[store]") {
   test::TempDir dir;
   { store::create_database(dir / "a.bodydb"); }
   const store::Connection db = store::open_database(dir / "a.bodydb", false);

@@ -189,7 +189,7 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   CHECK_THAT(bad.output, Contains("bad.csv:2") && Contains("sex 'Q'"));
 }
 
-TEST_CASE("kill -9 in the middle of an import leaves a sound database; readers see whole subjects; a rerun completes it",
+TEST_CASE("kill -9 in the middle of an import leaves a sound database, readers see whole subjects, a rerun completes it",
           "[store][import][data]") {
   test::TempDir dir;
   write_body(dir, "a", 1);

@@ -57,7 +57,7 @@ TEST_CASE("skeleton transfer: the compiled-in regressor puts the joints of held-
   CHECK(e.max_mm < 50);
 }
 
-TEST_CASE("reposing: the rest pose gives the body back; a T-pose lifts the arms; few faces turn inside out", "[transfer][data]") {
+TEST_CASE("reposing: the rest pose gives the body back, a T-pose lifts the arms, few faces turn inside out", "[transfer][data]") {
   auto& model = test::makehuman();
   body::PopulationOptions o;
   o.count = 1;
@@ -84,7 +84,7 @@ TEST_CASE("reposing: the rest pose gives the body back; a T-pose lifts the arms;
   CHECK(mesh::surface_area(tp.positions, tris) == Approx(mesh::surface_area(body, tris)).epsilon(0.05));
 }
 
-TEST_CASE("poses: BVH errors name the file and line; bones the skeleton lacks are refused when the pose turns them", "[transfer][data]") {
+TEST_CASE("poses: BVH errors name the file and line, bones the skeleton lacks are refused when the pose turns them", "[transfer][data]") {
   auto& model = test::makehuman();
   CHECK_THROWS_WITH(transfer::parse_bvh("HIERARCHY\nROOT root\n{\n OFFSET 0 0 0\n CHANNELS 3 Xrotation Yrotation Zrotation\n}\n", "p.bvh"),
                     Contains("p.bvh:6: expected MOTION"));
@@ -127,7 +127,7 @@ TEST_CASE("glTF: a skinned, textured body passes the Khronos validator with no e
   CHECK_THROWS_WITH(transfer::makehuman_gltf_body(model, test::unit_cube().positions), Contains("template topology"));
 }
 
-TEST_CASE("texture transfer: a scan's checkerboard lands on the right squares; baking fills the UV islands", "[transfer][data]") {
+TEST_CASE("texture transfer: a scan's checkerboard lands on the right squares, baking fills the UV islands", "[transfer][data]") {
   auto& model = test::makehuman();
   test::TempDir dir;
   const auto& t = model.body_template();
@@ -179,7 +179,7 @@ TEST_CASE("texture transfer: a scan's checkerboard lands on the right squares; b
              Contains("template topology"));
 }
 
-TEST_CASE("render: the heat map carries its colour bar; the model sheet has a row a component", "[render][transfer]") {
+TEST_CASE("render: the heat map carries its colour bar, the model sheet has a row a component", "[render][transfer]") {
   const mesh::Mesh s = test::icosphere(2, 0.5);
   mesh::Points moved = s.positions;
   moved.col(0) *= 1.02;
