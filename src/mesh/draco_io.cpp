@@ -57,7 +57,12 @@ Mesh parse_drc(std::string_view bytes, std::string_view source) {
   const std::unique_ptr<draco::Mesh> dm = std::move(decoded).value();
   const draco::PointAttribute* pos = dm->GetNamedAttribute(draco::GeometryAttribute::POSITION);
   if (!pos || pos->num_components() != 3) throw_input(std::string(source) + ": a Draco file without 3-D positions");
+  // Only float attributes are read: Draco's conversion from a bool attribute loads bytes
+  // as bool whatever they hold (undefined behaviour; found by fuzz_drc).
+  if (pos->data_type() != draco::DT_FLOAT32)
+    throw_input(std::string(source) + ": Draco positions must be 32-bit floats (data type " + std::to_string(pos->data_type()) + ")");
   const draco::PointAttribute* uv = dm->GetNamedAttribute(draco::GeometryAttribute::TEX_COORD);
+  if (uv && uv->data_type() != draco::DT_FLOAT32) uv = nullptr;  // texture coordinates of another type are left out
   // Draco has allocated its own mesh by now (bounded by the file's size); ours is checked
   // against the limits before it is allocated.
   const ReadLimits limits = read_limits();

@@ -1,7 +1,8 @@
 // The largest mesh bodyspace reads. Readers check a file's declared counts against these
 // (and against the bytes the file actually holds) before allocating anything for them, so
 // a hostile header cannot make bodyspace reserve gigabytes. A whole-body scan is 0.1-1
-// million triangles; the defaults leave room for 20x that and keep a read under ~2 GB.
+// million triangles; the registration needs about 0.4 KB a scan triangle (a 4.5 million
+// triangle scan: 1.8 GB at its peak), so the default 10 million keeps a fit under ~4 GB.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -9,8 +10,8 @@
 namespace bodyspace::mesh {
 
 struct ReadLimits {
-  std::uint64_t vertices = 10'000'000;   ///< BODYSPACE_MAX_VERTICES
-  std::uint64_t triangles = 20'000'000;  ///< BODYSPACE_MAX_TRIANGLES (after splitting polygons)
+  std::uint64_t vertices = 6'000'000;    ///< BODYSPACE_MAX_VERTICES
+  std::uint64_t triangles = 10'000'000;  ///< BODYSPACE_MAX_TRIANGLES (after splitting polygons)
 };
 
 /// The defaults, or the environment's values. \throw Error(usage) when a variable is set

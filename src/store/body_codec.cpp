@@ -39,6 +39,22 @@ static_assert(sizeof(Header) == 32);
   throw Error(ErrorKind::database, what + ": the stored body cannot be decoded: " + why);
 }
 
+// Draco allocates for the point count its buffer declares before anything else can be
+// checked, so a damaged or hostile blob claiming 800 million points made it reserve
+// gigabytes (found by fuzz_body_codec). The encoder here always writes the same kind of
+// buffer: "DRACO", version (2 bytes), encoder type 0 (point cloud), method 0 (sequential),
+// flags 0 (no metadata), then the point count as int32. Anything else is refused first.
+void check_draco_header(std::string_view draco, Eigen::Index points, const std::string& what) {
+  constexpr size_t kCountAt = 11;
+  if (draco.size() < kCountAt + 4 || draco.substr(0, 5) != "DRACO") corrupt(what, "no Draco buffer after the header");
+  if (draco[7] != 0 || draco[8] != 0 || draco[9] != 0 || draco[10] != 0)
+    corrupt(what, "the Draco buffer is not a sequentially coded point cloud without metadata");
+  std::int32_t declared = 0;
+  std::memcpy(&declared, draco.data() + kCountAt, sizeof declared);
+  if (declared != points)
+    corrupt(what, "the Draco buffer declares " + std::to_string(declared) + " points, the template has " + std::to_string(points));
+}
+
 // Rounded mean of the already-visited neighbours' grid values (0 when none).
 inline void predict(const std::vector<std::int32_t>& q, const int* parents, int count, std::int32_t pred[3]) {
   if (count == 0) {
@@ -160,6 +176,7 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
   if (!(h.step > 0) || !std::isfinite(h.step)) corrupt(what, "bad grid step");
   if (fnv1a32(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header)) != h.checksum)
     corrupt(what, "checksum mismatch (truncated or damaged)");
+  check_draco_header(bytes.substr(sizeof(Header)), n, what);
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
   draco::Decoder decoder;
@@ -179,7 +196,13 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
     std::int32_t pred[3];
     predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
     const int v = order_[k];
-    for (int c = 0; c < 3; ++c) q[static_cast<size_t>(3 * v + c)] = pred[c] + r[c];
+    for (int c = 0; c < 3; ++c) {
+      // A residual that takes the value out of int32 is damage (an overflow otherwise; found
+      // by fuzz_body_codec): a body's grid values are a few thousand steps.
+      const std::int64_t value = std::int64_t{pred[c]} + r[c];
+      if (value != static_cast<std::int32_t>(value)) corrupt(what, "a residual is out of range");
+      q[static_cast<size_t>(3 * v + c)] = static_cast<std::int32_t>(value);
+    }
   }
   out.resize(n, 3);
   for (Eigen::Index i = 0; i < n; ++i)

@@ -64,7 +64,10 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   const auto rows = static_cast<Eigen::Index>(out.fit_ids.size());
   out.bodies.resize(rows, 3 * n);
   out.features.resize(rows, static_cast<Eigen::Index>(features.size()));
-  for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
+  // With no features the matrix has no storage: a row of it would be an offset from a null
+  // pointer (undefined behaviour, found by UBSan).
+  if (!features.empty())
+    for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
   std::atomic<Eigen::Index> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;

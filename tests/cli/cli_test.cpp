@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include "common/file_util.h"
 #include "common/version.h"
 #include "helpers.h"
@@ -43,6 +45,16 @@ TEST_CASE("bad input reaches the user as a one-line error and a non-zero exit", 
   const auto badopt = test::run_cli("makehuman --count 0 --out " + (dir / "p").string());
   CHECK(badopt.code == 2);
   CHECK_THAT(badopt.output, Contains("--count"));
+  // A scan larger than bodyspace reads is refused at its header, saying the limit.
+  mesh::write_ply(test::icosphere(4), dir / "scan.ply");
+  test::write_text(dir / "markers.csv", "name,x,y,z\nsellion,0,0.6,0.1\n");
+  setenv("BODYSPACE_MAX_TRIANGLES", "1000", 1);
+  const auto big = test::run_cli("fit --scan " + (dir / "scan.ply").string() + " --markers " + (dir / "markers.csv").string() +
+                                 " --out " + (dir / "fit.ply").string());
+  unsetenv("BODYSPACE_MAX_TRIANGLES");
+  CHECK(big.code == 1);
+  CHECK_THAT(big.output, Contains("scan.ply") && Contains("5120 triangles, more than bodyspace reads (1000; raise BODYSPACE_MAX_TRIANGLES"));
+  CHECK_FALSE(std::filesystem::exists(dir / "fit.ply"));
 }
 
 TEST_CASE("bodyspace makehuman writes a population and prints its table", "[cli][data]") {

@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
+#include "../../fuzz/grid_codec.h"
 #include "body/population.h"
 #include "common/errors.h"
+#include "common/file_util.h"
 #include "helpers.h"
 #include "mesh/draco_io.h"
 #include "store/body_codec.h"
@@ -75,4 +77,21 @@ TEST_CASE("Draco mesh files keep the vertex order and the triangles", "[mesh][dr
   CHECK((back.positions - m.positions).cwiseAbs().maxCoeff() < 2 * 1.8 / (1 << 14));
   CHECK((back.uvs - m.uvs).cwiseAbs().maxCoeff() < 1e-3);
   CHECK_THROWS_AS(mesh::parse_drc("not draco", "x.drc"), Error);
+}
+
+TEST_CASE("hostile fit blobs and Draco files found by fuzzing are refused, not obeyed", "[store][codec][mesh][draco]") {
+  // The inputs are the fuzz targets' seeds (fuzz/seeds/), on the fuzzers' 12 x 12 grid.
+  const std::filesystem::path seeds = std::filesystem::path(BODYSPACE_SOURCE_DIR) / "fuzz" / "seeds";
+  const auto& grid = fuzz::grid_codec();
+  // A Draco buffer declaring 796,590,224 points: Draco reserved gigabytes for it.
+  CHECK_THROWS_WITH(grid.decode(read_file(seeds / "body_codec" / "found_huge_point_count.blob"), "fit 3"),
+                    Contains("fit 3") && Contains("declares 796590224 points, the template has 144"));
+  // Residuals that overflow int32 on adding the prediction.
+  CHECK_THROWS_WITH(grid.decode(read_file(seeds / "body_codec" / "found_residual_overflow.blob"), "fit 4"),
+                    Contains("fit 4") && Contains("a residual is out of range"));
+  // A .drc whose positions are booleans (Draco's conversion loads any byte as a bool).
+  CHECK_THROWS_WITH(mesh::parse_drc(read_file(seeds / "drc" / "found_bool_positions.drc"), "bool.drc"),
+                    Contains("bool.drc") && Contains("positions must be 32-bit floats"));
+  // The valid seeds still decode.
+  CHECK(grid.decode(read_file(seeds / "body_codec" / "grid_8.blob"), "seed").rows() == 144);
 }
