@@ -37,14 +37,14 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
   for (const auto& b : bodies) tallest = std::max(tallest, mesh::bounding_box(b).extent()(1));
   if (o.scale_height_m > 0) tallest = o.scale_height_m;
   const double scale = 0.9 * o.height / std::max(tallest, 1e-9);
-  struct Panel {
+  struct BodyPanel {
     const mesh::Points* body;
     const mesh::Colors* colors;
     View view;
     double centre;  // horizontal centre in model units
     int width;      // pixels
   };
-  std::vector<Panel> panels;
+  std::vector<BodyPanel> panels;
   int total_width = 0;
   for (size_t bi = 0; bi < bodies.size(); ++bi)
     for (View v : o.views) {
@@ -62,7 +62,7 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
                            -std::numeric_limits<float>::infinity());
   const Eigen::Vector3d light = Eigen::Vector3d(0.3, 0.5, 1.0).normalized();
   int x0 = 0;
-  for (const Panel& p : panels) {
+  for (const BodyPanel& p : panels) {
     const Axes a = axes_for(p.view);
     const mesh::Points& b = *p.body;
     const mesh::Points normals = mesh::vertex_normals(b, triangles);

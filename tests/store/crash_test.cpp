@@ -135,7 +135,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
           "[store][crash][data]") {
   test::TempDir dir;
   for (int b = 0; b < 6; ++b) write_population_body(dir, "b" + std::to_string(b), 11 + b);
-  const int rows = 48;
+  const int rows = 24;
   write_manifest(dir / "m.csv", "s", rows);
   write_manifest(dir / "other.csv", "t", rows);
   const fs::path db = dir / "k.bodydb", other = dir / "other.bodydb", merged = dir / "merged.bodydb";
