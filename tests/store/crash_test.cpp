@@ -40,12 +40,12 @@ void write_population_body(const test::TempDir& dir, const std::string& name, st
   mesh::write_mesh(m, dir / "bodies" / (name + ".ply"));
 }
 
-// `rows` subjects named PREFIX0.., both sexes, over six different bodies.
+// `rows` subjects named PREFIX0.., both sexes, over twelve different bodies (six a sex).
 void write_manifest(const fs::path& path, const std::string& prefix, int rows) {
   std::string text = "subject,sex,age_years,height_m,weight_kg,fitted\n";
   for (int i = 0; i < rows; ++i)
     text += prefix + std::to_string(i) + "," + (i % 2 ? "M" : "F") + "," + std::to_string(20 + i % 50) + "," +
-            std::to_string(1.55 + 0.005 * (i % 60)) + "," + std::to_string(50 + i % 40) + ",bodies/b" + std::to_string(i % 6) +
+            std::to_string(1.55 + 0.005 * (i % 60)) + "," + std::to_string(50 + i % 40) + ",bodies/b" + std::to_string(i % 12) +
             ".ply\n";
   test::write_text(path, text);
 }
@@ -134,7 +134,7 @@ int count_merge_leftovers(const fs::path& dir) {
 TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never leaves a half-stored subject or model",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 6; ++b) write_population_body(dir, "b" + std::to_string(b), 11 + b);
+  for (int b = 0; b < 12; ++b) write_population_body(dir, "b" + std::to_string(b), 11 + b);
   const int rows = 24;
   write_manifest(dir / "m.csv", "s", rows);
   write_manifest(dir / "other.csv", "t", rows);
@@ -190,14 +190,14 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
   // CREATE MODEL: 'all' is replaced by alternating selections, so a kill inside the
   // replacing transaction must leave the old model whole; 'women' is created anew.
   auto query = [&](const std::string& sql) { return std::vector<std::string>{"query", db.string(), sql}; };
-  const double model_s = full_run_seconds(query("CREATE MODEL all_bodies OPTIONS (components = 8) AS SELECT * FROM bodies"));
+  const double model_s = full_run_seconds(query("CREATE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies"));
   std::uniform_real_distribution<double> model_delay(0, 1.1 * model_s);
   int model_kills = 0;
   for (int attempt = 0; model_kills < 14 && attempt < 200; ++attempt) {
     const std::string selection = attempt % 2 ? "WHERE sex = 'M'" : "";
     const Outcome o = run_and_kill(
-        query(attempt % 3 == 2 ? "CREATE MODEL IF NOT EXISTS women OPTIONS (components = 6) AS SELECT * FROM bodies WHERE sex = 'F'"
-                               : "CREATE OR REPLACE MODEL all_bodies OPTIONS (components = 8) AS SELECT * FROM bodies " + selection),
+        query(attempt % 3 == 2 ? "CREATE MODEL IF NOT EXISTS women OPTIONS (components = 3) AS SELECT * FROM bodies WHERE sex = 'F'"
+                               : "CREATE OR REPLACE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies " + selection),
         model_delay(rng));
     if (!o.killed) CHECK(o.exit_code == 0);
     CHECK(check_sound(db) == rows);  // loads every model
@@ -208,7 +208,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
     CHECK(c.scalar("SELECT count(*) FROM models WHERE name = 'women'") <= 1);
     model_kills += o.killed;
   }
-  REQUIRE(full_run_seconds(query("CREATE MODEL IF NOT EXISTS women OPTIONS (components = 6) AS SELECT * FROM bodies WHERE sex = 'F'")) > 0);
+  REQUIRE(full_run_seconds(query("CREATE MODEL IF NOT EXISTS women OPTIONS (components = 3) AS SELECT * FROM bodies WHERE sex = 'F'")) > 0);
   CHECK(scalar_of(db, "SELECT count(*) FROM models WHERE name = 'women'") == 1);
   CHECK(store::load_model(store::open_database(db, false), "women").members.size() == rows / 2);
   INFO("CREATE MODEL: " << model_kills << " kill points, a whole build " << model_s << " s");
@@ -223,7 +223,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
 TEST_CASE("two writers at once: the second waits its turn, a reader never waits, a lock held too long is a clear error",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 6; ++b) write_population_body(dir, "b" + std::to_string(b), 21 + b);
+  for (int b = 0; b < 12; ++b) write_population_body(dir, "b" + std::to_string(b), 21 + b);
   write_manifest(dir / "a.csv", "a", 40);
   write_manifest(dir / "b.csv", "b", 40);
   const fs::path db = dir / "w.bodydb";
