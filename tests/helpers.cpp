@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include "body/data_dir.h"
+#include "body/population.h"
+#include "mesh/mesh_file.h"
 
 namespace bodyspace::test {
 
@@ -80,6 +82,18 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 body::MakeHuman& makehuman() {
   static body::MakeHuman model(body::find_makehuman_data());
   return model;
+}
+
+mesh::Points write_drawn_body(const std::filesystem::path& dir, const std::string& name, std::uint64_t seed) {
+  body::PopulationOptions po;
+  po.seed = seed;
+  body::Person p = body::draw_person(po, 0);
+  mesh::Mesh m;
+  m.positions = body::realise_person(makehuman(), p);
+  m.triangles = makehuman().body_template().mesh.triangles;
+  std::filesystem::create_directories(dir / "bodies");
+  mesh::write_mesh(m, dir / "bodies" / (name + ".ply"));
+  return m.positions;
 }
 
 CliResult run_cli(const std::string& args) {

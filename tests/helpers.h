@@ -32,6 +32,10 @@ void write_text(const std::filesystem::path& path, const std::string& text);
 /// The MakeHuman model, loaded once for the whole test run.
 body::MakeHuman& makehuman();
 
+/// A person drawn from the default population with `seed`, written to DIR/bodies/NAME.ply
+/// in template topology; returns its positions.
+mesh::Points write_drawn_body(const std::filesystem::path& dir, const std::string& name, std::uint64_t seed);
+
 /// Runs the bodyspace CLI with `args` (shell words); returns exit code and stdout+stderr.
 struct CliResult {
   int code = -1;

@@ -15,9 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "body/population.h"
 #include "helpers.h"
-#include "mesh/mesh_file.h"
 #include "store/database.h"
 #include "store/inspect.h"
 #include "store/models.h"
@@ -28,17 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 using SteadyClock = std::chrono::steady_clock;
-
-void write_population_body(const test::TempDir& dir, const std::string& name, std::uint64_t seed) {
-  body::PopulationOptions po;
-  po.seed = seed;
-  body::Person person = body::draw_person(po, 0);
-  mesh::Mesh m;
-  m.positions = body::realise_person(test::makehuman(), person);
-  m.triangles = test::makehuman().body_template().mesh.triangles;
-  fs::create_directories(dir / "bodies");
-  mesh::write_mesh(m, dir / "bodies" / (name + ".ply"));
-}
 
 // `rows` subjects named PREFIX0.., both sexes, over twelve different bodies (six a sex).
 void write_manifest(const fs::path& path, const std::string& prefix, int rows) {
@@ -134,7 +121,7 @@ int count_merge_leftovers(const fs::path& dir) {
 TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never leaves a half-stored subject or model",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 12; ++b) write_population_body(dir, "b" + std::to_string(b), 11 + b);
+  for (int b = 0; b < 12; ++b) test::write_drawn_body(dir.path(), "b" + std::to_string(b), 11 + b);
   const int rows = 24;
   write_manifest(dir / "m.csv", "s", rows);
   write_manifest(dir / "other.csv", "t", rows);
@@ -223,7 +210,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
 TEST_CASE("two writers at once: the second waits its turn, a reader never waits, a lock held too long is a clear error",
           "[store][crash][data]") {
   test::TempDir dir;
-  for (int b = 0; b < 12; ++b) write_population_body(dir, "b" + std::to_string(b), 21 + b);
+  for (int b = 0; b < 12; ++b) test::write_drawn_body(dir.path(), "b" + std::to_string(b), 21 + b);
   write_manifest(dir / "a.csv", "a", 40);
   write_manifest(dir / "b.csv", "b", 40);
   const fs::path db = dir / "w.bodydb";

@@ -29,15 +29,7 @@ using Catch::Matchers::Contains;
 namespace {
 // Writes one generated body as bodies/<name>.ply and returns its positions.
 mesh::Points write_body(const test::TempDir& dir, const std::string& name, std::uint64_t seed) {
-  body::PopulationOptions po;
-  po.seed = seed;
-  body::Person p = body::draw_person(po, 0);
-  mesh::Mesh m;
-  m.positions = body::realise_person(test::makehuman(), p);
-  m.triangles = test::makehuman().body_template().mesh.triangles;
-  std::filesystem::create_directories(dir / "bodies");
-  mesh::write_mesh(m, dir / "bodies" / (name + ".ply"));
-  return m.positions;
+  return test::write_drawn_body(dir.path(), name, seed);
 }
 
 store::ImportOptions quiet() {
