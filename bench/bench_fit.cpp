@@ -2,7 +2,14 @@
 // scanner, fitted with the fast solver, scored against the ground truth. Normal cases
 // (1 mm range noise, 5 mm marker noise, poses within 5 degrees) and harder ones (2 mm,
 // 10 mm, 15 degrees, a thigh bridge, 3 markers missing). Pass --lbfgsb to also run the
-// paper's optimiser on the first normal case (slow).
+// paper's optimiser on the first normal case (slow; --lbfgsb-cases N for more).
+//
+// Experiments without rebuilding, by environment: BODYSPACE_BENCH_SCHEDULE=FILE.json,
+// _NO_WARP=1, _WARP_SMOOTHING, _TAPER (m), _UNITS, _FOLD_MM, _FLIP_RINGS (-1: guard off),
+// _TOLERANCE; the scans: _MARKER_NOISE_MM, _POSE_DEG, _ORACLE=1 (the truth itself as the
+// scan: no noise, no holes; what the method loses with perfect data); output: _STAGES=1
+// (per-stage report), _DUMP=DIR (per-vertex errors as CSV, flipped triangles, the head as a
+// PLY with flipped triangles red).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +25,7 @@
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "mesh/geometry.h"
+#include "mesh/ply_io.h"
 #include "scan/score.h"
 #include "scan/virtual_scanner.h"
 
@@ -31,21 +39,33 @@ struct Case {
   int drop;
 };
 
-void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind solver, std::vector<double>& times,
-              std::vector<double>& means, std::vector<double>& p95s) {
+// Per-case figures the summary lines take medians and maxima of.
+struct Figures {
+  std::vector<double> times, means, p95s, seen, holes, to_scan, flipped_vs_template;
+};
+
+void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind solver, Figures& out) {
   body::PopulationOptions po;
   po.seed = 500 + static_cast<std::uint64_t>(index);
   po.sex = index % 2 ? body::SexChoice::male : body::SexChoice::female;
   po.pose_deg = c.pose_deg;
+  if (const char* pd = std::getenv("BODYSPACE_BENCH_POSE_DEG")) po.pose_deg = std::atof(pd);
   body::Person person = body::draw_person(po, 0);
   const mesh::Points truth = body::realise_person(model, person);
   scan::ScanOptions so;
   so.set_seed(static_cast<std::uint64_t>(index) + 1);
   so.heads.noise_m = c.noise_mm / 1000;
   so.markers.placement_noise_m = c.marker_noise_mm / 1000;
+  if (const char* mn = std::getenv("BODYSPACE_BENCH_MARKER_NOISE_MM")) so.markers.placement_noise_m = std::atof(mn) / 1000;
   so.markers.drop = c.drop;
   so.bridge = c.bridge;
-  const scan::Scan s = scan::scan_body(truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
+  scan::Scan s = scan::scan_body(truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
+  if (std::getenv("BODYSPACE_BENCH_ORACLE")) {  // the truth itself as the scan: what the method loses with perfect data
+    s.mesh = mesh::Mesh();
+    s.mesh.positions = truth;
+    s.mesh.triangles = model.body_template().mesh.triangles;
+    std::fill(s.observed.begin(), s.observed.end(), true);
+  }
   fit::FitOptions fo;
   fo.solver = solver;
   // Experiments with other schedules without rebuilding: BODYSPACE_BENCH_SCHEDULE=FILE.json;
@@ -53,6 +73,9 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   if (const char* sched = std::getenv("BODYSPACE_BENCH_SCHEDULE")) fo.schedule = fit::Schedule::read(sched);
   if (std::getenv("BODYSPACE_BENCH_NO_WARP")) fo.marker_warp = false;
   if (const char* tp = std::getenv("BODYSPACE_BENCH_TAPER")) fo.region_taper_m = std::atof(tp);
+  if (const char* fr = std::getenv("BODYSPACE_BENCH_FOLD_MM")) fo.fold_radius_m = std::atof(fr) / 1000;
+  if (const char* fg = std::getenv("BODYSPACE_BENCH_FLIP_RINGS")) fo.flip_guard_rings = std::atoi(fg);
+  if (const char* tol = std::getenv("BODYSPACE_BENCH_TOLERANCE")) fo.tolerance = std::atof(tol);
   if (const char* u = std::getenv("BODYSPACE_BENCH_UNITS")) fo.units_per_metre = std::atof(u);
   if (const char* w = std::getenv("BODYSPACE_BENCH_WARP_SMOOTHING")) fo.marker_warp_smoothing = std::atof(w);
   fit::FitInput in;
@@ -64,6 +87,13 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   in.markers = &s.markers;
   in.poor_region = fit::default_poor_regions(model);
   const fit::FitResult r = fit::fit_template(in, fo);
+  if (std::getenv("BODYSPACE_BENCH_STAGES"))
+    for (const auto& st : r.stages)
+      std::printf("        stage %s (%g,%g,%g): %d iterations, %d factorisations, E %.4g (data %.4g smooth %.4g markers %.4g), %.2f s, %s; "
+                  "flipped %d -> %d (%d masked)\n",
+                  st.stage.resolution == fit::Resolution::low ? "low" : "high", st.stage.alpha, st.stage.beta, st.stage.gamma,
+                  st.iterations, st.factorizations, st.energy, st.terms.data, st.terms.smooth, st.terms.markers, st.seconds,
+                  st.stopped.c_str(), st.flipped_before_guard, st.flipped, st.masked);
   const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
   const scan::FitScore score = scan::score_fit(r.positions, truth, s.observed, scan_bvh);
   double closest = 0, assembly = 0, factor = 0, solve = 0;
@@ -112,6 +142,46 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
     part_sum[part] += (r.positions.row(v) - truth.row(v)).norm();
     part_n[part] += 1;
   }
+  if (const char* dump = std::getenv("BODYSPACE_BENCH_DUMP")) {  // per-vertex errors for offline analysis
+    FILE* f = std::fopen((std::string(dump) + "/" + person.id + ".csv").c_str(), "w");
+    std::fprintf(f, "v,part,tx,ty,tz,fx,fy,fz,nx,ny,nz,w\n");
+    for (int v = 0; v < t.vertex_count(); ++v)
+      std::fprintf(f, "%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.3f\n", v, part_of[static_cast<size_t>(v)], truth(v, 0),
+                   truth(v, 1), truth(v, 2), r.positions(v, 0), r.positions(v, 1), r.positions(v, 2), vn(v, 0), vn(v, 1), vn(v, 2),
+                   r.data_weights(v));
+    std::fclose(f);
+    {  // the head, flipped triangles red, for looking at
+      mesh::Mesh head;
+      std::vector<int> map(static_cast<size_t>(t.vertex_count()), -1);
+      std::vector<Eigen::Vector3i> faces;
+      int nv = 0;
+      for (Eigen::Index k = 0; k < nf.rows(); ++k) {
+        bool in_head = true;
+        for (int q = 0; q < 3; ++q) in_head = in_head && part_of[static_cast<size_t>(t.mesh.triangles(k, q))] == 0;
+        if (!in_head) continue;
+        for (int q = 0; q < 3; ++q)
+          if (map[static_cast<size_t>(t.mesh.triangles(k, q))] < 0) map[static_cast<size_t>(t.mesh.triangles(k, q))] = nv++;
+        faces.emplace_back(map[static_cast<size_t>(t.mesh.triangles(k, 0))], map[static_cast<size_t>(t.mesh.triangles(k, 1))],
+                           map[static_cast<size_t>(t.mesh.triangles(k, 2))]);
+      }
+      head.positions.resize(nv, 3);
+      head.colors = mesh::Colors::Constant(nv, 3, 200);
+      for (int v = 0; v < t.vertex_count(); ++v)
+        if (map[static_cast<size_t>(v)] >= 0) head.positions.row(map[static_cast<size_t>(v)]) = r.positions.row(v);
+      head.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
+      for (size_t k = 0; k < faces.size(); ++k) head.triangles.row(static_cast<Eigen::Index>(k)) = faces[k].transpose();
+      for (Eigen::Index k = 0; k < nf.rows(); ++k)
+        if (nf.row(k).dot(nt.row(k)) < 0)
+          for (int q = 0; q < 3; ++q)
+            if (const int m = map[static_cast<size_t>(t.mesh.triangles(k, q))]; m >= 0) head.colors.row(m) << 255, 0, 0;
+      mesh::write_ply(head, std::string(dump) + "/" + person.id + "_head.ply");
+    }
+    f = std::fopen((std::string(dump) + "/" + person.id + ".flipped").c_str(), "w");
+    for (Eigen::Index k = 0; k < nf.rows(); ++k)
+      if (nf.row(k).dot(nt.row(k)) < 0)
+        std::fprintf(f, "%d %d %d\n", t.mesh.triangles(k, 0), t.mesh.triangles(k, 1), t.mesh.triangles(k, 2));
+    std::fclose(f);
+  }
   std::printf("        by part (mean mm):");
   for (int k = 0; k < 6; ++k) std::printf(" %s %.1f (%d)", parts[k], part_n[k] ? 1000 * part_sum[k] / part_n[k] : 0.0, static_cast<int>(part_n[k]));
   int part_flipped[6] = {}, flipped_in_regions = 0;
@@ -131,9 +201,13 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
     truth_vs_template += nt.row(f).dot(n0.row(f)) < 0;
   }
   std::printf(" (%d in poor regions); against the template: fitted %d, truth %d\n", flipped_in_regions, fit_vs_template, truth_vs_template);
-  times.push_back(r.seconds);
-  means.push_back(score.all.mean_mm);
-  p95s.push_back(score.all.p95_mm);
+  out.times.push_back(r.seconds);
+  out.means.push_back(score.all.mean_mm);
+  out.p95s.push_back(score.all.p95_mm);
+  out.seen.push_back(score.seen.mean_mm);
+  out.holes.push_back(score.holes.mean_mm);
+  out.to_scan.push_back(score.to_scan.mean_mm);
+  out.flipped_vs_template.push_back(fit_vs_template);
 }
 
 double median(std::vector<double> v) {
@@ -144,28 +218,37 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   bool with_lbfgsb = false;
-  int normal_cases = 8, hard_cases = 3;
+  int normal_cases = 8, hard_cases = 3, lbfgsb_cases = 1;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--lbfgsb") == 0) with_lbfgsb = true;
+    else if (std::strcmp(argv[a], "--lbfgsb-cases") == 0 && a + 1 < argc) with_lbfgsb = true, lbfgsb_cases = std::atoi(argv[++a]);
     else if (std::strcmp(argv[a], "--cases") == 0 && a + 1 < argc) normal_cases = std::atoi(argv[++a]);
     else if (std::strcmp(argv[a], "--hard") == 0 && a + 1 < argc) hard_cases = std::atoi(argv[++a]);
     else {
-      std::fprintf(stderr, "usage: bench_fit [--cases N (8)] [--hard N (3)] [--lbfgsb]\n");
+      std::fprintf(stderr, "usage: bench_fit [--cases N (8)] [--hard N (3)] [--lbfgsb] [--lbfgsb-cases N (1)]\n");
       return 2;
     }
   }
   body::MakeHuman model(body::find_makehuman_data());
   const Case normal{"normal", 1, 5, 5, false, 0}, hard{"hard", 2, 10, 15, true, 3};
-  std::vector<double> times, means, p95s;
-  for (int i = 0; i < normal_cases; ++i) run_case(model, normal, i, fit::SolverKind::fast, times, means, p95s);
-  std::printf("normal cases (fast solver): median time %.2f s; mean error median %.2f mm (max %.2f); p95 median %.2f mm (max %.2f)\n",
-              median(times), median(means), *std::max_element(means.begin(), means.end()), median(p95s),
-              *std::max_element(p95s.begin(), p95s.end()));
-  std::vector<double> ht, hm, hp;
-  for (int i = 0; i < hard_cases; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, ht, hm, hp);
+  auto summary = [](const char* what, const Figures& f) {
+    if (f.times.empty()) return;
+    std::printf("%s: median time %.2f s (max %.2f); mean error median %.2f mm (max %.2f); p95 median %.2f mm (max %.2f); "
+                "seen %.2f, filled %.2f mm (medians); to scan median %.2f mm (max %.2f); flipped against the template: median %.0f, "
+                "max %.0f\n",
+                what, median(f.times), *std::max_element(f.times.begin(), f.times.end()), median(f.means),
+                *std::max_element(f.means.begin(), f.means.end()), median(f.p95s), *std::max_element(f.p95s.begin(), f.p95s.end()),
+                median(f.seen), median(f.holes), median(f.to_scan), *std::max_element(f.to_scan.begin(), f.to_scan.end()),
+                median(f.flipped_vs_template), *std::max_element(f.flipped_vs_template.begin(), f.flipped_vs_template.end()));
+  };
+  Figures normal_fast, hard_fast, normal_lbfgsb;
+  for (int i = 0; i < normal_cases; ++i) run_case(model, normal, i, fit::SolverKind::fast, normal_fast);
+  summary("normal cases (fast solver)", normal_fast);
+  for (int i = 0; i < hard_cases; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, hard_fast);
+  summary("hard cases (fast solver)", hard_fast);
   if (with_lbfgsb) {
-    std::vector<double> lt, lm, lp;
-    run_case(model, normal, 0, fit::SolverKind::lbfgsb, lt, lm, lp);
+    for (int i = 0; i < lbfgsb_cases; ++i) run_case(model, normal, i, fit::SolverKind::lbfgsb, normal_lbfgsb);
+    summary("normal cases (L-BFGS-B)", normal_lbfgsb);
   }
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);

@@ -1,5 +1,6 @@
 // bodyspace fit --scan S.ply --markers M.csv [--template T --landmarks L] [--solver fast|lbfgsb]
-//               [--schedule FILE] [--regions FILE] [--no-markers] --out FITTED.ply [--report R.json]
+//               [--schedule FILE] [--regions FILE] [--no-markers] [--fold-radius-mm R] [--no-flip-guard]
+//               --out FITTED.ply [--report R.json]
 #include <iostream>
 #include <unistd.h>
 
@@ -40,6 +41,9 @@ nlohmann::ordered_json report_json(const fit::FitResult& r, const std::string& s
                            {"assembly_s", s.assembly_s},
                            {"factorize_s", s.factorize_s},
                            {"factorizations", s.factorizations},
+                           {"flipped_before_guard", s.flipped_before_guard},
+                           {"flipped", s.flipped},
+                           {"masked_by_guard", s.masked},
                            {"solve_s", s.solve_s}});
   return j;
 }
@@ -51,6 +55,8 @@ void attach_fit(CLI::App& sub, Context& ctx) {
   static bool no_markers = false;
   static bool no_marker_warp = false;
   static double taper_mm = 5;
+  static double fold_mm = 5;
+  static bool no_flip_guard = false;
   sub.add_option("--scan", scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
   sub.add_option("--markers", markers_path, "Markers, name,x,y,z in metres");
   sub.add_option("--template", template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
@@ -62,6 +68,12 @@ void attach_fit(CLI::App& sub, Context& ctx) {
   sub.add_option("--region-taper-mm", taper_mm, "Poor regions' data weight rises from 0 to 1 over this distance inside their border")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub.add_option("--fold-radius-mm", fold_mm,
+                 "Inside poor regions, vertices this close in space share the smoothness term, so folds move as one (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_flag("--no-flip-guard", no_flip_guard,
+               "Keep the data term on vertices whose triangles flip (the paper's method; by default they are filled from the template)");
   sub.add_flag("--no-marker-warp", no_marker_warp,
                "Start from the paper's similarity alone, not a thin-plate warp of the template through the markers");
   sub.add_option("--out,-o", out, "The fitted body (.ply, template topology; quality = final data weight)")->required();
@@ -73,6 +85,8 @@ void attach_fit(CLI::App& sub, Context& ctx) {
     o.use_markers = !no_markers;
     o.marker_warp = !no_marker_warp;
     o.region_taper_m = taper_mm / 1000;
+    o.fold_radius_m = fold_mm / 1000;
+    if (no_flip_guard) o.flip_guard_rings = -1;
     if (!schedule_path.empty()) o.schedule = fit::Schedule::read(schedule_path);
     const mesh::Mesh scan = mesh::read_mesh(scan_path);
     const std::vector<scan::Marker> markers =
@@ -117,12 +131,14 @@ void attach_fit(CLI::App& sub, Context& ctx) {
     const auto report = report_json(r, solver);
     if (!report_path.empty()) write_file_atomic(report_path, report.dump(2) + "\n");
     if (ctx.quiet) return;
-    TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "seconds", "stopped"});
+    TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "flipped", "seconds", "stopped"});
     int k = 0;
     for (const auto& s : r.stages)
       t.add_row({std::to_string(++k) + (s.stage.resolution == fit::Resolution::low ? " low" : " high"), fixed(s.stage.alpha, 1),
                  fixed(s.stage.beta, 1), fixed(s.stage.gamma, 1), std::to_string(s.iterations), fixed(s.terms.data, 1),
-                 fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1), fixed(s.seconds, 2), s.stopped});
+                 fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1),
+                 std::to_string(s.flipped_before_guard) + (s.flipped_before_guard != s.flipped ? " -> " + std::to_string(s.flipped) : ""),
+                 fixed(s.seconds, 2), s.stopped});
     std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << report["vertices_filled_from_template"]
               << " filled from the template) in " << fixed(r.seconds, 2) << " s\n";
   });

@@ -13,4 +13,16 @@ bool limit_blas_threads(int threads) {
   return true;
 }
 
+ScopedBlasThreads::ScopedBlasThreads(int threads) {
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (!get) return;
+  previous_ = get();
+  limit_blas_threads(threads);
+}
+
+ScopedBlasThreads::~ScopedBlasThreads() {
+  if (previous_ > 0) limit_blas_threads(previous_);
+}
+
 }  // namespace bodyspace

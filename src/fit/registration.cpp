@@ -8,9 +8,12 @@
 
 #include <Eigen/Geometry>
 
+#include "common/blas_threads.h"
 #include "common/errors.h"
 #include "fit/correspondence.h"
 #include "fit/fast_solver.h"
+#include "fit/flip_guard.h"
+#include "fit/fold_edges.h"
 #include "fit/lbfgsb_solver.h"
 #include "fit/marker_warp.h"
 #include "fit/poor_regions.h"
@@ -35,6 +38,17 @@ struct Level {
   std::vector<PointConstraint> markers;
   Eigen::VectorXd region;
   const ScanTarget* scan = nullptr;
+  mesh::Adjacency adjacency;
+  mesh::Points source_normals;  ///< face normals of the source: what "flipped" is measured against
+  /// Vertices whose data term is switched off for the rest of this level because a triangle
+  /// of theirs came out flipped (see run_stage): they are filled from the template.
+  std::vector<char> masked;
+
+  void prepare() {
+    adjacency = mesh::vertex_adjacency(triangles, static_cast<int>(source.rows()));
+    source_normals = mesh::face_normals(source, triangles);
+    masked.assign(static_cast<size_t>(source.rows()), 0);
+  }
 };
 
 // Taubin's lambda|mu smoothing (a shrink step, then an inflate step): smooths away noise
@@ -70,7 +84,7 @@ mesh::Mesh smoothed(const mesh::Mesh& scan, int iterations) {
   return out;
 }
 
-void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Transforms& X, QuadraticSolver* fast,
+void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms& X, QuadraticSolver* fast,
                StageReport& report, Eigen::VectorXd& weights) {
   const auto t_stage = std::chrono::steady_clock::now();
   report.stage = stage;
@@ -84,6 +98,11 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     const mesh::Points p = apply_transforms(level.source, T);
     const mesh::Points n = mesh::vertex_normals(p, level.triangles);
     auto cs = data_constraints(*level.scan, p, n, level.region, co, w);
+    for (size_t i = 0; i < cs.size(); ++i)
+      if (level.masked[i]) {
+        cs[i].weight = 0;
+        if (w) (*w)(static_cast<Eigen::Index>(i)) = 0;
+      }
     report.closest_points_s += since(t0);
     return cs;
   };
@@ -106,6 +125,22 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
     report.closest_points_s += since(t0);
     return cs;
+  };
+  // The flip guard (flip_guard.h), run where the weights are renewed anyway (so the mask
+  // costs no factorisation of its own): masks the vertices of flipped triangles and switches
+  // their data off in `cs`; returns how many triangles were flipped.
+  const bool guard_on = stage.alpha != 0 && o.flip_guard_rings >= 0;
+  auto guard = [&](const Transforms& T, std::vector<PointConstraint>& cs) {
+    if (!guard_on) return 0;
+    const std::vector<int> flipped = flipped_triangles(apply_transforms(level.source, T), level.triangles, level.source_normals);
+    if (flipped.empty()) return 0;
+    report.masked += mask_around(level.triangles, level.adjacency, flipped, o.flip_guard_rings, level.masked);
+    for (size_t i = 0; i < cs.size(); ++i)
+      if (level.masked[i]) {
+        cs[i].weight = 0;
+        weights(static_cast<Eigen::Index>(i)) = 0;
+      }
+    return static_cast<int>(flipped.size());
   };
   std::vector<PointConstraint> data = correspond(X, &weights);
   if (o.solver == SolverKind::fast) {
@@ -192,6 +227,25 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
     }
     data = correspond(X, &weights);
   }
+  // What flips remain at the stage's end: mask and solve again (a flip that persists
+  // widens the mask), a few rounds.
+  if (guard_on) {
+    constexpr int kGuardMargin = 3;
+    for (int round = 0; round < o.flip_guard_rounds; ++round) {
+      const int flipped = guard(X, data);
+      if (round == 0) report.flipped_before_guard = flipped;
+      if (flipped == 0) break;
+      // The masked vertices and a margin of their neighbours (with their data) are solved
+      // again, the rest held: the exact minimiser over that region, for a small solve.
+      std::vector<char> region = level.masked;
+      grow_mask(level.adjacency, kGuardMargin, region);
+      const auto t0 = std::chrono::steady_clock::now();
+      solve_subset(level.source, level.edges, data, stage.alpha, level.markers, stage.beta, stage.gamma, region, X);
+      report.solve_s += since(t0);
+      data = correspond(X, &weights);
+    }
+    report.flipped = static_cast<int>(flipped_triangles(apply_transforms(level.source, X), level.triangles, level.source_normals).size());
+  }
   report.terms = terms_of(X, data);
   report.energy = report.terms.total(stage.alpha, stage.beta, stage.gamma);
   report.seconds = since(t_stage);
@@ -201,6 +255,7 @@ void run_stage(const Level& level, const Stage& stage, const FitOptions& o, Tran
 
 FitResult fit_template(const FitInput& in, const FitOptions& o, const std::function<void(const std::string&)>& on_progress) {
   const auto t_all = std::chrono::steady_clock::now();
+  const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   const double kWorkScale = o.units_per_metre;
   if (!(kWorkScale > 0)) throw_usage("units_per_metre must be > 0");
   if (!in.template_positions || !in.template_triangles || !in.landmarks || !in.scan || !in.markers)
@@ -297,6 +352,8 @@ FitResult fit_template(const FitInput& in, const FitOptions& o, const std::funct
     low.scan = &scan_low;
     low.region.resize(dec.positions.rows());
     for (size_t c = 0; c < dec.coarse_to_fine.size(); ++c) low.region(static_cast<Eigen::Index>(c)) = region_fine(dec.coarse_to_fine[c]);
+    const auto low_folds = fold_edges(low.source, low.region, o.fold_radius_m * kWorkScale, low.edges);
+    low.edges.insert(low.edges.end(), low_folds.begin(), low_folds.end());
     if (use_markers)
       for (const auto& [v, m] : marker_pairs) {
         const mesh::SurfacePoint& sp = dec.fine_to_coarse[static_cast<size_t>(v)];
@@ -314,6 +371,7 @@ FitResult fit_template(const FitInput& in, const FitOptions& o, const std::funct
         c.target = m - offset;
         low.markers.push_back(c);
       }
+    low.prepare();
     Transforms X = initial(static_cast<int>(dec.positions.rows()));
     QuadraticSolver solver(low.source, low.edges);
     Eigen::VectorXd w;
@@ -344,8 +402,11 @@ FitResult fit_template(const FitInput& in, const FitOptions& o, const std::funct
   high.source = source;
   high.triangles = tris;
   high.edges = mesh::unique_edges(tris);
+  const auto high_folds = fold_edges(high.source, region_fine, o.fold_radius_m * kWorkScale, high.edges);
+  high.edges.insert(high.edges.end(), high_folds.begin(), high_folds.end());
   high.scan = &scan_high;
   high.region = region_fine;
+  high.prepare();
   if (use_markers)
     for (const auto& [v, m] : marker_pairs) {
       PointConstraint c;

@@ -27,6 +27,15 @@ struct FitOptions {
   /// the regions are small folded parts (ears, lips, eyelids), and partial data weight on them
   /// crumples their folds (measured: 2 cm -> 5 mm took the flipped triangles from ~500 to ~360).
   double region_taper_m = 0.005;
+  /// Inside poor regions, vertices this close in space (template coordinates) are tied by the
+  /// smoothness term as if they shared an edge, so a fold's layers move together (see
+  /// fold_edges.h); 0: the paper's template edges alone.
+  double fold_radius_m = 0.005;
+  /// After each stage with data, vertices of flipped triangles (against the template) and this
+  /// many rings of neighbours lose their data term for the rest of the resolution and the
+  /// transforms are solved again, up to `flip_guard_rounds` times; -1: off (the paper's method).
+  int flip_guard_rings = 2;
+  int flip_guard_rounds = 4;
   bool use_markers = true;       ///< false: start from the template as it is (it must be close)
   /// Warp the template through the markers by a thin-plate spline before the schedule
   /// (false: the paper's similarity alone). See marker_warp.h for why.
@@ -47,6 +56,9 @@ struct StageReport {
   double energy = 0;             ///< alpha*data + beta*smooth + gamma*markers
   double seconds = 0;
   double closest_points_s = 0, assembly_s = 0, factorize_s = 0, solve_s = 0;
+  int flipped_before_guard = 0;  ///< flipped triangles (against the template) when the stage's iterations ended
+  int flipped = 0;               ///< after the flip guard
+  int masked = 0;                ///< vertices the flip guard switched off in this stage
   int factorizations = 0;        ///< fast solver: numeric factorisations (one per weight renewal)
   std::string stopped;           ///< why the stage ended
 };

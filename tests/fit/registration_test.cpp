@@ -100,49 +100,53 @@ TEST_CASE("a patch cut from the scan is filled with the template's shape", "[fit
   CHECK(worst < 0.002);
 }
 
-TEST_CASE("L-BFGS-B minimises the same energy at least as far as the fast solver", "[fit][registration]") {
-  // Issue 4 asks for agreement within 1 %; not met yet. The fast solver's alternation
-  // stops at the fixed point of point-to-point targets, which resist sliding along the
-  // surface, while L-BFGS-B re-finds closest points at every evaluation and slides on.
-  const Small s;
+// The sphere deformed into an ellipsoid with a bump: a shape the starting similarity does
+// not reach, so both solvers have work to do.
+mesh::Points bumped_ellipsoid(const mesh::Points& p) {
   Eigen::Matrix3d A;
   A << 1.2, 0.05, 0, 0, 0.9, 0.05, 0, 0, 1.0;
-  mesh::Mesh scan = test::icosphere(4, 0.3);  // another triangulation of the same shape
-  scan.positions = scan.positions * A.transpose();
-  mesh::Points ellipsoid = s.tmpl.positions * A.transpose();
-  fit::FitOptions o = small_options();
-  o.schedule.stages = {{fit::Resolution::high, 1, 1, 10, 200}};
-  const auto fast = run(s.tmpl, s.landmarks, scan, s.markers_on(ellipsoid), o);
-  o.solver = fit::SolverKind::lbfgsb;
-  const auto slow = run(s.tmpl, s.landmarks, scan, s.markers_on(ellipsoid), o);
-  REQUIRE(fast.stages.size() == 1);
-  REQUIRE(slow.stages.size() == 1);
-  INFO("fast " << fast.stages[0].energy << " (" << fast.stages[0].iterations << " it), lbfgsb " << slow.stages[0].energy << " ("
-                << slow.stages[0].iterations << " it, " << slow.stages[0].stopped << ")");
-  CHECK(slow.stages[0].energy <= fast.stages[0].energy);
-  // L-BFGS-B recovers the ellipsoid's correspondence; the fast solver stays where the
-  // initial similarity put the vertices along the surface.
-  CHECK((slow.positions - ellipsoid).rowwise().norm().mean() < 0.002);
-  const spatial::TriangleBvh on_scan(scan.positions, scan.triangles);
-  double off = 0;
-  for (int v = 0; v < fast.positions.rows(); ++v) off = std::max(off, on_scan.closest_point(fast.positions.row(v).transpose()).distance);
-  CHECK(off < 0.002);
+  mesh::Points out = p * A.transpose();
+  const Eigen::RowVector3d c(0.3, 0.0, 0.0);
+  for (Eigen::Index v = 0; v < p.rows(); ++v)
+    out.row(v) *= 1 + 0.15 * std::exp(-(p.row(v) - c).squaredNorm() / (0.15 * 0.15));
+  return out;
 }
 
-TEST_CASE("probe: fast solver convergence", "[.probe]") {
+TEST_CASE("L-BFGS-B minimises the same energy at least as far as the fast solver", "[fit][registration]") {
+  // Issue 4 asks for agreement within 1 %; not met (measured here: fast 2.09, L-BFGS-B 0.50).
+  // Once the fast solver's vertices sit on the scan, its targets are their own positions,
+  // and in millimetres the data term's curvature ([v 1][v 1]^T, |v| ~ 300 mm) outweighs the
+  // smoothness' a hundred-thousandfold: each step slides a vertex along the surface by a
+  // hair. L-BFGS-B re-finds closest points at every evaluation and slides on.
   const Small s;
-  Eigen::Matrix3d A;
-  A << 1.2, 0.05, 0, 0, 0.9, 0.05, 0, 0, 1.0;
-  mesh::Mesh scan = test::icosphere(4, 0.3);
-  scan.positions = scan.positions * A.transpose();
-  mesh::Points ellipsoid = s.tmpl.positions * A.transpose();
-  for (int iters : {10, 50, 200, 1000}) {
-    fit::FitOptions o = small_options();
-    o.tolerance = 0;
-    o.schedule.stages = {{fit::Resolution::high, 1, 1, 10, iters}};
-    const auto fast = run(s.tmpl, s.landmarks, scan, s.markers_on(ellipsoid), o);
-    printf("iters %d: E %.5f err %.2f mm\n", iters, fast.stages[0].energy, 1000 * (fast.positions - ellipsoid).rowwise().norm().mean());
-  }
+  mesh::Mesh scan = test::icosphere(4, 0.3);  // another triangulation of the same shape
+  scan.positions = bumped_ellipsoid(scan.positions);
+  fit::FitOptions o = small_options();
+  o.marker_warp = false;  // from the paper's similarity: the warp alone would land on the ellipsoid
+  o.tolerance = 1e-7;
+  o.schedule.stages = {{fit::Resolution::high, 1, 1, 10, 30}};
+  const auto markers = s.markers_on(bumped_ellipsoid(s.tmpl.positions));
+  const auto fast = run(s.tmpl, s.landmarks, scan, markers, o);
+  o.solver = fit::SolverKind::lbfgsb;
+  const auto slow = run(s.tmpl, s.landmarks, scan, markers, o);
+  REQUIRE(fast.stages.size() == 1);
+  REQUIRE(slow.stages.size() == 1);
+  const auto& f = fast.stages[0];
+  const auto& l = slow.stages[0];
+  INFO("fast " << f.energy << " (" << f.iterations << " it, " << f.stopped << "), lbfgsb " << l.energy << " (" << l.iterations
+               << " it, " << l.stopped << ")");
+  fit::FitOptions one = o;
+  one.solver = fit::SolverKind::fast;
+  one.schedule.stages = {{fit::Resolution::high, 1, 1, 10, 1}};
+  const auto start = run(s.tmpl, s.landmarks, scan, markers, one);  // one step from the similarity
+  CHECK(f.energy <= start.stages[0].energy);
+  CHECK(l.energy <= f.energy);
+  CHECK(l.energy < 0.5 * start.stages[0].energy);  // there was something to minimise
+  // L-BFGS-B's fit lies on the scan.
+  const spatial::TriangleBvh on_scan(scan.positions, scan.triangles);
+  double off = 0;
+  for (int v = 0; v < slow.positions.rows(); ++v) off = std::max(off, on_scan.closest_point(slow.positions.row(v).transpose()).distance);
+  CHECK(off < 0.002);
 }
 
 TEST_CASE("poor regions fade the data weight from their border inwards", "[fit][regions]") {
