@@ -6,7 +6,7 @@
 //
 // Experiments without rebuilding, by environment: BODYSPACE_BENCH_SCHEDULE=FILE.json,
 // _NO_WARP=1, _WARP_SMOOTHING, _TAPER (m), _UNITS, _FOLD_MM, _FLIP_RINGS (-1: guard off), _FLIP_ROUNDS,
-// _TOLERANCE; the scans: _MARKER_NOISE_MM, _POSE_DEG, _ORACLE=1 (the truth itself as the
+// _TOLERANCE, _MIN_STEP_MM; the scans: _MARKER_NOISE_MM, _POSE_DEG, _ORACLE=1 (the truth itself as the
 // scan: no noise, no holes; what the method loses with perfect data); output: _STAGES=1
 // (per-stage report), _DUMP=DIR (per-vertex errors as CSV, flipped triangles, the head as a
 // PLY with flipped triangles red).
@@ -77,6 +77,7 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   if (const char* fg = std::getenv("BODYSPACE_BENCH_FLIP_RINGS")) fo.flip_guard_rings = std::atoi(fg);
   if (const char* fr = std::getenv("BODYSPACE_BENCH_FLIP_ROUNDS")) fo.flip_guard_rounds = std::atoi(fr);
   if (const char* tol = std::getenv("BODYSPACE_BENCH_TOLERANCE")) fo.tolerance = std::atof(tol);
+  if (const char* ms = std::getenv("BODYSPACE_BENCH_MIN_STEP_MM")) fo.min_step_m = std::atof(ms) / 1000;
   if (const char* u = std::getenv("BODYSPACE_BENCH_UNITS")) fo.units_per_metre = std::atof(u);
   if (const char* w = std::getenv("BODYSPACE_BENCH_WARP_SMOOTHING")) fo.marker_warp_smoothing = std::atof(w);
   fit::FitInput in;

@@ -126,15 +126,14 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
     report.closest_points_s += since(t0);
     return cs;
   };
-  // The flip guard (flip_guard.h), run where the weights are renewed anyway (so the mask
-  // costs no factorisation of its own): masks the vertices of flipped triangles and switches
-  // their data off in `cs`; returns how many triangles were flipped.
+  // The flip guard (flip_guard.h): masks the vertices of flipped triangles with `rings`
+  // rings of neighbours and switches their data off in `cs`; returns how many were flipped.
   const bool guard_on = stage.alpha != 0 && o.flip_guard_rings >= 0;
-  auto guard = [&](const Transforms& T, std::vector<PointConstraint>& cs) {
+  auto guard = [&](const Transforms& T, std::vector<PointConstraint>& cs, int rings) {
     if (!guard_on) return 0;
     const std::vector<int> flipped = flipped_triangles(apply_transforms(level.source, T), level.triangles, level.source_normals);
     if (flipped.empty()) return 0;
-    report.masked += mask_around(level.triangles, level.adjacency, flipped, o.flip_guard_rings, level.masked);
+    report.masked += mask_around(level.triangles, level.adjacency, flipped, rings, level.masked);
     for (size_t i = 0; i < cs.size(); ++i)
       if (level.masked[i]) {
         cs[i].weight = 0;
@@ -164,6 +163,7 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
       // the vertices that should count change.
       constexpr int kFrozenSteps = 8;
       int steps = 0;
+      bool settled = false;  // a step moved the vertices by less than min_step: the stage is done
       for (;;) {
         SolveTimes times;
         Transforms next = fast->solve(data, level.markers, stage.alpha, stage.beta, stage.gamma, &times, steps > 0);
@@ -179,7 +179,13 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
         }
         std::vector<PointConstraint> next_data = frozen_data(next, frozen);
         const double e = terms_of(next, next_data).total(stage.alpha, stage.beta, stage.gamma);
-        const bool falling = e < inner * (1 - o.tolerance);
+        // Falling by a fraction of E is not enough: with the data term near zero (vertices
+        // on a noisy scan) E keeps falling by percents while nothing moves by a micrometre.
+        const double step =
+            (apply_transforms(level.source, next) - apply_transforms(level.source, X)).rowwise().norm().mean();
+        const bool moving = step >= o.min_step_m * kWorkScale;
+        settled = !moving;
+        const bool falling = e < inner * (1 - o.tolerance) && moving;
         X = std::move(next);
         data = std::move(next_data);
         inner = e;
@@ -192,13 +198,15 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
         break;
       }
       const double energy = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
-      if (energy < best_energy * (1 - o.tolerance)) {
+      const bool improved = energy < best_energy * (1 - o.tolerance);
+      if (improved) {
         best_energy = energy;
         best_X = X;
         best_data = data;
         best_w = weights;
-      } else {
-        report.stopped = "converged";
+      }
+      if (!improved || settled) {
+        report.stopped = improved ? "settled" : "converged";
         break;
       }
     }
@@ -227,12 +235,13 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
     }
     data = correspond(X, &weights);
   }
-  // What flips remain at the stage's end: mask and solve again (a flip that persists
-  // widens the mask), a few rounds.
+  // The flip guard at the stage's end: mask and solve again, a few rounds.
   if (guard_on) {
     constexpr int kGuardMargin = 3;
     for (int round = 0; round < o.flip_guard_rounds; ++round) {
-      const int flipped = guard(X, data);
+      // Each round reaches two rings further: a flip inside an earlier mask is held by its
+      // border, which has to move out.
+      const int flipped = guard(X, data, o.flip_guard_rings + 2 * round);
       if (round == 0) report.flipped_before_guard = flipped;
       if (flipped == 0) break;
       // The masked vertices and a margin of their neighbours (with their data) are solved

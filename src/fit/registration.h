@@ -46,6 +46,9 @@ struct FitOptions {
   /// transforms' linear parts (unitless) and their translations (lengths).
   double units_per_metre = 1000.0;
   double tolerance = 1e-4;       ///< a stage stops when an iteration lowers E by less than this fraction
+  /// ... or (fast solver) moves the vertices by less than this on average: on a noisy scan
+  /// E keeps falling by percents while the vertices creep by micrometres.
+  double min_step_m = 1e-5;
   int threads = 0;
 };
 
