@@ -113,7 +113,7 @@ mesh::Points bumped_ellipsoid(const mesh::Points& p) {
 }
 
 TEST_CASE("L-BFGS-B minimises the same energy at least as far as the fast solver", "[fit][registration]") {
-  // Issue 4 asks for agreement within 1 %; not met (measured here: fast 2.09, L-BFGS-B 0.50).
+  // Issue 4 asks for agreement within 1 %; not met (measured here: fast 2.13, L-BFGS-B 0.50).
   // Once the fast solver's vertices sit on the scan, its targets are their own positions,
   // and in millimetres the data term's curvature ([v 1][v 1]^T, |v| ~ 300 mm) outweighs the
   // smoothness' a hundred-thousandfold: each step slides a vertex along the surface by a
