@@ -44,6 +44,56 @@ struct Figures {
   std::vector<double> times, means, p95s, seen, holes, to_scan, flipped_vs_template;
 };
 
+// BODYSPACE_BENCH_DUMP: per-vertex errors (CSV), the flipped triangles, and the head as a
+// PLY with its flipped triangles red, for looking at.
+void dump_case(const std::string& dir, const std::string& id, const body::Template& t, const mesh::Points& truth,
+               const fit::FitResult& r, const mesh::Points& vn, const std::vector<int>& part_of, const mesh::Points& nf,
+               const mesh::Points& nt) {
+  FILE* f = std::fopen((dir + "/" + id + ".csv").c_str(), "w");
+  if (!f) {
+    std::perror((dir + "/" + id + ".csv").c_str());
+    return;
+  }
+  std::fprintf(f, "v,part,tx,ty,tz,fx,fy,fz,nx,ny,nz,w\n");
+  for (int v = 0; v < t.vertex_count(); ++v)
+    std::fprintf(f, "%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.3f\n", v, part_of[static_cast<size_t>(v)], truth(v, 0),
+                 truth(v, 1), truth(v, 2), r.positions(v, 0), r.positions(v, 1), r.positions(v, 2), vn(v, 0), vn(v, 1), vn(v, 2),
+                 r.data_weights(v));
+  std::fclose(f);
+  {  // the head, flipped triangles red, for looking at
+    mesh::Mesh head;
+    std::vector<int> map(static_cast<size_t>(t.vertex_count()), -1);
+    std::vector<Eigen::Vector3i> faces;
+    int nv = 0;
+    for (Eigen::Index k = 0; k < nf.rows(); ++k) {
+      bool in_head = true;
+      for (int q = 0; q < 3; ++q) in_head = in_head && part_of[static_cast<size_t>(t.mesh.triangles(k, q))] == 0;
+      if (!in_head) continue;
+      for (int q = 0; q < 3; ++q)
+        if (map[static_cast<size_t>(t.mesh.triangles(k, q))] < 0) map[static_cast<size_t>(t.mesh.triangles(k, q))] = nv++;
+      faces.emplace_back(map[static_cast<size_t>(t.mesh.triangles(k, 0))], map[static_cast<size_t>(t.mesh.triangles(k, 1))],
+                         map[static_cast<size_t>(t.mesh.triangles(k, 2))]);
+    }
+    head.positions.resize(nv, 3);
+    head.colors = mesh::Colors::Constant(nv, 3, 200);
+    for (int v = 0; v < t.vertex_count(); ++v)
+      if (map[static_cast<size_t>(v)] >= 0) head.positions.row(map[static_cast<size_t>(v)]) = r.positions.row(v);
+    head.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t k = 0; k < faces.size(); ++k) head.triangles.row(static_cast<Eigen::Index>(k)) = faces[k].transpose();
+    for (Eigen::Index k = 0; k < nf.rows(); ++k)
+      if (nf.row(k).dot(nt.row(k)) < 0)
+        for (int q = 0; q < 3; ++q)
+          if (const int m = map[static_cast<size_t>(t.mesh.triangles(k, q))]; m >= 0) head.colors.row(m) << 255, 0, 0;
+    mesh::write_ply(head, dir + "/" + id + "_head.ply");
+  }
+  f = std::fopen((dir + "/" + id + ".flipped").c_str(), "w");
+  if (!f) return;
+  for (Eigen::Index k = 0; k < nf.rows(); ++k)
+    if (nf.row(k).dot(nt.row(k)) < 0)
+      std::fprintf(f, "%d %d %d\n", t.mesh.triangles(k, 0), t.mesh.triangles(k, 1), t.mesh.triangles(k, 2));
+  std::fclose(f);
+}
+
 void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind solver, Figures& out) {
   body::PopulationOptions po;
   po.seed = 500 + static_cast<std::uint64_t>(index);
@@ -144,46 +194,7 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
     part_sum[part] += (r.positions.row(v) - truth.row(v)).norm();
     part_n[part] += 1;
   }
-  if (const char* dump = std::getenv("BODYSPACE_BENCH_DUMP")) {  // per-vertex errors for offline analysis
-    FILE* f = std::fopen((std::string(dump) + "/" + person.id + ".csv").c_str(), "w");
-    std::fprintf(f, "v,part,tx,ty,tz,fx,fy,fz,nx,ny,nz,w\n");
-    for (int v = 0; v < t.vertex_count(); ++v)
-      std::fprintf(f, "%d,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%.3f\n", v, part_of[static_cast<size_t>(v)], truth(v, 0),
-                   truth(v, 1), truth(v, 2), r.positions(v, 0), r.positions(v, 1), r.positions(v, 2), vn(v, 0), vn(v, 1), vn(v, 2),
-                   r.data_weights(v));
-    std::fclose(f);
-    {  // the head, flipped triangles red, for looking at
-      mesh::Mesh head;
-      std::vector<int> map(static_cast<size_t>(t.vertex_count()), -1);
-      std::vector<Eigen::Vector3i> faces;
-      int nv = 0;
-      for (Eigen::Index k = 0; k < nf.rows(); ++k) {
-        bool in_head = true;
-        for (int q = 0; q < 3; ++q) in_head = in_head && part_of[static_cast<size_t>(t.mesh.triangles(k, q))] == 0;
-        if (!in_head) continue;
-        for (int q = 0; q < 3; ++q)
-          if (map[static_cast<size_t>(t.mesh.triangles(k, q))] < 0) map[static_cast<size_t>(t.mesh.triangles(k, q))] = nv++;
-        faces.emplace_back(map[static_cast<size_t>(t.mesh.triangles(k, 0))], map[static_cast<size_t>(t.mesh.triangles(k, 1))],
-                           map[static_cast<size_t>(t.mesh.triangles(k, 2))]);
-      }
-      head.positions.resize(nv, 3);
-      head.colors = mesh::Colors::Constant(nv, 3, 200);
-      for (int v = 0; v < t.vertex_count(); ++v)
-        if (map[static_cast<size_t>(v)] >= 0) head.positions.row(map[static_cast<size_t>(v)]) = r.positions.row(v);
-      head.triangles.resize(static_cast<Eigen::Index>(faces.size()), 3);
-      for (size_t k = 0; k < faces.size(); ++k) head.triangles.row(static_cast<Eigen::Index>(k)) = faces[k].transpose();
-      for (Eigen::Index k = 0; k < nf.rows(); ++k)
-        if (nf.row(k).dot(nt.row(k)) < 0)
-          for (int q = 0; q < 3; ++q)
-            if (const int m = map[static_cast<size_t>(t.mesh.triangles(k, q))]; m >= 0) head.colors.row(m) << 255, 0, 0;
-      mesh::write_ply(head, std::string(dump) + "/" + person.id + "_head.ply");
-    }
-    f = std::fopen((std::string(dump) + "/" + person.id + ".flipped").c_str(), "w");
-    for (Eigen::Index k = 0; k < nf.rows(); ++k)
-      if (nf.row(k).dot(nt.row(k)) < 0)
-        std::fprintf(f, "%d %d %d\n", t.mesh.triangles(k, 0), t.mesh.triangles(k, 1), t.mesh.triangles(k, 2));
-    std::fclose(f);
-  }
+  if (const char* dump = std::getenv("BODYSPACE_BENCH_DUMP")) dump_case(dump, person.id, t, truth, r, vn, part_of, nf, nt);
   std::printf("        by part (mean mm):");
   for (int k = 0; k < 6; ++k) std::printf(" %s %.1f (%d)", parts[k], part_n[k] ? 1000 * part_sum[k] / part_n[k] : 0.0, static_cast<int>(part_n[k]));
   int part_flipped[6] = {}, flipped_in_regions = 0;

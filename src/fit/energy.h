@@ -25,6 +25,12 @@ struct PointConstraint {
   double weight = 1;
 };
 
+/// The k-th vertex's share of a constraint's deformed point: the point is
+/// sum_k lever(c, k, source)^T X_k, with lever = coeff_k [v_k 1] (the normal equations' rows).
+inline Eigen::Vector4d lever(const PointConstraint& c, int k, const mesh::Points& source) {
+  return c.coeff[k] * Eigen::Vector4d(source(c.vertex[k], 0), source(c.vertex[k], 1), source(c.vertex[k], 2), 1.0);
+}
+
 /// Identity transforms for n vertices.
 Transforms identity_transforms(int n);
 

@@ -89,7 +89,7 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
       const double w = scale * c.weight;
       if (w == 0) continue;
       Eigen::Vector4d a[3];
-      for (int k = 0; k < c.count; ++k) a[k] << c.coeff[k] * s.source.row(c.vertex[k]).transpose(), c.coeff[k];
+      for (int k = 0; k < c.count; ++k) a[k] = lever(c, k, s.source);
       for (int k1 = 0; k1 < c.count; ++k1) {
         if (refactor)
           for (int k2 = 0; k2 < c.count; ++k2) s.add_block(c.vertex[k1], c.vertex[k2], w * a[k1] * a[k2].transpose());

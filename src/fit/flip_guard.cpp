@@ -17,30 +17,6 @@ std::vector<int> flipped_triangles(const mesh::Points& deformed, const mesh::Tri
   return out;
 }
 
-int mask_around(const mesh::Triangles& mesh_triangles, const mesh::Adjacency& adjacency, const std::vector<int>& triangles,
-                int rings, std::vector<char>& masked) {
-  // 0: free, 1: masked before, 2: reached in this call.
-  std::vector<int> frontier;
-  for (int f : triangles)
-    for (int k = 0; k < 3; ++k) frontier.push_back(mesh_triangles(f, k));
-  int added = 0;
-  for (int ring = 0; ring <= rings && !frontier.empty(); ++ring) {
-    std::vector<int> next;
-    for (int v : frontier) {
-      char& m = masked[static_cast<size_t>(v)];
-      if (m == 2) continue;
-      if (m == 0) ++added;
-      m = 2;
-      if (ring < rings)
-        for (int k = adjacency.offsets[static_cast<size_t>(v)]; k < adjacency.offsets[static_cast<size_t>(v) + 1]; ++k)
-          next.push_back(adjacency.neighbors[static_cast<size_t>(k)]);
-    }
-    frontier = std::move(next);
-  }
-  for (char& m : masked) m = m ? 1 : 0;
-  return added;
-}
-
 void grow_mask(const mesh::Adjacency& adjacency, int rings, std::vector<char>& mask) {
   for (int ring = 0; ring < rings; ++ring) {
     std::vector<char> next = mask;
@@ -49,6 +25,18 @@ void grow_mask(const mesh::Adjacency& adjacency, int rings, std::vector<char>& m
         for (int k = adjacency.offsets[v]; k < adjacency.offsets[v + 1]; ++k) next[static_cast<size_t>(adjacency.neighbors[static_cast<size_t>(k)])] = 1;
     mask.swap(next);
   }
+}
+
+int mask_around(const mesh::Triangles& mesh_triangles, const mesh::Adjacency& adjacency, const std::vector<int>& triangles,
+                int rings, std::vector<char>& masked) {
+  std::vector<char> reach(masked.size(), 0);
+  for (int f : triangles)
+    for (int k = 0; k < 3; ++k) reach[static_cast<size_t>(mesh_triangles(f, k))] = 1;
+  grow_mask(adjacency, rings, reach);
+  int added = 0;
+  for (size_t v = 0; v < masked.size(); ++v)
+    if (reach[v] && !masked[v]) masked[v] = 1, ++added;
+  return added;
 }
 
 void solve_subset(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges,
@@ -95,24 +83,16 @@ void solve_subset(const mesh::Points& source, const std::vector<std::pair<int, i
           touches = true;
           continue;
         }
-        Eigen::RowVector4d h;
-        h << c.coeff[k] * source.row(c.vertex[k]), c.coeff[k];
-        target -= h * X.block<4, 3>(4 * c.vertex[k], 0);
+        target -= lever(c, k, source).transpose() * X.block<4, 3>(4 * c.vertex[k], 0);
       }
       if (!touches) continue;
       const double w = scale * c.weight;
       for (int k1 = 0; k1 < c.count; ++k1) {
         const int a = index[static_cast<size_t>(c.vertex[k1])];
         if (a < 0) continue;
-        Eigen::Vector4d h1;
-        h1 << c.coeff[k1] * source.row(c.vertex[k1]).transpose(), c.coeff[k1];
-        for (int k2 = 0; k2 < c.count; ++k2) {
-          const int b = index[static_cast<size_t>(c.vertex[k2])];
-          if (b < 0) continue;
-          Eigen::Vector4d h2;
-          h2 << c.coeff[k2] * source.row(c.vertex[k2]).transpose(), c.coeff[k2];
-          add_block(a, b, w * h1 * h2.transpose());
-        }
+        const Eigen::Vector4d h1 = lever(c, k1, source);
+        for (int k2 = 0; k2 < c.count; ++k2)
+          if (const int b = index[static_cast<size_t>(c.vertex[k2])]; b >= 0) add_block(a, b, w * h1 * lever(c, k2, source).transpose());
         B.block<4, 3>(4 * a, 0) += w * h1 * target;
       }
     }

@@ -18,9 +18,8 @@ namespace bodyspace::fit {
 std::vector<int> flipped_triangles(const mesh::Points& deformed, const mesh::Triangles& triangles,
                                    const mesh::Points& source_normals);
 
-/// Sets `masked` for the vertices of `triangles` and `rings` rings of their neighbours
-/// (growing from already masked vertices too, so that a flip that persists widens the
-/// mask); returns how many vertices were newly masked.
+/// Sets `masked` for the vertices of `triangles` and `rings` rings of their neighbours (the
+/// rings pass through vertices masked before); returns how many vertices were newly masked.
 int mask_around(const mesh::Triangles& mesh_triangles, const mesh::Adjacency& adjacency, const std::vector<int>& triangles,
                 int rings, std::vector<char>& masked);
 

@@ -93,16 +93,20 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
   co.max_distance = o.max_distance_m * kWorkScale;
   co.full_confidence = o.full_confidence;
   co.threads = o.threads;
-  auto correspond = [&](const Transforms& T, Eigen::VectorXd* w) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const mesh::Points p = apply_transforms(level.source, T);
-    const mesh::Points n = mesh::vertex_normals(p, level.triangles);
-    auto cs = data_constraints(*level.scan, p, n, level.region, co, w);
+  // Vertices the flip guard masked have no data term (weights 0 in `cs` and in `w`).
+  auto apply_mask = [&](std::vector<PointConstraint>& cs, Eigen::VectorXd* w) {
     for (size_t i = 0; i < cs.size(); ++i)
       if (level.masked[i]) {
         cs[i].weight = 0;
         if (w) (*w)(static_cast<Eigen::Index>(i)) = 0;
       }
+  };
+  auto correspond = [&](const Transforms& T, Eigen::VectorXd* w) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const mesh::Points p = apply_transforms(level.source, T);
+    const mesh::Points n = mesh::vertex_normals(p, level.triangles);
+    auto cs = data_constraints(*level.scan, p, n, level.region, co, w);
+    apply_mask(cs, w);
     report.closest_points_s += since(t0);
     return cs;
   };
@@ -118,27 +122,28 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
   // run break a line search and change the fast solver's matrix.
   CorrespondenceOptions closest = co;
   closest.closest_only = true;
-  auto frozen_data = [&](const Transforms& T, const Eigen::VectorXd& frozen) {
+  auto frozen_data_at = [&](const mesh::Points& p, const Eigen::VectorXd& frozen) {
     const auto t0 = std::chrono::steady_clock::now();
-    const mesh::Points p = apply_transforms(level.source, T);
     auto cs = data_constraints(*level.scan, p, p, Eigen::VectorXd(), closest, nullptr);
     for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
     report.closest_points_s += since(t0);
     return cs;
   };
+  auto frozen_data = [&](const Transforms& T, const Eigen::VectorXd& frozen) {
+    return frozen_data_at(apply_transforms(level.source, T), frozen);
+  };
   // The flip guard (flip_guard.h): masks the vertices of flipped triangles with `rings`
   // rings of neighbours and switches their data off in `cs`; returns how many were flipped.
   const bool guard_on = stage.alpha != 0 && o.flip_guard_rings >= 0;
+  auto flipped_at = [&](const Transforms& T) {
+    return flipped_triangles(apply_transforms(level.source, T), level.triangles, level.source_normals);
+  };
   auto guard = [&](const Transforms& T, std::vector<PointConstraint>& cs, int rings) {
     if (!guard_on) return 0;
-    const std::vector<int> flipped = flipped_triangles(apply_transforms(level.source, T), level.triangles, level.source_normals);
+    const std::vector<int> flipped = flipped_at(T);
     if (flipped.empty()) return 0;
     report.masked += mask_around(level.triangles, level.adjacency, flipped, rings, level.masked);
-    for (size_t i = 0; i < cs.size(); ++i)
-      if (level.masked[i]) {
-        cs[i].weight = 0;
-        weights(static_cast<Eigen::Index>(i)) = 0;
-      }
+    apply_mask(cs, &weights);
     return static_cast<int>(flipped.size());
   };
   std::vector<PointConstraint> data = correspond(X, &weights);
@@ -156,6 +161,7 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
     std::vector<PointConstraint> best_data = data;
     Eigen::VectorXd best_w = weights;
     bool limit = false;
+    mesh::Points positions = apply_transforms(level.source, X);  // of X, kept in step with it
     while (!limit) {
       const Eigen::VectorXd frozen = weights;
       double inner = terms_of(X, data).total(stage.alpha, stage.beta, stage.gamma);
@@ -177,12 +183,13 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
           X = std::move(next);
           break;
         }
-        std::vector<PointConstraint> next_data = frozen_data(next, frozen);
+        mesh::Points next_positions = apply_transforms(level.source, next);
+        std::vector<PointConstraint> next_data = frozen_data_at(next_positions, frozen);
         const double e = terms_of(next, next_data).total(stage.alpha, stage.beta, stage.gamma);
         // Falling by a fraction of E is not enough: with the data term near zero (vertices
         // on a noisy scan) E keeps falling by percents while nothing moves by a micrometre.
-        const double step =
-            (apply_transforms(level.source, next) - apply_transforms(level.source, X)).rowwise().norm().mean();
+        const double step = (next_positions - positions).rowwise().norm().mean();
+        positions.swap(next_positions);
         const bool moving = step >= o.min_step_m * kWorkScale;
         settled = !moving;
         const bool falling = e < inner * (1 - o.tolerance) && moving;
@@ -253,7 +260,7 @@ void run_stage(Level& level, const Stage& stage, const FitOptions& o, Transforms
       report.solve_s += since(t0);
       data = correspond(X, &weights);
     }
-    report.flipped = static_cast<int>(flipped_triangles(apply_transforms(level.source, X), level.triangles, level.source_normals).size());
+    report.flipped = static_cast<int>(flipped_at(X).size());
   }
   report.terms = terms_of(X, data);
   report.energy = report.terms.total(stage.alpha, stage.beta, stage.gamma);
