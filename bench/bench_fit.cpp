@@ -47,7 +47,7 @@ struct Figures {
 // BODYSPACE_BENCH_DUMP: per-vertex errors (CSV), the flipped triangles, and the head as a
 // PLY with its flipped triangles red, for looking at.
 void dump_case(const std::string& dir, const std::string& id, const body::Template& t, const mesh::Points& truth,
-               const fit::FitResult& r, const mesh::Points& vn, const std::vector<int>& part_of, const mesh::Points& nf,
+               const fit::FitSummary& r, const mesh::Points& vn, const std::vector<int>& part_of, const mesh::Points& nf,
                const mesh::Points& nt) {
   FILE* f = std::fopen((dir + "/" + id + ".csv").c_str(), "w");
   if (!f) {
@@ -94,7 +94,27 @@ void dump_case(const std::string& dir, const std::string& id, const body::Templa
   std::fclose(f);
 }
 
-void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind solver, Figures& out) {
+// The options of every case, with the experiments' environment variables (see the top).
+fit::FitOptions bench_options(fit::SolverKind solver) {
+  fit::FitOptions fo;
+  fo.solver = solver;
+  // Experiments with other schedules without rebuilding: BODYSPACE_BENCH_SCHEDULE=FILE.json;
+  // BODYSPACE_BENCH_NO_WARP=1 fits from the paper's similarity alone.
+  if (const char* sched = std::getenv("BODYSPACE_BENCH_SCHEDULE")) fo.schedule = fit::Schedule::read(sched);
+  if (std::getenv("BODYSPACE_BENCH_NO_WARP")) fo.marker_warp = false;
+  if (const char* tp = std::getenv("BODYSPACE_BENCH_TAPER")) fo.region_taper_m = std::atof(tp);
+  if (const char* fr = std::getenv("BODYSPACE_BENCH_FOLD_MM")) fo.fold_radius_m = std::atof(fr) / 1000;
+  if (const char* fg = std::getenv("BODYSPACE_BENCH_FLIP_RINGS")) fo.flip_guard_rings = std::atoi(fg);
+  if (const char* fr = std::getenv("BODYSPACE_BENCH_FLIP_ROUNDS")) fo.flip_guard_rounds = std::atoi(fr);
+  if (const char* tol = std::getenv("BODYSPACE_BENCH_TOLERANCE")) fo.tolerance = std::atof(tol);
+  if (const char* ms = std::getenv("BODYSPACE_BENCH_MIN_STEP_MM")) fo.min_step_m = std::atof(ms) / 1000;
+  if (const char* u = std::getenv("BODYSPACE_BENCH_UNITS")) fo.units_per_metre = std::atof(u);
+  if (const char* w = std::getenv("BODYSPACE_BENCH_WARP_SMOOTHING")) fo.marker_warp_smoothing = std::atof(w);
+  return fo;
+}
+
+void run_case(body::MakeHuman& model, fit::Registration& registration, const Case& c, int index, Figures& out) {
+  const auto& t = model.body_template();
   body::PopulationOptions po;
   po.seed = 500 + static_cast<std::uint64_t>(index);
   po.sex = index % 2 ? body::SexChoice::male : body::SexChoice::female;
@@ -116,36 +136,14 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
     s.mesh.triangles = model.body_template().mesh.triangles;
     std::fill(s.observed.begin(), s.observed.end(), true);
   }
-  fit::FitOptions fo;
-  fo.solver = solver;
-  // Experiments with other schedules without rebuilding: BODYSPACE_BENCH_SCHEDULE=FILE.json;
-  // BODYSPACE_BENCH_NO_WARP=1 fits from the paper's similarity alone.
-  if (const char* sched = std::getenv("BODYSPACE_BENCH_SCHEDULE")) fo.schedule = fit::Schedule::read(sched);
-  if (std::getenv("BODYSPACE_BENCH_NO_WARP")) fo.marker_warp = false;
-  if (const char* tp = std::getenv("BODYSPACE_BENCH_TAPER")) fo.region_taper_m = std::atof(tp);
-  if (const char* fr = std::getenv("BODYSPACE_BENCH_FOLD_MM")) fo.fold_radius_m = std::atof(fr) / 1000;
-  if (const char* fg = std::getenv("BODYSPACE_BENCH_FLIP_RINGS")) fo.flip_guard_rings = std::atoi(fg);
-  if (const char* fr = std::getenv("BODYSPACE_BENCH_FLIP_ROUNDS")) fo.flip_guard_rounds = std::atoi(fr);
-  if (const char* tol = std::getenv("BODYSPACE_BENCH_TOLERANCE")) fo.tolerance = std::atof(tol);
-  if (const char* ms = std::getenv("BODYSPACE_BENCH_MIN_STEP_MM")) fo.min_step_m = std::atof(ms) / 1000;
-  if (const char* u = std::getenv("BODYSPACE_BENCH_UNITS")) fo.units_per_metre = std::atof(u);
-  if (const char* w = std::getenv("BODYSPACE_BENCH_WARP_SMOOTHING")) fo.marker_warp_smoothing = std::atof(w);
-  fit::FitInput in;
-  const auto& t = model.body_template();
-  in.template_positions = &t.mesh.positions;
-  in.template_triangles = &t.mesh.triangles;
-  in.landmarks = &t.landmarks;
-  in.scan = &s.mesh;
-  in.markers = &s.markers;
-  in.poor_region = fit::default_poor_regions(model);
-  const fit::FitResult r = fit::fit_template(in, fo);
+  const fit::FitSummary r = registration.fit(s.mesh, s.markers);
   if (std::getenv("BODYSPACE_BENCH_STAGES"))
     for (const auto& st : r.stages)
       std::printf("        stage %s (%g,%g,%g): %d iterations, %d factorisations, E %.4g (data %.4g smooth %.4g markers %.4g), %.2f s, %s; "
                   "flipped %d -> %d (%d masked)\n",
                   st.stage.resolution == fit::Resolution::low ? "low" : "high", st.stage.alpha, st.stage.beta, st.stage.gamma,
                   st.iterations, st.factorizations, st.energy, st.terms.data, st.terms.smooth, st.terms.markers, st.seconds,
-                  st.stopped.c_str(), st.flipped_before_guard, st.flipped, st.masked);
+                  std::string(fit::to_string(st.termination)).c_str(), st.flipped_before_guard, st.flipped, st.masked);
   const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
   const scan::FitScore score = scan::score_fit(r.positions, truth, s.observed, scan_bvh);
   double closest = 0, assembly = 0, factor = 0, solve = 0;
@@ -164,9 +162,9 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   for (Eigen::Index v = 0; v < truth.rows(); ++v)
     if (truth(v, 1) < floor_y + 0.01 && vn(v, 1) < -0.9) sole += std::abs(r.positions(v, 1) - truth(v, 1)), ++soles;
   std::printf("%-7s %s %c %.2f m: %5.2f s | all mean %5.2f p95 %5.2f | seen %5.2f | holes %5.2f | to scan %4.2f mm | "
-              "cp %.2f asm %.2f fact %.2f solve %.2f s | %d flipped | soles %.1f mm%s\n",
+              "scan %.2f cp %.2f asm %.2f fact %.2f solve %.2f s | %d flipped | soles %.1f mm%s\n",
               c.name, person.id.c_str(), person.sex, person.measured.stature_m, r.seconds, score.all.mean_mm, score.all.p95_mm,
-              score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, closest, assembly, factor, solve, flipped,
+              score.seen.mean_mm, score.holes.mean_mm, score.to_scan.mean_mm, r.scan_preparation_s, closest, assembly, factor, solve, flipped,
               soles ? 1000 * sole / soles : 0.0, finite ? "" : "  NaN!");
   // Where the error lives: mean per body part (each vertex by its dominant bone).
   const auto& sw = model.skin_weights();
@@ -199,7 +197,7 @@ void run_case(body::MakeHuman& model, const Case& c, int index, fit::SolverKind 
   for (int k = 0; k < 6; ++k) std::printf(" %s %.1f (%d)", parts[k], part_n[k] ? 1000 * part_sum[k] / part_n[k] : 0.0, static_cast<int>(part_n[k]));
   int part_flipped[6] = {}, flipped_in_regions = 0;
   std::vector<char> in_region(static_cast<size_t>(t.vertex_count()), 0);
-  for (int v : in.poor_region) in_region[static_cast<size_t>(v)] = 1;
+  for (int v : registration.registration_template().poor_region) in_region[static_cast<size_t>(v)] = 1;
   for (Eigen::Index f = 0; f < nf.rows(); ++f)
     if (nf.row(f).dot(nt.row(f)) < 0) {
       ++part_flipped[part_of[static_cast<size_t>(t.mesh.triangles(f, 0))]];
@@ -254,13 +252,20 @@ int main(int argc, char** argv) {
                 median(f.seen), median(f.holes), median(f.to_scan), *std::max_element(f.to_scan.begin(), f.to_scan.end()),
                 median(f.flipped_vs_template), *std::max_element(f.flipped_vs_template.begin(), f.flipped_vs_template.end()));
   };
+  const auto& t = model.body_template();
+  const fit::RegistrationTemplate tmpl{t.mesh.positions, t.mesh.triangles, t.landmarks, fit::default_poor_regions(model)};
+  // One registration serves every case, as an importer's worker keeps one: the times below
+  // are per fit; its one-time preparation is printed once.
+  fit::Registration fast(tmpl, bench_options(fit::SolverKind::fast));
+  std::printf("registration prepared once (edges, coarse template, solver patterns): %.2f s\n", fast.preparation_seconds());
   Figures normal_fast, hard_fast, normal_lbfgsb;
-  for (int i = 0; i < normal_cases; ++i) run_case(model, normal, i, fit::SolverKind::fast, normal_fast);
+  for (int i = 0; i < normal_cases; ++i) run_case(model, fast, normal, i, normal_fast);
   summary("normal cases (fast solver)", normal_fast);
-  for (int i = 0; i < hard_cases; ++i) run_case(model, hard, 100 + i, fit::SolverKind::fast, hard_fast);
+  for (int i = 0; i < hard_cases; ++i) run_case(model, fast, hard, 100 + i, hard_fast);
   summary("hard cases (fast solver)", hard_fast);
   if (with_lbfgsb) {
-    for (int i = 0; i < lbfgsb_cases; ++i) run_case(model, normal, i, fit::SolverKind::lbfgsb, normal_lbfgsb);
+    fit::Registration lbfgsb(tmpl, bench_options(fit::SolverKind::lbfgsb));
+    for (int i = 0; i < lbfgsb_cases; ++i) run_case(model, lbfgsb, normal, i, normal_lbfgsb);
     summary("normal cases (L-BFGS-B)", normal_lbfgsb);
   }
   rusage ru{};

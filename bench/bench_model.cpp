@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
       mk.scan = &s.mesh;
       mk.markers = &s.markers;
       mk.poor_region = region;
-      const fit::FitResult marker_fit = fit::fit_template(mk, fit::FitOptions{});
+      const fit::FitSummary marker_fit = fit::fit_template(mk, fit::FitOptions{});
       pca_only.push_back(mean_error_mm(r.positions, truth));
       markerless.push_back(mean_error_mm(refined.positions, truth));
       with_markers.push_back(mean_error_mm(marker_fit.positions, truth));

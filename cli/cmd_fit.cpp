@@ -16,38 +16,6 @@
 #include "mesh/ply_io.h"
 
 namespace bodyspace::cli {
-namespace {
-nlohmann::ordered_json report_json(const fit::FitResult& r, const std::string& solver) {
-  nlohmann::ordered_json j;
-  j["solver"] = solver;
-  j["seconds"] = r.seconds;
-  j["markers_used"] = r.markers_used;
-  int filled = 0;
-  for (Eigen::Index i = 0; i < r.data_weights.size(); ++i) filled += r.data_weights(i) == 0;
-  j["vertices_filled_from_template"] = filled;
-  for (const auto& s : r.stages)
-    j["stages"].push_back({{"resolution", s.stage.resolution == fit::Resolution::low ? "low" : "high"},
-                           {"alpha", s.stage.alpha},
-                           {"beta", s.stage.beta},
-                           {"gamma", s.stage.gamma},
-                           {"iterations", s.iterations},
-                           {"stopped", s.stopped},
-                           {"energy", s.energy},
-                           {"data", s.terms.data},
-                           {"smoothness", s.terms.smooth},
-                           {"markers", s.terms.markers},
-                           {"seconds", s.seconds},
-                           {"closest_points_s", s.closest_points_s},
-                           {"assembly_s", s.assembly_s},
-                           {"factorize_s", s.factorize_s},
-                           {"factorizations", s.factorizations},
-                           {"flipped_before_guard", s.flipped_before_guard},
-                           {"flipped", s.flipped},
-                           {"masked_by_guard", s.masked},
-                           {"solve_s", s.solve_s}});
-  return j;
-}
-}  // namespace
 
 void attach_fit(CLI::App& sub, Context& ctx) {
   static std::string scan_path, markers_path, template_path, landmarks_path, solver = "fast", schedule_path, regions_path, out,
@@ -119,17 +87,18 @@ void attach_fit(CLI::App& sub, Context& ctx) {
     in.markers = &markers;
     in.poor_region = region;
     const bool show = !ctx.quiet && isatty(2);
-    const fit::FitResult r = fit::fit_template(in, o, [&](const std::string& what) {
+    fit::FitControl control;
+    control.on_progress = [&](const std::string& what) {
       if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
-    });
+    };
+    const fit::FitSummary r = fit::fit_template(in, o, control);
     if (show) std::cerr << "\r\033[K";
     mesh::Mesh fitted;
     fitted.positions = r.positions;
     fitted.triangles = triangles;
     fitted.confidence = r.data_weights.cast<float>();
     mesh::write_ply(fitted, out, {mesh::PlyFormat::binary_little_endian, false, "bodyspace fit"});
-    const auto report = report_json(r, solver);
-    if (!report_path.empty()) write_file_atomic(report_path, report.dump(2) + "\n");
+    if (!report_path.empty()) write_file_atomic(report_path, r.to_json().dump(2) + "\n");
     if (ctx.quiet) return;
     TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "flipped", "seconds", "stopped"});
     int k = 0;
@@ -138,8 +107,8 @@ void attach_fit(CLI::App& sub, Context& ctx) {
                  fixed(s.stage.beta, 1), fixed(s.stage.gamma, 1), std::to_string(s.iterations), fixed(s.terms.data, 1),
                  fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1),
                  std::to_string(s.flipped_before_guard) + (s.flipped_before_guard != s.flipped ? " -> " + std::to_string(s.flipped) : ""),
-                 fixed(s.seconds, 2), s.stopped});
-    std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << report["vertices_filled_from_template"]
+                 fixed(s.seconds, 2), std::string(fit::to_string(s.termination))});
+    std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << r.vertices_filled()
               << " filled from the template) in " << fixed(r.seconds, 2) << " s\n";
   });
 }

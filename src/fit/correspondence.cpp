@@ -13,6 +13,10 @@ ScanTarget::ScanTarget(const mesh::Mesh& scan)
     : bvh_(scan.positions, scan.triangles), face_normals_(mesh::face_normals(scan.positions, scan.triangles)),
       confidence_(scan.confidence) {}
 
+ScanTarget::ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology)
+    : bvh_(moved.positions, same_topology.bvh()), face_normals_(mesh::face_normals(moved.positions, same_topology.triangles())),
+      confidence_(moved.confidence) {}
+
 std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
                                               const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
                                               const CorrespondenceOptions& o, Eigen::VectorXd* weights) {

@@ -27,6 +27,9 @@ class ScanTarget {
  public:
   /// \pre scan has triangles; confidence may be empty (then everything counts fully).
   explicit ScanTarget(const mesh::Mesh& scan);
+  /// The same scan's triangles over other positions (the smoothed scan of the low
+  /// resolution): its boundary edges are taken from `same_topology`, not found again.
+  ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology);
   const spatial::TriangleBvh& bvh() const { return bvh_; }
   const mesh::Points& face_normals() const { return face_normals_; }
   const Eigen::VectorXf& confidence() const { return confidence_; }

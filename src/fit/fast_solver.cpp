@@ -7,22 +7,18 @@
 #include <Eigen/SparseCore>
 
 #include "common/errors.h"
+#include "common/stopwatch.h"
 
 namespace bodyspace::fit {
-namespace {
-double since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
 
 struct QuadraticSolver::Impl {
   mesh::Points source;
   std::vector<std::pair<int, int>> edges;
   std::vector<std::vector<int>> blocks;  // per block column j: sorted block rows (j and its neighbours)
   Eigen::SparseMatrix<double> A;         // full symmetric pattern, dense 4x4 blocks
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor;
   bool analysed = false;
-  bool factored = false;  // llt holds the factor of A for these term weights
+  bool factored = false;  // `factor` holds the factor of A for these term weights
   double factored_terms[3] = {0, 0, 0};
 
   void add_block(int i, int j, const Eigen::Matrix4d& m) {
@@ -36,12 +32,12 @@ struct QuadraticSolver::Impl {
   }
 };
 
-QuadraticSolver::QuadraticSolver(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges)
+QuadraticSolver::QuadraticSolver(int vertex_count, const std::vector<std::pair<int, int>>& edges)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
-  s.source = source;
   s.edges = edges;
-  const auto n = static_cast<int>(source.rows());
+  const int n = vertex_count;
+  s.source = mesh::Points::Zero(n, 3);
   s.blocks.assign(static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) s.blocks[static_cast<size_t>(i)].push_back(i);
   for (const auto& [i, j] : edges) {
@@ -74,11 +70,19 @@ QuadraticSolver::QuadraticSolver(const mesh::Points& source, const std::vector<s
 
 QuadraticSolver::~QuadraticSolver() = default;
 
+void QuadraticSolver::reset(const mesh::Points& source) {
+  if (source.rows() != impl_->source.rows())
+    throw_internal("QuadraticSolver::reset: " + std::to_string(source.rows()) + " source vertices for a pattern of " +
+                   std::to_string(impl_->source.rows()));
+  impl_->source = source;
+  impl_->factored = false;
+}
+
 Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers,
                                   double alpha, double beta, double gamma, SolveTimes* times, bool targets_only) {
   Impl& s = *impl_;
   const auto n = static_cast<int>(s.source.rows());
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = now();
   const bool refactor = !targets_only || !s.factored || s.factored_terms[0] != alpha || s.factored_terms[1] != beta ||
                         s.factored_terms[2] != gamma;
   if (refactor) std::fill(s.A.valuePtr(), s.A.valuePtr() + s.A.nonZeros(), 0.0);
@@ -113,27 +117,27 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
     }
     for (int i = 0; i < n; ++i) s.add_block(i, i, eps * I);
   }
-  if (times) times->assembly_s += since(t0);
+  if (times) times->assembly_s += seconds_since(t0);
   if (refactor) {
-    t0 = std::chrono::steady_clock::now();
+    t0 = now();
     if (!s.analysed) {
-      s.llt.analyzePattern(s.A);
+      s.factor.analyzePattern(s.A);
       s.analysed = true;
     }
-    s.llt.factorize(s.A);
-    if (s.llt.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
+    s.factor.factorize(s.A);
+    if (s.factor.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
     s.factored = true;
     s.factored_terms[0] = alpha;
     s.factored_terms[1] = beta;
     s.factored_terms[2] = gamma;
     if (times) {
-      times->factorize_s += since(t0);
+      times->factorize_s += seconds_since(t0);
       ++times->factorizations;
     }
   }
-  t0 = std::chrono::steady_clock::now();
-  Transforms X = s.llt.solve(B);
-  if (times) times->solve_s += since(t0);
+  t0 = now();
+  Transforms X = s.factor.solve(B);
+  if (times) times->solve_s += seconds_since(t0);
   return X;
 }
 

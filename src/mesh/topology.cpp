@@ -54,6 +54,42 @@ std::vector<std::pair<int, int>> boundary_edges(const Triangles& triangles) {
   return edges;
 }
 
+std::vector<std::uint8_t> boundary_edge_mask(const Triangles& triangles, int vertex_count) {
+  const auto nf = static_cast<size_t>(triangles.rows());
+  // Counting sort of the 3 nf half-edges by their lower vertex: each bucket is small (a
+  // vertex's edges to higher neighbours), so duplicates are found by a scan of the bucket.
+  std::vector<int> start(static_cast<size_t>(vertex_count) + 1, 0);
+  for (size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto e = static_cast<Eigen::Index>(f);
+      ++start[static_cast<size_t>(std::min(triangles(e, k), triangles(e, (k + 1) % 3))) + 1];
+    }
+  for (size_t v = 0; v < static_cast<size_t>(vertex_count); ++v) start[v + 1] += start[v];
+  struct Use {
+    int other;  // the higher vertex
+    int slot;   // 3 f + k
+  };
+  std::vector<Use> uses(3 * nf);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto e = static_cast<Eigen::Index>(f);
+      const int a = triangles(e, k), b = triangles(e, (k + 1) % 3);
+      uses[static_cast<size_t>(fill[static_cast<size_t>(std::min(a, b))]++)] = {std::max(a, b), static_cast<int>(3 * f) + k};
+    }
+  std::vector<std::uint8_t> mask(nf, 0);
+  for (size_t v = 0; v < static_cast<size_t>(vertex_count); ++v)
+    for (int i = start[v]; i < start[v + 1]; ++i) {
+      bool shared = false;
+      for (int j = start[v]; j < start[v + 1] && !shared; ++j) shared = j != i && uses[static_cast<size_t>(j)].other == uses[static_cast<size_t>(i)].other;
+      if (!shared) {
+        const int slot = uses[static_cast<size_t>(i)].slot;
+        mask[static_cast<size_t>(slot / 3)] |= static_cast<std::uint8_t>(1u << (slot % 3));
+      }
+    }
+  return mask;
+}
+
 std::vector<bool> boundary_vertices(const Triangles& triangles, int vertex_count) {
   std::vector<bool> on(static_cast<size_t>(vertex_count), false);
   for (const auto& [a, b] : boundary_edges(triangles)) {

@@ -1,6 +1,7 @@
 // Connectivity facts of a triangle mesh: edges, boundary edges and vertices, boundary loops,
 // vertex neighbourhoods. Computed from the triangle list alone (no half-edge structure).
 #pragma once
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -13,6 +14,11 @@ std::vector<std::pair<int, int>> unique_edges(const Triangles& triangles);
 
 /// Edges used by exactly one triangle, oriented as in that triangle (a -> b), sorted.
 std::vector<std::pair<int, int>> boundary_edges(const Triangles& triangles);
+
+/// Per triangle: bit k set when its edge (corner k -> corner k+1) is used by no other
+/// triangle. Linear time (edges bucketed by their lower vertex, no global sort): the scan's
+/// BVH needs it for every fit. \pre every index is in [0, vertex_count).
+std::vector<std::uint8_t> boundary_edge_mask(const Triangles& triangles, int vertex_count);
 
 /// Per vertex: true when it lies on a boundary edge.
 std::vector<bool> boundary_vertices(const Triangles& triangles, int vertex_count);

@@ -1,8 +1,10 @@
 // Ray casting and closest-point queries on a triangle mesh, over an Embree BVH that is
 // built once and reused for any number of queries (from any number of threads).
 #pragma once
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -32,6 +34,10 @@ class TriangleBvh {
   /// Builds the BVH. The mesh is copied; later changes to the arrays do not affect it.
   /// \throw Error(internal) when Embree fails to start.
   TriangleBvh(const mesh::Points& positions, const mesh::Triangles& triangles);
+  /// A BVH over `positions` with `same_topology`'s triangles and boundary edges (a smoothed
+  /// copy of a scan, say): the connectivity work is not repeated.
+  /// \pre positions has as many rows as same_topology's positions.
+  TriangleBvh(const mesh::Points& positions, const TriangleBvh& same_topology);
   ~TriangleBvh();
   TriangleBvh(TriangleBvh&&) noexcept;
   TriangleBvh& operator=(TriangleBvh&&) noexcept;
@@ -51,6 +57,8 @@ class TriangleBvh {
 
   const mesh::Points& positions() const;
   const mesh::Triangles& triangles() const;
+  /// Per triangle: bit k set when its edge (k, k+1) is a boundary edge (see mesh/topology.h).
+  const std::vector<std::uint8_t>& boundary_mask() const;
 
  private:
   struct Impl;

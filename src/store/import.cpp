@@ -29,7 +29,10 @@ struct Prepared {
   std::optional<ScanRecord> scan;
 };
 
-Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options) {
+// `registration`: the worker's own, built at its first scan (the template's edges, coarse
+// mesh and solver analysis are then reused for every row it fits).
+Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options,
+                     std::optional<fit::Registration>& registration) {
   Prepared out;
   try {
     if (row.fitted) {
@@ -45,32 +48,18 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
     const std::string bytes = read_file(*row.scan);
     const mesh::Mesh scan = mesh::read_mesh(*row.scan);
     const std::vector<scan::Marker> markers = scan::parse_markers(read_file(*row.markers), row.markers->string());
-    fit::FitInput in;
-    in.template_positions = &tmpl.rest_positions;
-    in.template_triangles = &tmpl.triangles;
-    in.landmarks = &tmpl.landmarks;
-    in.scan = &scan;
-    in.markers = &markers;
-    in.poor_region = tmpl.poor_region;
-    fit::FitResult r;
+    if (!registration)
+      registration.emplace(fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
+                           fit_options);
+    fit::FitSummary r;
     try {
-      r = fit::fit_template(in, fit_options);
+      r = registration->fit(scan, markers);
     } catch (const Error& e) {
       throw Error(e.kind(), row.scan->string() + ": " + e.what());
     }
     out.positions = r.positions;
     out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
-    nlohmann::json stages = nlohmann::json::array();
-    for (const auto& s : r.stages)
-      stages.push_back({{"resolution", s.stage.resolution == fit::Resolution::low ? "low" : "high"},
-                        {"alpha", s.stage.alpha}, {"beta", s.stage.beta}, {"gamma", s.stage.gamma},
-                        {"iterations", s.iterations}, {"data", s.terms.data}, {"smoothness", s.terms.smooth},
-                        {"markers", s.terms.markers}, {"seconds", s.seconds}});
-    double filled = 0;
-    for (Eigen::Index i = 0; i < r.data_weights.size(); ++i) filled += r.data_weights(i) == 0;
-    out.metrics = nlohmann::json{{"seconds", r.seconds}, {"markers_used", r.markers_used}, {"stages", stages},
-                                 {"filled_from_template", filled / static_cast<double>(std::max<Eigen::Index>(1, r.data_weights.size())) }}
-                      .dump();
+    out.metrics = r.to_json().dump();
     ScanRecord s;
     s.source_path = row.scan->string();
     s.source_hash = fnv1a64_hex(bytes);
@@ -116,6 +105,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     todo[i] = 1;
   }
   fit::FitOptions fit_options = o.fit;
+  fit_options.validate();  // before any row: bad options are the command's error, not each row's
   const int jobs = std::max(1, o.jobs);
   if (jobs > 1) {
     fit_options.threads = 1;  // parallel over rows, not inside each fit
@@ -131,6 +121,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   size_t consumed = 0;  // rows the writer has taken (under mutex)
   const size_t window = 4 * static_cast<size_t>(jobs);  // prepared bodies waiting at most: bounds memory
   auto worker = [&] {
+    std::optional<fit::Registration> registration;
     for (;;) {
       const size_t i = next.fetch_add(1);
       if (i >= n || stop) return;
@@ -140,7 +131,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
         if (stop) return;
       }
       Prepared p;
-      if (todo[i]) p = prepare_row(manifest.rows[i], tmpl, fit_options);
+      if (todo[i]) p = prepare_row(manifest.rows[i], tmpl, fit_options, registration);
       {
         std::lock_guard<std::mutex> lock(mutex);
         ready[i] = std::move(p);

@@ -65,7 +65,8 @@ TEST_CASE("solving a subset of the transforms is the exact minimiser over them",
            gamma * fit::constraint_energy(markers, s.positions, T, nullptr);
   };
   // With every vertex free it is the fast solver's global minimum.
-  fit::QuadraticSolver global(s.positions, edges);
+  fit::QuadraticSolver global(n, edges);
+  global.reset(s.positions);
   const fit::Transforms best = global.solve(data, markers, alpha, beta, gamma, nullptr, false);
   fit::Transforms X = fit::identity_transforms(n);
   fit::solve_subset(s.positions, edges, data, alpha, markers, beta, gamma, std::vector<char>(static_cast<size_t>(n), 1), X);

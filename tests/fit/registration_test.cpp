@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 
+#include <nlohmann/json.hpp>
+
 #include "common/errors.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
@@ -32,7 +34,7 @@ fit::FitOptions small_options(fit::SolverKind solver = fit::SolverKind::fast) {
   o.solver = solver;
   return o;
 }
-fit::FitResult run(const mesh::Mesh& tmpl, const std::vector<body::Landmark>& lm, const mesh::Mesh& scan,
+fit::FitSummary run(const mesh::Mesh& tmpl, const std::vector<body::Landmark>& lm, const mesh::Mesh& scan,
                    const std::vector<scan::Marker>& markers, const fit::FitOptions& o, std::vector<int> region = {}) {
   fit::FitInput in;
   in.template_positions = &tmpl.positions;
@@ -52,7 +54,66 @@ TEST_CASE("the template fitted to itself does not move", "[fit][registration]") 
   CHECK(max_error(r.positions, s.tmpl.positions) < 1e-3);
   CHECK((r.positions - s.tmpl.positions).rowwise().norm().mean() < 3e-4);
   CHECK(r.data_weights.minCoeff() > 0.99);  // everything seen, nothing filled
-  CHECK(r.stages.size() == 4);
+  // Every stage of the schedule ran, in its order, and none ran out of iterations.
+  const auto& schedule = small_options().schedule.stages;
+  REQUIRE(r.stages.size() == schedule.size());
+  for (size_t k = 0; k < schedule.size(); ++k) {
+    CHECK(r.stages[k].stage.resolution == schedule[k].resolution);
+    CHECK(r.stages[k].stage.alpha == schedule[k].alpha);
+    CHECK(r.stages[k].termination != fit::Termination::iteration_limit);
+  }
+}
+
+TEST_CASE("a registration reused for many fits gives what a fresh one gives", "[fit][registration]") {
+  // The solver keeps its analysis and last factor between fits; nothing of one fit may leak
+  // into the next.
+  const Small s;
+  Eigen::Matrix3d A;
+  A << 1.1, 0.05, 0, 0, 0.9, 0.05, 0, 0, 1.0;
+  mesh::Mesh stretched = s.tmpl;
+  stretched.positions = s.tmpl.positions * A.transpose();
+  fit::Registration reused({s.tmpl.positions, s.tmpl.triangles, s.landmarks, {}}, small_options());
+  const auto first = reused.fit(s.tmpl, s.markers_on(s.tmpl.positions));
+  const auto second = reused.fit(stretched, s.markers_on(stretched.positions));
+  const auto fresh = run(s.tmpl, s.landmarks, stretched, s.markers_on(stretched.positions), small_options());
+  CHECK(max_error(first.positions, s.tmpl.positions) < 1e-3);
+  CHECK(max_error(second.positions, fresh.positions) < 1e-9);
+  CHECK(max_error(second.positions, stretched.positions) < 2e-3);
+}
+
+TEST_CASE("a fit stops when its control asks, and says so", "[fit][registration]") {
+  const Small s;
+  fit::Registration r({s.tmpl.positions, s.tmpl.triangles, s.landmarks, {}}, small_options());
+  int polls = 0;
+  fit::FitControl control;
+  control.cancelled = [&] { return ++polls > 1; };  // stop at the second poll
+  const auto summary = r.fit(s.tmpl, s.markers_on(s.tmpl.positions), control);
+  CHECK(summary.termination == fit::Termination::cancelled);
+  CHECK(summary.stages.size() < small_options().schedule.stages.size());
+  CHECK(summary.positions.rows() == s.tmpl.vertex_count());
+  CHECK(summary.positions.allFinite());
+  CHECK(summary.to_json()["termination"] == "cancelled");
+}
+
+TEST_CASE("fit options name the field at fault", "[fit][registration][errors]") {
+  const Small s;
+  auto bad = [&](auto change) {
+    fit::FitOptions o = small_options();
+    change(o);
+    return fit::Registration({s.tmpl.positions, s.tmpl.triangles, s.landmarks, {}}, o);
+  };
+  CHECK_THROWS_WITH(bad([](fit::FitOptions& o) { o.max_distance_m = -1; }), Contains("FitOptions.max_distance_m must be > 0, got -1"));
+  CHECK_THROWS_WITH(bad([](fit::FitOptions& o) { o.fold_radius_m = -0.001; }), Contains("FitOptions.fold_radius_m"));
+  CHECK_THROWS_WITH(bad([](fit::FitOptions& o) { o.tolerance = 0; }), Contains("FitOptions.tolerance"));
+  CHECK_THROWS_WITH(bad([](fit::FitOptions& o) { o.flip_guard_rings = -2; }), Contains("FitOptions.flip_guard_rings"));
+  CHECK_THROWS_WITH(bad([](fit::FitOptions& o) { o.schedule.stages[1].beta = 0; }), Contains("FitOptions.schedule: stage 1"));
+  try {
+    bad([](fit::FitOptions& o) { o.units_per_metre = 0; });
+    FAIL("no error");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::usage);
+    CHECK_THAT(e.what(), !Contains("--"));  // the library names fields, not the CLI's flags
+  }
 }
 
 TEST_CASE("a scan that is an affine copy of the template is recovered exactly", "[fit][registration]") {
@@ -133,8 +194,8 @@ TEST_CASE("L-BFGS-B minimises the same energy at least as far as the fast solver
   REQUIRE(slow.stages.size() == 1);
   const auto& f = fast.stages[0];
   const auto& l = slow.stages[0];
-  INFO("fast " << f.energy << " (" << f.iterations << " it, " << f.stopped << "), lbfgsb " << l.energy << " (" << l.iterations
-               << " it, " << l.stopped << ")");
+  INFO("fast " << f.energy << " (" << f.iterations << " it, " << fit::to_string(f.termination) << "), lbfgsb " << l.energy << " ("
+                << l.iterations << " it, " << l.detail << ")");
   fit::FitOptions one = o;
   one.solver = fit::SolverKind::fast;
   one.schedule.stages = {{fit::Resolution::high, 1, 1, 10, 1}};

@@ -1,0 +1,78 @@
+// One stage of the registration at one resolution (internal to fit/): iterative closest
+// points with the fast solver or L-BFGS-B, the weight renewals, and the flip guard at the
+// stage's end. The Registration owns the levels and runs the schedule's stages through it.
+#pragma once
+#include <functional>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "fit/correspondence.h"
+#include "fit/energy.h"
+#include "fit/fast_solver.h"
+#include "fit/fit_options.h"
+#include "fit/fit_summary.h"
+#include "mesh/topology.h"
+
+namespace bodyspace::fit {
+
+/// What a resolution keeps for every fit of one template: its triangles, smoothness edges
+/// (with the fold edges), region factors, adjacency and the fast solver's pattern.
+struct LevelTopology {
+  mesh::Triangles triangles;
+  std::vector<std::pair<int, int>> edges;
+  Eigen::VectorXd region;
+  mesh::Adjacency adjacency;
+  std::unique_ptr<QuadraticSolver> solver;  ///< fast solver only; analysed at its first factorisation
+  int vertex_count() const { return static_cast<int>(region.size()); }
+};
+
+/// One fit at one resolution: the source the transforms act on, the markers as constraints,
+/// the scan as seen at this level, and the flip guard's mask.
+struct LevelState {
+  const LevelTopology* topology = nullptr;
+  mesh::Points source;
+  mesh::Points source_normals;  ///< face normals of the source: what "flipped" is measured against
+  std::vector<PointConstraint> markers;
+  const ScanTarget* scan = nullptr;
+  /// Vertices whose data term is switched off for the rest of this level because a triangle
+  /// of theirs came out flipped: they are filled from the template.
+  std::vector<char> masked;
+
+  /// \pre topology and source are set: computes the source normals, clears the mask, and
+  ///      hands the source to the fast solver.
+  void begin();
+};
+
+class StageRunner {
+ public:
+  /// `cancelled` (may be empty) is polled between iterations.
+  StageRunner(LevelState& level, const Stage& stage, const FitOptions& options, std::function<bool()> cancelled);
+
+  /// Runs the stage from X (updated in place); `weights` carries the data weights between
+  /// the stages of a resolution.
+  StageSummary run(Transforms& X, Eigen::VectorXd& weights);
+
+ private:
+  std::vector<PointConstraint> correspond(const Transforms& X, Eigen::VectorXd* weights);
+  std::vector<PointConstraint> frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen);
+  EnergyTerms terms_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
+  double energy_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
+  void apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* weights) const;
+  bool cancel_requested() const { return cancelled_ && cancelled_(); }
+  void run_fast(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
+  void run_lbfgsb(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
+  void run_flip_guard(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
+
+  LevelState& level_;
+  const LevelTopology& topo_;
+  Stage stage_;
+  const FitOptions& options_;
+  std::function<bool()> cancelled_;
+  CorrespondenceOptions correspondence_;  ///< the data term's rules (rims, normals, confidence, regions)
+  CorrespondenceOptions closest_;         ///< closest points alone, for the frozen-weight steps
+  StageSummary report_;
+};
+
+}  // namespace bodyspace::fit
