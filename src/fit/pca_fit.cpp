@@ -80,6 +80,7 @@ PcaFitResult fit_markers_pca(const PcaModelView& m, const std::vector<int>& vert
   r.weights = Eigen::VectorXd::Zero(m.components->cols());
   for (int k : stage_sizes(o, static_cast<int>(m.components->cols())))
     for (int it = 0; it < o.iterations_per_stage; ++it) {
+      if (o.cancelled && o.cancelled()) throw_usage("the fit was cancelled");
       const mesh::Points body = model_body(m, r.weights);
       mesh::Points at(count, 3);
       for (Eigen::Index i = 0; i < count; ++i) at.row(i) = body.row(vertices[static_cast<size_t>(i)]);
@@ -119,6 +120,7 @@ PcaFitResult fit_scan_pca(const PcaModelView& m, const mesh::Triangles& triangle
   double ss = 0, sw = 0;
   for (int k : stage_sizes(o, static_cast<int>(m.components->cols())))
     for (int it = 0; it < o.iterations_per_stage; ++it) {
+      if (o.cancelled && o.cancelled()) throw_usage("the fit was cancelled");
       const mesh::Points body = model_body(m, r.weights);
       const mesh::Points posed = (body * r.rotation.transpose()).rowwise() + r.translation.transpose();
       const auto cs = data_constraints(target, posed, mesh::vertex_normals(posed, triangles), Eigen::VectorXd(), co, &w);
@@ -142,7 +144,7 @@ PcaFitResult fit_scan_pca(const PcaModelView& m, const mesh::Triangles& triangle
 namespace {
 // The non-rigid registration without the marker term, from a body already close to the scan.
 mesh::Points refine_without_markers(const mesh::Points& start, const mesh::Triangles& triangles, const std::vector<int>& poor_region,
-                                    const mesh::Mesh& scan, int threads) {
+                                    const mesh::Mesh& scan, const PcaFitOptions& options) {
   const std::vector<body::Landmark> no_landmarks;
   const std::vector<scan::Marker> no_markers;
   FitInput in;
@@ -154,8 +156,12 @@ mesh::Points refine_without_markers(const mesh::Points& start, const mesh::Trian
   in.poor_region = poor_region;
   FitOptions fo;
   fo.use_markers = false;
-  fo.threads = threads;
-  return fit_template(in, fo).positions;
+  fo.threads = options.threads;
+  FitControl control;
+  control.cancelled = options.cancelled;
+  FitSummary r = fit_template(in, fo, control);
+  if (r.termination == Termination::cancelled) throw_usage("the fit was cancelled");
+  return std::move(r.positions);
 }
 }  // namespace
 
@@ -164,7 +170,7 @@ MarkerlessResult fit_markerless(const PcaModelView& model, const mesh::Triangles
   MarkerlessResult out;
   out.search = fit_scan_pca(model, triangles, scan, options);
   out.positions = out.search.positions;
-  if (refine) out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options.threads);
+  if (refine) out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options);
   return out;
 }
 
@@ -173,7 +179,7 @@ MarkerlessResult fit_scan_from_markers(const PcaModelView& model, const mesh::Tr
                                        const std::vector<Eigen::Vector3d>& marker_positions, const PcaFitOptions& options) {
   MarkerlessResult out;
   out.search = fit_markers_pca(model, marker_vertices, marker_positions, options);
-  out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options.threads);
+  out.positions = refine_without_markers(out.search.positions, triangles, poor_region, scan, options);
   return out;
 }
 

@@ -6,6 +6,7 @@
 //
 // The model comes as plain arrays (fit/ sits above model/ in the module order).
 #pragma once
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +29,9 @@ struct PcaFitOptions {
   double data_sigma_m = 0.003;     ///< scan residual scale, for markerless fitting
   double max_distance_m = 0.10;
   int threads = 0;
+  /// Polled between iterations of the search and the refinement; true stops the fit with
+  /// Error(usage) "the fit was cancelled" (a query's time limit, say). Empty: never.
+  std::function<bool()> cancelled;
 };
 
 struct PcaFitResult {

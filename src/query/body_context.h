@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -24,6 +25,9 @@ class BodyContext {
   std::filesystem::path base_dir = ".";
   /// The most bodies one synthesize() call may make.
   std::int64_t max_synthesize = 1000000;
+  /// True once the running statement is past its time limit: long work inside a function
+  /// (a fit) polls it, since SQLite's own progress handler only runs between VM steps.
+  std::function<bool()> cancelled;
   std::filesystem::path resolve(const std::string& file) const {
     const std::filesystem::path p(file);
     return p.is_absolute() ? p : base_dir / p;

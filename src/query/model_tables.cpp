@@ -220,9 +220,10 @@ class FitScanTable : public ModelTable {
       const auto mpath = c_.resolve(mk->second.s);
       const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
       if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
-      r = store::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000);
+      r = store::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
+                                          c_.cancelled);
     } else {
-      r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine);
+      r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine, c_.cancelled);
     }
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;

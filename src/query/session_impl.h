@@ -103,6 +103,7 @@ struct Session::Impl {
       : options(std::move(o)), db(store::open_database(path, false)), context(db) {
     context.base_dir = options.base_dir;
     context.max_synthesize = options.max_synthesize;
+    context.cancelled = [this] { return past_deadline(); };
     sqlite3* h = db.handle();
     sqlite3_limit(h, SQLITE_LIMIT_ATTACHED, 0);
     sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
@@ -174,14 +175,11 @@ struct Session::Impl {
     }
   }
 
-  static int progress(void* user) {
-    auto* self = static_cast<Impl*>(user);
-    if (self->limited && Clock::now() > self->deadline) {
-      self->timed_out = true;
-      return 1;
-    }
-    return 0;
+  bool past_deadline() {
+    if (limited && Clock::now() > deadline) timed_out = true;
+    return timed_out;
   }
+  static int progress(void* user) { return static_cast<Impl*>(user)->past_deadline() ? 1 : 0; }
 
   void start_clock() {
     timed_out = false;

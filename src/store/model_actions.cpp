@@ -96,9 +96,11 @@ fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m,
 }
 
 fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan,
-                                              const std::vector<scan::Marker>& markers, double marker_sigma_m) {
+                                              const std::vector<scan::Marker>& markers, double marker_sigma_m,
+                                              const std::function<bool()>& cancelled) {
   const TemplateRecord t = load_template(db, m.template_id);
-  const MarkerTargets mt = marker_targets(t, markers, marker_sigma_m);
+  MarkerTargets mt = marker_targets(t, markers, marker_sigma_m);
+  mt.options.cancelled = cancelled;
   return fit::fit_scan_from_markers(view(m.model), t.triangles, t.poor_region, scan, mt.ids, mt.positions, mt.options);
 }
 
@@ -108,9 +110,12 @@ mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const m
   return model_mesh(db, m, std::move(r.positions));
 }
 
-fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine) {
+fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
+                                      const std::function<bool()>& cancelled) {
   const TemplateRecord t = load_template(db, m.template_id);
-  return fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine);
+  fit::PcaFitOptions options;
+  options.cancelled = cancelled;
+  return fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine, options);
 }
 
 }  // namespace bodyspace::store

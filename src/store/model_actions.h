@@ -2,6 +2,7 @@
 // records of the database: the average person with given features, a subject edited by
 // delta-features, fits to markers or to a scan. The CLI only parses and prints.
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,10 +42,13 @@ fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m,
 /// A scan with no markers: the PCA search, then (with `refine`) the non-rigid fit from it.
 mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m = nullptr);
 /// The same, with the search's weights and pose.
-fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine);
+/// `cancelled` (may be empty) is polled while it runs: true stops it with Error(usage).
+fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
+                                      const std::function<bool()>& cancelled = {});
 /// A scan with markers, the model as the prior (fit::fit_scan_from_markers): `search` is the
 /// marker-only fit. \throw Error(input) listing markers the template's landmarks do not know.
 fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan,
-                                              const std::vector<scan::Marker>& markers, double marker_sigma_m);
+                                              const std::vector<scan::Marker>& markers, double marker_sigma_m,
+                                              const std::function<bool()>& cancelled = {});
 
 }  // namespace bodyspace::store
