@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 #include "common/version.h"
 #include "context.h"
 
@@ -47,6 +48,10 @@ int run(int argc, char** argv) {
   app.add_option("--data", ctx.data, "MakeHuman data folder (default: $BODYSPACE_MAKEHUMAN_DATA, then ../shared/data/makehuman)")
       ->check(CLI::ExistingDirectory);
   app.add_flag("-q,--quiet", ctx.quiet, "No progress display");
+  static int threads = 0;
+  app.add_option("--threads", threads, "Threads for work spread over cores (0: one a core); import --jobs sets the fits' own")
+      ->check(CLI::Range(0, 1024))
+      ->each([](const std::string& v) { set_default_threads(std::stoi(v)); });
   for (const Command& c : kCommands) {
     CLI::App* sub = app.add_subcommand(c.name, c.help);
     sub->fallthrough();

@@ -1,17 +1,16 @@
 #include "body/population.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <thread>
-
-#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "common/parallel.h"
 #include "common/random.h"
 #include "common/table.h"
 #include "common/text.h"
@@ -24,19 +23,19 @@ double clamp(double v, double lo, double hi) { return std::min(hi, std::max(lo, 
 
 // Joints that a small pose change moves (both sides where paired).
 const std::vector<std::string>& posed_bones() {
-  static const std::vector<std::string> bones = {
-      "spine03",       "neck01",        "upperarm01.L", "upperarm01.R", "lowerarm01.L", "lowerarm01.R",
-      "upperleg01.L",  "upperleg01.R",  "lowerleg01.L", "lowerleg01.R", "foot.L",       "foot.R"};
+  static const std::vector<std::string> bones = {"spine03",      "neck01",       "upperarm01.L", "upperarm01.R",
+                                                 "lowerarm01.L", "lowerarm01.R", "upperleg01.L", "upperleg01.R",
+                                                 "lowerleg01.L", "lowerleg01.R", "foot.L",       "foot.R"};
   return bones;
 }
-
 
 }  // namespace
 
 void PopulationOptions::validate() const {
   if (count < 1 || count > 100000) throw_usage("--count must be between 1 and 100000, got " + std::to_string(count));
   if (!(age_min >= 18 && age_max <= 90 && age_min <= age_max))
-    throw_usage("--age must be MIN,MAX with 18 <= MIN <= MAX <= 90, got " + fixed(age_min, 1) + "," + fixed(age_max, 1));
+    throw_usage("--age must be MIN,MAX with 18 <= MIN <= MAX <= 90, got " + fixed(age_min, 1) + "," +
+                fixed(age_max, 1));
   if (!(pose_deg >= 0 && pose_deg <= 30)) throw_usage("--pose-deg must lie in [0, 30], got " + fixed(pose_deg, 2));
   if (threads < 0) throw_usage("threads must be >= 0");
 }
@@ -45,10 +44,10 @@ const std::vector<std::string>& population_modifiers() {
   // Measures a tailor or an anthropometrist varies between people of the same macro
   // shape, each a MakeHuman decr/incr modifier.
   static const std::vector<std::string> mods = {
-      "measure-neck-circ",  "measure-upperarm-circ", "measure-bust-circ",       "measure-waist-circ",
-      "measure-hips-circ",  "measure-thigh-circ",    "measure-calf-circ",       "measure-shoulder-dist",
-      "measure-upperleg-height", "measure-lowerleg-height", "stomach-pregnant", "buttocks-volume",
-      "torso-scale-depth",  "hip-scale-horiz"};
+      "measure-neck-circ",       "measure-upperarm-circ",   "measure-bust-circ", "measure-waist-circ",
+      "measure-hips-circ",       "measure-thigh-circ",      "measure-calf-circ", "measure-shoulder-dist",
+      "measure-upperleg-height", "measure-lowerleg-height", "stomach-pregnant",  "buttocks-volume",
+      "torso-scale-depth",       "hip-scale-horiz"};
   return mods;
 }
 
@@ -174,7 +173,8 @@ std::vector<SexSummary> summarise(const std::vector<Person>& people) {
 }
 
 std::string demographics_csv(const std::vector<Person>& people) {
-  std::string out = "id,sex,age_years,height_m,weight_kg,african,asian,caucasian,gender,age,muscle,weight,height,proportions";
+  std::string out =
+      "id,sex,age_years,height_m,weight_kg,african,asian,caucasian,gender,age,muscle,weight,height,proportions";
   for (const std::string& m : population_modifiers()) out += "," + m;
   out += ",pose_deg,surface_area_m2,volume_m3\n";
   for (const Person& p : people) {
@@ -204,7 +204,9 @@ std::string manifest_csv(const std::vector<Person>& people) {
     }
     const Person& p = people[static_cast<size_t>(line_no - 2)];
     const MacroParameters& m = p.macro;
-    const char* ethnicity = m.african >= m.asian && m.african >= m.caucasian ? "african" : m.asian >= m.caucasian ? "asian" : "caucasian";
+    const char* ethnicity = m.african >= m.asian && m.african >= m.caucasian ? "african"
+                            : m.asian >= m.caucasian                         ? "asian"
+                                                                             : "caucasian";
     out += p.id + "," + ethnicity + ",bodies/" + p.id + ".ply" + std::string(rest) + "\n";
   });
   return out;
@@ -215,7 +217,8 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
   options.validate();
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec)) throw_usage(out_dir.string() + ": exists and is not a directory");
+  if (fs::exists(out_dir, ec) && !fs::is_directory(out_dir, ec))
+    throw_usage(out_dir.string() + ": exists and is not a directory");
   fs::create_directories(out_dir / "bodies", ec);
   if (ec) throw_input(out_dir.string() + ": cannot create: " + ec.message());
 
@@ -224,32 +227,15 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
 
   mesh::Mesh body;
   body.triangles = model.body_template().mesh.triangles;
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const int threads = std::min(options.count, options.threads > 0 ? options.threads : static_cast<int>(hw));
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
+  parallel_for(options.count, options.threads, [&](std::int64_t i, int) {
     mesh::Mesh m;
     m.triangles = body.triangles;
-    for (int i; (i = next.fetch_add(1)) < options.count;) {
-      try {
-        Person& p = people[static_cast<size_t>(i)];
-        m.positions = realise_person(model, p);
-        mesh::write_ply(m, out_dir / "bodies" / (p.id + ".ply"), {mesh::PlyFormat::binary_little_endian, false, "bodyspace makehuman " + p.id});
-        if (on_body) on_body();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = options.count;  // stop the others early
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    Person& p = people[static_cast<size_t>(i)];
+    m.positions = realise_person(model, p);
+    mesh::write_ply(m, out_dir / "bodies" / (p.id + ".ply"),
+                    {mesh::PlyFormat::binary_little_endian, false, "bodyspace makehuman " + p.id});
+    if (on_body) on_body();
+  });
 
   nlohmann::ordered_json meta;
   meta["generator"] = "bodyspace makehuman";

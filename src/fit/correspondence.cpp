@@ -1,64 +1,58 @@
 #include "fit/correspondence.h"
 
 #include <algorithm>
-#include <atomic>
 #include <limits>
-#include <thread>
 
+#include "common/parallel.h"
 #include "mesh/geometry.h"
 
 namespace bodyspace::fit {
 
 ScanTarget::ScanTarget(const mesh::Mesh& scan)
-    : bvh_(scan.positions, scan.triangles), face_normals_(mesh::face_normals(scan.positions, scan.triangles)),
+    : bvh_(scan.positions, scan.triangles),
+      face_normals_(mesh::face_normals(scan.positions, scan.triangles)),
       confidence_(scan.confidence) {}
 
 ScanTarget::ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology)
-    : bvh_(moved.positions, same_topology.bvh()), face_normals_(mesh::face_normals(moved.positions, same_topology.triangles())),
+    : bvh_(moved.positions, same_topology.bvh()),
+      face_normals_(mesh::face_normals(moved.positions, same_topology.triangles())),
       confidence_(moved.confidence) {}
 
 std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
-                                              const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
-                                              const CorrespondenceOptions& o, Eigen::VectorXd* weights) {
+                                              const mesh::Points& deformed_normals,
+                                              const Eigen::VectorXd& region_factor, const CorrespondenceOptions& o,
+                                              Eigen::VectorXd* weights) {
   const auto n = static_cast<int>(deformed.rows());
   std::vector<PointConstraint> out(static_cast<size_t>(n));
   const bool has_conf = scan.confidence().size() > 0;
-  auto work = [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      PointConstraint& c = out[static_cast<size_t>(i)];
-      c.vertex[0] = i;
-      c.weight = 0;
-      const auto cp = scan.bvh().closest_point(deformed.row(i).transpose(),
-                                               o.closest_only ? std::numeric_limits<double>::infinity() : o.max_distance);
-      if (o.closest_only && cp.found()) {
-        c.weight = 1;
+  parallel_for(
+      n, o.threads,
+      [&](std::int64_t item, int) {
+        const auto i = static_cast<int>(item);
+        PointConstraint& c = out[static_cast<size_t>(i)];
+        c.vertex[0] = i;
+        c.weight = 0;
+        const auto cp = scan.bvh().closest_point(
+            deformed.row(i).transpose(), o.closest_only ? std::numeric_limits<double>::infinity() : o.max_distance);
+        if (o.closest_only && cp.found()) {
+          c.weight = 1;
+          c.target = cp.point.transpose();
+          return;
+        }
+        if (!cp.found() || cp.on_boundary) return;  // beyond reach, or a hole: fill from the template
+        // Compatible: normals no more than 90 degrees apart.
+        if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) return;
+        double w = 1.0;
+        if (has_conf) {
+          double conf = 0;
+          for (int k = 0; k < 3; ++k) conf += cp.barycentric(k) * scan.confidence()(scan.triangles()(cp.triangle, k));
+          w = std::clamp(conf / o.full_confidence, 0.0, 1.0);
+        }
+        if (region_factor.size()) w *= region_factor(i);
+        c.weight = w;
         c.target = cp.point.transpose();
-        continue;
-      }
-      if (!cp.found() || cp.on_boundary) continue;  // beyond reach, or a hole: fill from the template
-      // Compatible: normals no more than 90 degrees apart.
-      if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) continue;
-      double w = 1.0;
-      if (has_conf) {
-        double conf = 0;
-        for (int k = 0; k < 3; ++k) conf += cp.barycentric(k) * scan.confidence()(scan.triangles()(cp.triangle, k));
-        w = std::clamp(conf / o.full_confidence, 0.0, 1.0);
-      }
-      if (region_factor.size()) w *= region_factor(i);
-      c.weight = w;
-      c.target = cp.point.transpose();
-    }
-  };
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (threads <= 1 || n < 2000) {
-    work(0, n);
-  } else {
-    std::vector<std::thread> pool;
-    const int chunk = (n + threads - 1) / threads;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, std::min(n, t * chunk), std::min(n, (t + 1) * chunk));
-    work(0, std::min(n, chunk));
-    for (auto& t : pool) t.join();
-  }
+      },
+      /*min_items_per_worker=*/1000);
   if (weights) {
     weights->resize(n);
     for (int i = 0; i < n; ++i) (*weights)(i) = out[static_cast<size_t>(i)].weight;

@@ -1,10 +1,9 @@
 #include "fit/fast_solver.h"
 
-#include <algorithm>
-#include <chrono>
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
 
 #include "common/errors.h"
 #include "common/stopwatch.h"
@@ -125,7 +124,8 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
       s.analysed = true;
     }
     s.factor.factorize(s.A);
-    if (s.factor.info() != Eigen::Success) throw_internal("registration: the normal equations are not positive definite");
+    if (s.factor.info() != Eigen::Success)
+      throw_internal("registration: the normal equations are not positive definite");
     s.factored = true;
     s.factored_terms[0] = alpha;
     s.factored_terms[1] = beta;

@@ -25,7 +25,7 @@ struct FitOptions {
   /// transforms are solved again, up to `flip_guard_rounds` times; -1: off (the paper's method).
   int flip_guard_rings = 2;
   int flip_guard_rounds = 4;
-  bool use_markers = true;       ///< false: start from the template as it is (it must be close)
+  bool use_markers = true;  ///< false: start from the template as it is (it must be close)
   /// Warp the template through the markers by a thin-plate spline before the schedule
   /// (false: the paper's similarity alone). See marker_warp.h for why.
   bool marker_warp = true;
@@ -34,11 +34,11 @@ struct FitOptions {
   /// the paper's weights were chosen). It sets the balance between the smoothness of the
   /// transforms' linear parts (unitless) and their translations (lengths).
   double units_per_metre = 1000.0;
-  double tolerance = 1e-4;       ///< a stage stops when an iteration lowers E by less than this fraction
+  double tolerance = 1e-4;  ///< a stage stops when an iteration lowers E by less than this fraction
   /// ... or (fast solver) moves the vertices by less than this on average: on a noisy scan
   /// E keeps falling by percents while the vertices creep by micrometres.
   double min_step_m = 1e-5;
-  int threads = 0;               ///< closest-point threads; 0: one a core
+  int threads = 0;  ///< closest-point threads; 0: one a core
 
   /// \throw Error(usage) naming the field at fault and its value (e.g. "FitOptions.max_distance_m
   ///        must be > 0, got -1"), or the schedule's stage.

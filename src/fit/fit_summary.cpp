@@ -1,19 +1,24 @@
 #include "fit/fit_summary.h"
 
 #include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 namespace bodyspace::fit {
 
 std::string_view to_string(Termination t) {
   switch (t) {
-    case Termination::solved: return "solved";
-    case Termination::converged: return "converged";
-    case Termination::settled: return "settled";
-    case Termination::iteration_limit: return "iteration limit";
-    case Termination::line_search: return "line search";
-    case Termination::cancelled: return "cancelled";
+    case Termination::solved:
+      return "solved";
+    case Termination::converged:
+      return "converged";
+    case Termination::settled:
+      return "settled";
+    case Termination::iteration_limit:
+      return "iteration limit";
+    case Termination::line_search:
+      return "line search";
+    case Termination::cancelled:
+      return "cancelled";
   }
   return "unknown";
 }
@@ -33,7 +38,8 @@ nlohmann::ordered_json FitSummary::to_json() const {
   j["markers_used"] = markers_used;
   const int filled = vertices_filled();
   j["vertices_filled_from_template"] = filled;
-  j["filled_from_template"] = static_cast<double>(filled) / static_cast<double>(std::max<Eigen::Index>(1, data_weights.size()));
+  j["filled_from_template"] =
+      static_cast<double>(filled) / static_cast<double>(std::max<Eigen::Index>(1, data_weights.size()));
   j["stages"] = nlohmann::ordered_json::array();
   for (const StageSummary& s : stages) {
     nlohmann::ordered_json st{{"resolution", s.stage.resolution == Resolution::low ? "low" : "high"},

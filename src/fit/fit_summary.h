@@ -2,12 +2,11 @@
 // time went (Ceres-style: an outcome is a value with a reason, one JSON form for every
 // caller: the CLI's report, the import's stored metrics, the benchmark).
 #pragma once
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json_fwd.hpp>
 
 #include "fit/energy.h"
 #include "fit/fit_options.h"
@@ -32,10 +31,10 @@ std::string_view to_string(Termination t);
 struct StageSummary {
   Stage stage;
   Termination termination = Termination::iteration_limit;
-  std::string detail;            ///< L-BFGS-B: evaluations and its own message; else empty
+  std::string detail;  ///< L-BFGS-B: evaluations and its own message; else empty
   int iterations = 0;
-  EnergyTerms terms;             ///< at the end of the stage (data with fresh correspondences)
-  double energy = 0;             ///< alpha*data + beta*smooth + gamma*markers
+  EnergyTerms terms;  ///< at the end of the stage (data with fresh correspondences)
+  double energy = 0;  ///< alpha*data + beta*smooth + gamma*markers
   double seconds = 0;
   double closest_points_s = 0, assembly_s = 0, factorize_s = 0, solve_s = 0;
   int flipped_before_guard = 0;  ///< flipped triangles (against the template) when the stage's iterations ended
@@ -50,11 +49,11 @@ struct FitSummary {
   std::vector<StageSummary> stages;
   SolverKind solver = SolverKind::fast;
   Termination termination = Termination::converged;  ///< the last stage's, or cancelled
-  double seconds = 0;            ///< this fit, without the registration's one-time preparation
-  double scan_preparation_s = 0; ///< of which: the scan's BVHs and its smoothed copy
+  double seconds = 0;                                ///< this fit, without the registration's one-time preparation
+  double scan_preparation_s = 0;                     ///< of which: the scan's BVHs and its smoothed copy
   int markers_used = 0;
 
-  int vertices_filled() const;   ///< data weight 0 at the end
+  int vertices_filled() const;  ///< data weight 0 at the end
   /// The one JSON form: {"solver", "termination", "seconds", "markers_used",
   /// "vertices_filled_from_template", "filled_from_template" (a fraction), "stages": [...]}.
   nlohmann::ordered_json to_json() const;

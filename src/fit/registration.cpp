@@ -1,11 +1,10 @@
 #include "fit/registration.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <map>
 #include <optional>
-
-#include <Eigen/Geometry>
 
 #include "common/blas_threads.h"
 #include "common/errors.h"
@@ -71,7 +70,8 @@ void finish_topology(LevelTopology& level, const mesh::Points& positions, double
   const auto folds = fold_edges(positions, level.region, fold_radius, level.edges);
   level.edges.insert(level.edges.end(), folds.begin(), folds.end());
   level.adjacency = mesh::vertex_adjacency(level.triangles, static_cast<int>(positions.rows()));
-  if (solver == SolverKind::fast) level.solver = std::make_unique<QuadraticSolver>(static_cast<int>(positions.rows()), level.edges);
+  if (solver == SolverKind::fast)
+    level.solver = std::make_unique<QuadraticSolver>(static_cast<int>(positions.rows()), level.edges);
 }
 
 }  // namespace
@@ -79,12 +79,12 @@ void finish_topology(LevelTopology& level, const mesh::Points& positions, double
 struct Registration::Impl {
   RegistrationTemplate tmpl;
   FitOptions options;
-  double scale = 1000;               // working units per metre
-  mesh::Points template_source;      // working units
+  double scale = 1000;           // working units per metre
+  mesh::Points template_source;  // working units
   std::map<std::string, int> landmark_vertex;
   bool any_low = false;
   LevelTopology high, low;
-  mesh::DecimationResult coarse;     // the low resolution: the template decimated once
+  mesh::DecimationResult coarse;  // the low resolution: the template decimated once
   double preparation_s = 0;
 
   FitSummary run(const mesh::Points& start, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
@@ -99,14 +99,16 @@ Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options)
   s.scale = options.units_per_metre;
   if (tmpl.triangles.rows() == 0 || tmpl.positions.rows() == 0) throw_input("the template has no triangles");
   const double tmpl_height = mesh::bounding_box(tmpl.positions).extent()(1);
-  if (tmpl_height > 3.0) throw_input("the template is " + std::to_string(tmpl_height) + " units tall: it looks like millimetres");
+  if (tmpl_height > 3.0)
+    throw_input("the template is " + std::to_string(tmpl_height) + " units tall: it looks like millimetres");
   s.tmpl = std::move(tmpl);
   for (const auto& l : s.tmpl.landmarks) s.landmark_vertex[l.name] = l.vertex;
   s.template_source = s.tmpl.positions * s.scale;
   const auto n = static_cast<int>(s.template_source.rows());
 
   s.high.triangles = s.tmpl.triangles;
-  s.high.region = region_factors(s.template_source, s.tmpl.triangles, s.tmpl.poor_region, options.region_taper_m * s.scale);
+  s.high.region =
+      region_factors(s.template_source, s.tmpl.triangles, s.tmpl.poor_region, options.region_taper_m * s.scale);
   finish_topology(s.high, s.template_source, options.fold_radius_m * s.scale, options.solver);
 
   s.any_low = std::any_of(options.schedule.stages.begin(), options.schedule.stages.end(),
@@ -115,7 +117,8 @@ Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options)
     // The coarse template comes from the template itself, not from each fit's warped copy, so
     // that its topology (and so the solver's analysis) is the same for every fit; the
     // decimation keeps vertex positions, so a fit's coarse source is a subset of its rows.
-    s.coarse = mesh::decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n));
+    s.coarse =
+        mesh::decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n));
     s.low.triangles = s.coarse.triangles;
     s.low.region.resize(s.coarse.positions.rows());
     for (size_t c = 0; c < s.coarse.coarse_to_fine.size(); ++c)
@@ -133,36 +136,41 @@ const FitOptions& Registration::options() const { return impl_->options; }
 const RegistrationTemplate& Registration::registration_template() const { return impl_->tmpl; }
 double Registration::preparation_seconds() const { return impl_->preparation_s; }
 
-FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Marker>& markers, const FitControl& control) {
+FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
+                             const FitControl& control) {
   return impl_->run(impl_->tmpl.positions, scan, markers, control);
 }
 
-FitSummary Registration::fit_from(const mesh::Points& start, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
-                                  const FitControl& control) {
+FitSummary Registration::fit_from(const mesh::Points& start, const mesh::Mesh& scan,
+                                  const std::vector<scan::Marker>& markers, const FitControl& control) {
   if (start.rows() != impl_->tmpl.positions.rows())
     throw_input("the starting body has " + std::to_string(start.rows()) + " vertices, the template " +
                 std::to_string(impl_->tmpl.positions.rows()));
   return impl_->run(start, scan, markers, control);
 }
 
-FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& scan_m, const std::vector<scan::Marker>& markers,
-                                   const FitControl& control) {
+FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& scan_m,
+                                   const std::vector<scan::Marker>& markers, const FitControl& control) {
   const auto t_all = now();
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   const FitOptions& o = options;
-  if (scan_m.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
+  if (scan_m.triangle_count() == 0)
+    throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
   scan_m.validate("the scan");
   const double scan_height = mesh::bounding_box(scan_m.positions).extent()(1);
   if (scan_height > 3.0)
-    throw_input("the scan is " + std::to_string(scan_height) + " units tall: it looks like millimetres, but bodyspace works in metres");
+    throw_input("the scan is " + std::to_string(scan_height) +
+                " units tall: it looks like millimetres, but bodyspace works in metres");
 
   // Markers by landmark name; unknown names are an error that lists them all.
   std::vector<std::pair<int, Eigen::RowVector3d>> marker_pairs;  // template vertex, marker position (working units)
   std::string unknown;
   for (const auto& m : markers) {
     const auto it = landmark_vertex.find(m.name);
-    if (it == landmark_vertex.end()) unknown += (unknown.empty() ? "" : ", ") + m.name;
-    else marker_pairs.emplace_back(it->second, scale * m.position.transpose());
+    if (it == landmark_vertex.end())
+      unknown += (unknown.empty() ? "" : ", ") + m.name;
+    else
+      marker_pairs.emplace_back(it->second, scale * m.position.transpose());
   }
   if (!unknown.empty()) throw_input("markers without a landmark of that name: " + unknown);
   const bool use_markers = o.use_markers && !marker_pairs.empty();
@@ -202,7 +210,8 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
     }
   }
   if (use_markers && !warped) {
-    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(marker_pairs.size())), to(3, static_cast<Eigen::Index>(marker_pairs.size()));
+    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(marker_pairs.size())),
+        to(3, static_cast<Eigen::Index>(marker_pairs.size()));
     for (size_t k = 0; k < marker_pairs.size(); ++k) {
       from.col(static_cast<Eigen::Index>(k)) = source.row(marker_pairs[k].first).transpose();
       to.col(static_cast<Eigen::Index>(k)) = marker_pairs[k].second.transpose();
@@ -225,7 +234,8 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
       Stage s = st;
       if (!use_markers) s.gamma = 0;
       if (control.on_progress)
-        control.on_progress(std::string(resolution == Resolution::low ? "low" : "full") + " resolution, alpha " + std::to_string(s.alpha));
+        control.on_progress(std::string(resolution == Resolution::low ? "low" : "full") + " resolution, alpha " +
+                            std::to_string(s.alpha));
       result.stages.push_back(StageRunner(level, s, o, control.cancelled).run(X, weights));
       result.termination = result.stages.back().termination;
     }
@@ -235,7 +245,8 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
   // Low resolution: the coarse template against a smoothed scan.
   if (any_low) {
     const auto t_low_scan = now();
-    const mesh::Mesh scan_low_mesh = smoothed(scan_mm, rim_vertices(scan_high, scan_mm.vertex_count()), o.schedule.scan_smoothing_iterations);
+    const mesh::Mesh scan_low_mesh =
+        smoothed(scan_mm, rim_vertices(scan_high, scan_mm.vertex_count()), o.schedule.scan_smoothing_iterations);
     const ScanTarget scan_low(scan_low_mesh, scan_high);
     result.scan_preparation_s += seconds_since(t_low_scan);
     LevelState level;
@@ -243,7 +254,8 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
     level.scan = &scan_low;
     const auto nc = static_cast<Eigen::Index>(coarse.coarse_to_fine.size());
     level.source.resize(nc, 3);
-    for (Eigen::Index c = 0; c < nc; ++c) level.source.row(c) = source.row(coarse.coarse_to_fine[static_cast<size_t>(c)]);
+    for (Eigen::Index c = 0; c < nc; ++c)
+      level.source.row(c) = source.row(coarse.coarse_to_fine[static_cast<size_t>(c)]);
     if (use_markers)
       for (const auto& [v, m] : marker_pairs) {
         const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(v)];

@@ -23,10 +23,10 @@ namespace bodyspace::fit {
 
 /// The template a registration deforms.
 struct RegistrationTemplate {
-  mesh::Points positions;                ///< metres, at rest
+  mesh::Points positions;  ///< metres, at rest
   mesh::Triangles triangles;
-  std::vector<body::Landmark> landmarks; ///< where markers sit (may be empty for fits without markers)
-  std::vector<int> poor_region;          ///< template vertices that scan poorly (see poor_regions.h)
+  std::vector<body::Landmark> landmarks;  ///< where markers sit (may be empty for fits without markers)
+  std::vector<int> poor_region;           ///< template vertices that scan poorly (see poor_regions.h)
 };
 
 /// What a caller can do while a fit runs.
@@ -73,9 +73,9 @@ struct FitInput {
   const mesh::Points* template_positions = nullptr;  ///< metres
   const mesh::Triangles* template_triangles = nullptr;
   const std::vector<body::Landmark>* landmarks = nullptr;
-  const mesh::Mesh* scan = nullptr;                  ///< metres; confidence used when present
+  const mesh::Mesh* scan = nullptr;  ///< metres; confidence used when present
   const std::vector<scan::Marker>* markers = nullptr;
-  std::vector<int> poor_region;                      ///< template vertices that scan poorly
+  std::vector<int> poor_region;  ///< template vertices that scan poorly
 };
 
 /// Builds a Registration for the input's template and fits once (what a single fit needs).

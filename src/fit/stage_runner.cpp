@@ -15,7 +15,8 @@ void LevelState::begin() {
   if (topology->solver) topology->solver->reset(source);
 }
 
-StageRunner::StageRunner(LevelState& level, const Stage& stage, const FitOptions& options, std::function<bool()> cancelled)
+StageRunner::StageRunner(LevelState& level, const Stage& stage, const FitOptions& options,
+                         std::function<bool()> cancelled)
     : level_(level), topo_(*level.topology), stage_(stage), options_(options), cancelled_(std::move(cancelled)) {
   report_.stage = stage;
   correspondence_.max_distance = options.max_distance_m * options.units_per_metre;
@@ -69,8 +70,10 @@ double StageRunner::energy_of(const Transforms& X, const std::vector<PointConstr
 StageSummary StageRunner::run(Transforms& X, Eigen::VectorXd& weights) {
   const auto t_stage = now();
   std::vector<PointConstraint> data = correspond(X, &weights);
-  if (options_.solver == SolverKind::fast) run_fast(X, data, weights);
-  else run_lbfgsb(X, data, weights);
+  if (options_.solver == SolverKind::fast)
+    run_fast(X, data, weights);
+  else
+    run_lbfgsb(X, data, weights);
   if (report_.termination != Termination::cancelled && stage_.alpha != 0 && options_.flip_guard_rings >= 0)
     run_flip_guard(X, data, weights);
   report_.terms = terms_of(X, data);
@@ -175,8 +178,9 @@ void StageRunner::run_lbfgsb(Transforms& X, std::vector<PointConstraint>& data, 
     const Eigen::VectorXd frozen = weights;
     auto data_fn = [&](const Transforms& T) { return frozen_data_at(apply_transforms(level_.source, T), frozen); };
     const auto t0 = now();
-    const LbfgsbResult r = minimise_lbfgsb(level_.source, topo_.edges, data_fn, level_.markers, stage_.alpha, stage_.beta,
-                                           stage_.gamma, X, 10 * stage_.max_iterations, options_.tolerance);
+    const LbfgsbResult r =
+        minimise_lbfgsb(level_.source, topo_.edges, data_fn, level_.markers, stage_.alpha, stage_.beta, stage_.gamma, X,
+                        10 * stage_.max_iterations, options_.tolerance);
     report_.solve_s += seconds_since(t0);
     report_.iterations += r.iterations;
     report_.termination = r.stopped.empty() ? Termination::converged : Termination::line_search;
@@ -204,7 +208,8 @@ void StageRunner::run_flip_guard(Transforms& X, std::vector<PointConstraint>& da
     if (flipped.empty()) break;
     // Each round reaches two rings further: a flip inside an earlier mask is held by its
     // border, which has to move out.
-    report_.masked += mask_around(topo_.triangles, topo_.adjacency, flipped, options_.flip_guard_rings + 2 * round, level_.masked);
+    report_.masked +=
+        mask_around(topo_.triangles, topo_.adjacency, flipped, options_.flip_guard_rings + 2 * round, level_.masked);
     apply_mask(data, &weights);
     // The masked vertices and a margin of their neighbours (with their data) are solved
     // again, the rest held: the exact minimiser over that region, for a small solve.

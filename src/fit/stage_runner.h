@@ -2,11 +2,10 @@
 // points with the fast solver or L-BFGS-B, the weight renewals, and the flip guard at the
 // stage's end. The Registration owns the levels and runs the schedule's stages through it.
 #pragma once
+#include <Eigen/Core>
 #include <functional>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "fit/correspondence.h"
 #include "fit/energy.h"

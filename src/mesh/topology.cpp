@@ -75,13 +75,15 @@ std::vector<std::uint8_t> boundary_edge_mask(const Triangles& triangles, int ver
     for (int k = 0; k < 3; ++k) {
       const auto e = static_cast<Eigen::Index>(f);
       const int a = triangles(e, k), b = triangles(e, (k + 1) % 3);
-      uses[static_cast<size_t>(fill[static_cast<size_t>(std::min(a, b))]++)] = {std::max(a, b), static_cast<int>(3 * f) + k};
+      uses[static_cast<size_t>(fill[static_cast<size_t>(std::min(a, b))]++)] = {std::max(a, b),
+                                                                                static_cast<int>(3 * f) + k};
     }
   std::vector<std::uint8_t> mask(nf, 0);
   for (size_t v = 0; v < static_cast<size_t>(vertex_count); ++v)
     for (int i = start[v]; i < start[v + 1]; ++i) {
       bool shared = false;
-      for (int j = start[v]; j < start[v + 1] && !shared; ++j) shared = j != i && uses[static_cast<size_t>(j)].other == uses[static_cast<size_t>(i)].other;
+      for (int j = start[v]; j < start[v + 1] && !shared; ++j)
+        shared = j != i && uses[static_cast<size_t>(j)].other == uses[static_cast<size_t>(i)].other;
       if (!shared) {
         const int slot = uses[static_cast<size_t>(i)].slot;
         mask[static_cast<size_t>(slot / 3)] |= static_cast<std::uint8_t>(1u << (slot % 3));

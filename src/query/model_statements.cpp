@@ -3,10 +3,9 @@
 #include <atomic>
 #include <cmath>
 #include <mutex>
-#include <thread>
-
 #include <nlohmann/json.hpp>
 
+#include "common/parallel.h"
 #include "model/features.h"
 #include "model/shape_model.h"
 #include "query/session_impl.h"
@@ -16,22 +15,24 @@ namespace bodyspace::query {
 namespace {
 
 // Decodes the collected mesh values into rows of one matrix, on every core.
-void decode_rows(BodyContext& context, const std::vector<std::string>& values, std::int64_t template_id, model::BodyMatrix& out) {
+void decode_rows(BodyContext& context, const std::vector<std::string>& values, std::int64_t template_id,
+                 model::BodyMatrix& out) {
   const store::TemplateRecord& t = context.template_record(template_id);
   const auto n = t.rest_positions.rows();
   out.resize(static_cast<Eigen::Index>(values.size()), 3 * n);
   // The session's codec, built (once) here on this thread; decoding with it is const.
   const store::BodyCodec& codec = context.codec(template_id);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    mesh::Points p;
-    for (std::size_t i; (i = next.fetch_add(1)) < values.size();) {
-      try {
+  std::vector<mesh::Points> scratch(
+      static_cast<size_t>(parallel_workers(static_cast<std::int64_t>(values.size()), 0, 50)));
+  parallel_for(
+      static_cast<std::int64_t>(values.size()), 0,
+      [&](std::int64_t item, int worker) {
+        const auto i = static_cast<std::size_t>(item);
+        mesh::Points& p = scratch[static_cast<size_t>(worker)];
         const std::string what = "CREATE MODEL: the mesh of row " + std::to_string(i + 1);
         const MeshHeader h = read_mesh_header(values[i], what);
-        if (h.template_id != template_id) throw_usage("CREATE MODEL: row " + std::to_string(i + 1) + " is of another template");
+        if (h.template_id != template_id)
+          throw_usage("CREATE MODEL: row " + std::to_string(i + 1) + " is of another template");
         if (h.vertex_count != static_cast<std::uint32_t>(n)) throw_usage(what + " has the wrong number of vertices");
         auto row = out.row(static_cast<Eigen::Index>(i));
         if (h.encoding == MeshEncoding::positions) {
@@ -40,18 +41,8 @@ void decode_rows(BodyContext& context, const std::vector<std::string>& values, s
           codec.decode(mesh_payload(values[i]), p, what);
           row = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
         }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  const unsigned threads = std::max(1u, std::min<unsigned>(std::thread::hardware_concurrency(), static_cast<unsigned>(values.size() / 50 + 1)));
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < threads; ++i) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+      },
+      /*min_items_per_worker=*/50);
 }
 
 std::string pca_description(const CreateModel& c) {
@@ -68,7 +59,8 @@ SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std
   const bool has_mesh = std::find(cols.begin(), cols.end(), "mesh") != cols.end();
   has_fit_id = std::find(cols.begin(), cols.end(), "fit_id") != cols.end();
   if (!has_mesh)
-    throw_at(src, c.select.source_begin(), "CREATE MODEL: the query gives no mesh column (SELECT * FROM bodies ... gives one)");
+    throw_at(src, c.select.source_begin(),
+             "CREATE MODEL: the query gives no mesh column (SELECT * FROM bodies ... gives one)");
   SqlText w;
   w.append(std::string("SELECT mesh, ") + (has_fit_id ? "fit_id" : "NULL"), at, false);
   for (const auto& f : c.features) {
@@ -82,7 +74,8 @@ SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std
   return w;
 }
 
-void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink, bool explain_only) {
+void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink,
+                                 bool explain_only) {
   bool has_fit_id = false;
   const SqlText members = member_query(c, src, at, has_fit_id);
   const bool exists = model_exists(c.name);
@@ -95,15 +88,16 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
       for (const auto& f : c.features) list += (list.empty() ? "" : ", ") + f.text;
       rows.push_back({"feature map: PCA weights from (" + list + ") by least squares"});
     }
-    rows.push_back({exists ? (c.or_replace ? "replace the model '" + c.name + "' in one transaction"
-                                           : c.if_not_exists ? "nothing: a model '" + c.name + "' exists"
-                                                             : "fail: a model '" + c.name + "' exists")
+    rows.push_back({exists ? (c.or_replace      ? "replace the model '" + c.name + "' in one transaction"
+                              : c.if_not_exists ? "nothing: a model '" + c.name + "' exists"
+                                                : "fail: a model '" + c.name + "' exists")
                            : "store the model '" + c.name + "' in one transaction"});
     return emit_plan(sink, rows);
   }
   if (exists && c.if_not_exists) return emit(sink, {"model", "created"}, {{c.name, std::int64_t{0}}});
   if (exists && !c.or_replace)
-    throw_at(src, c.name_at, "a model named '" + c.name + "' exists (CREATE OR REPLACE MODEL replaces it; DROP MODEL removes it)");
+    throw_at(src, c.name_at,
+             "a model named '" + c.name + "' exists (CREATE OR REPLACE MODEL replaces it; DROP MODEL removes it)");
   Stmt st = prepare(members, src, at);
   std::vector<std::string> meshes;
   std::vector<std::int64_t> fit_ids;
@@ -114,21 +108,27 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
     const std::size_t row = meshes.size() + 1;
     if (sqlite3_column_type(st.get(), 0) != SQLITE_BLOB)
       throw_at(src, c.select.source_begin(), "CREATE MODEL: row " + std::to_string(row) + " has no mesh");
-    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.get(), 0)), static_cast<std::size_t>(sqlite3_column_bytes(st.get(), 0)));
+    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.get(), 0)),
+                             static_cast<std::size_t>(sqlite3_column_bytes(st.get(), 0)));
     const MeshHeader h = read_mesh_header(v, "CREATE MODEL: the mesh of row " + std::to_string(row));
-    if (meshes.empty()) template_id = h.template_id;
-    else if (h.template_id != template_id) throw_at(src, c.select.source_begin(), "CREATE MODEL: the rows span several templates; choose bodies of one");
+    if (meshes.empty())
+      template_id = h.template_id;
+    else if (h.template_id != template_id)
+      throw_at(src, c.select.source_begin(), "CREATE MODEL: the rows span several templates; choose bodies of one");
     meshes.emplace_back(v);
     if (has_fit_id) fit_ids.push_back(sqlite3_column_int64(st.get(), 1));
     for (int j = 0; j < f; ++j) {
       if (sqlite3_column_type(st.get(), 2 + j) == SQLITE_NULL)
         throw_at(src, c.features[static_cast<std::size_t>(j)].sql.source_begin(),
-                 "CREATE MODEL: the feature " + c.features[static_cast<std::size_t>(j)].text + " is NULL in row " + std::to_string(row));
+                 "CREATE MODEL: the feature " + c.features[static_cast<std::size_t>(j)].text + " is NULL in row " +
+                     std::to_string(row));
       features.push_back(sqlite3_column_double(st.get(), 2 + j));
     }
   }
   st.reset();
-  if (meshes.size() < 2) throw_at(src, c.select.source_begin(), "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");
+  if (meshes.size() < 2)
+    throw_at(src, c.select.source_begin(),
+             "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");
   model::BodyMatrix bodies;
   decode_rows(context, meshes, template_id, bodies);
   meshes.clear();
@@ -146,7 +146,8 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   try {
     m.model = model::build_model_in_place(bodies, o, &weights);
     if (f > 0) {
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> F(features.data(), count, f);
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> F(features.data(),
+                                                                                                       count, f);
       std::vector<std::string> names;
       for (const auto& feature : c.features) names.push_back(feature.text);
       m.features = model::fit_feature_map(weights, F, names);
@@ -172,7 +173,8 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   context.forget_models();
   const double explained = m.model.total_variance > 0 ? m.model.variances.sum() / m.model.total_variance : 1;
   emit(sink, {"model", "bodies", "components", "variance_explained"},
-       {{c.name, static_cast<std::int64_t>(count), static_cast<std::int64_t>(m.model.component_count()), std::round(explained * 1e4) / 1e4}});
+       {{c.name, static_cast<std::int64_t>(count), static_cast<std::int64_t>(m.model.component_count()),
+         std::round(explained * 1e4) / 1e4}});
 }
 
 void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only) {
@@ -183,7 +185,8 @@ void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink
     throw_at(src, d.name_at, "no model named '" + d.name + "'" + (names.empty() ? "" : " (models: " + names + ")"));
   }
   if (explain_only)
-    return emit_plan(sink, {{exists ? "delete the model '" + d.name + "' in one transaction" : "nothing: there is no model '" + d.name + "'"}});
+    return emit_plan(sink, {{exists ? "delete the model '" + d.name + "' in one transaction"
+                                    : "nothing: there is no model '" + d.name + "'"}});
   if (exists) {
     store::Connection writer = store::open_database(db.path(), true);
     store::Transaction tx(writer);

@@ -1,12 +1,11 @@
 #include "scan/range_scan.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <thread>
 
+#include "common/parallel.h"
 #include "common/random.h"
 #include "mesh/geometry.h"
 
@@ -19,7 +18,9 @@ Eigen::Vector3d RangeImage::direction(int col) const {
   return std::cos(phi) * forward + std::sin(phi) * left;
 }
 
-Eigen::Vector3d RangeImage::point(int row, int col) const { return origin(row) + static_cast<double>(at(row, col)) * direction(col); }
+Eigen::Vector3d RangeImage::point(int row, int col) const {
+  return origin(row) + static_cast<double>(at(row, col)) * direction(col);
+}
 
 int RangeImage::measured_count() const {
   return static_cast<int>(std::count_if(range.begin(), range.end(), [](float r) { return r >= 0; }));
@@ -55,37 +56,29 @@ std::vector<RangeImage> scan_heads(const spatial::TriangleBvh& bvh, const mesh::
   std::vector<std::pair<int, int>> jobs;
   for (size_t k = 0; k < heads.size(); ++k)
     for (int r = 0; r < heads[k].rows; ++r) jobs.emplace_back(static_cast<int>(k), r);
-  std::atomic<size_t> next{0};
   std::vector<std::atomic<int>> dropped(heads.size());
-  auto worker = [&] {
-    for (size_t j; (j = next.fetch_add(1)) < jobs.size();) {
-      const auto [k, r] = jobs[j];
-      RangeImage& h = heads[static_cast<size_t>(k)];
-      Random rng = Random::stream(o.seed, (static_cast<std::uint64_t>(k) << 32) | static_cast<std::uint64_t>(r));
-      const Eigen::Vector3d org = h.origin(r);
-      int drop = 0;
-      for (int c = 0; c < h.cols; ++c) {
-        const Eigen::Vector3d dir = h.direction(c);
-        const auto hit = bvh.intersect(org, dir, 0.0, 2.0 * o.distance_m + 1.0);
-        const double noise = rng.normal(0.0, o.noise_m);  // drawn for every ray: the stream stays aligned
-        if (!hit.hit) continue;
-        const double cosine = -dir.dot(face_normals.row(hit.triangle).transpose());
-        if (cosine < cos_limit) {
-          ++drop;
-          continue;
-        }
-        const size_t at = static_cast<size_t>(r) * static_cast<size_t>(h.cols) + static_cast<size_t>(c);
-        h.range[at] = static_cast<float>(hit.t + noise);
-        h.cosine[at] = static_cast<float>(cosine);
+  parallel_for(static_cast<std::int64_t>(jobs.size()), threads, [&](std::int64_t j, int) {
+    const auto [k, r] = jobs[static_cast<size_t>(j)];
+    RangeImage& h = heads[static_cast<size_t>(k)];
+    Random rng = Random::stream(o.seed, (static_cast<std::uint64_t>(k) << 32) | static_cast<std::uint64_t>(r));
+    const Eigen::Vector3d org = h.origin(r);
+    int drop = 0;
+    for (int c = 0; c < h.cols; ++c) {
+      const Eigen::Vector3d dir = h.direction(c);
+      const auto hit = bvh.intersect(org, dir, 0.0, 2.0 * o.distance_m + 1.0);
+      const double noise = rng.normal(0.0, o.noise_m);  // drawn for every ray: the stream stays aligned
+      if (!hit.hit) continue;
+      const double cosine = -dir.dot(face_normals.row(hit.triangle).transpose());
+      if (cosine < cos_limit) {
+        ++drop;
+        continue;
       }
-      dropped[static_cast<size_t>(k)] += drop;
+      const size_t at = static_cast<size_t>(r) * static_cast<size_t>(h.cols) + static_cast<size_t>(c);
+      h.range[at] = static_cast<float>(hit.t + noise);
+      h.cosine[at] = static_cast<float>(cosine);
     }
-  };
-  const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    dropped[static_cast<size_t>(k)] += drop;
+  });
   for (size_t k = 0; k < heads.size(); ++k) heads[k].grazing_dropped = dropped[k];
   return heads;
 }

@@ -4,8 +4,9 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <thread>
 #include <unordered_map>
+
+#include "common/parallel.h"
 
 namespace bodyspace::scan {
 
@@ -30,7 +31,8 @@ const TsdfVolume::Block* TsdfVolume::block_of(int i, int j, int k) const {
   if (i < 0 || j < 0 || k < 0) return nullptr;
   const int bx = i / kBlock, by = j / kBlock, bz = k / kBlock;
   if (bx >= nbx_ || by >= nby_ || bz >= nbz_) return nullptr;
-  const int id = index_[(static_cast<size_t>(bz) * static_cast<size_t>(nby_) + static_cast<size_t>(by)) * static_cast<size_t>(nbx_) +
+  const int id = index_[(static_cast<size_t>(bz) * static_cast<size_t>(nby_) + static_cast<size_t>(by)) *
+                            static_cast<size_t>(nbx_) +
                         static_cast<size_t>(bx)];
   return id < 0 ? nullptr : &blocks_[static_cast<size_t>(id)];
 }
@@ -38,7 +40,8 @@ const TsdfVolume::Block* TsdfVolume::block_of(int i, int j, int k) const {
 bool TsdfVolume::voxel(int i, int j, int k, float& sdf) const {
   const Block* b = block_of(i, j, k);
   if (!b) return false;
-  const size_t at = (static_cast<size_t>(k % kBlock) * kBlock + static_cast<size_t>(j % kBlock)) * kBlock + static_cast<size_t>(i % kBlock);
+  const size_t at = (static_cast<size_t>(k % kBlock) * kBlock + static_cast<size_t>(j % kBlock)) * kBlock +
+                    static_cast<size_t>(i % kBlock);
   if (b->weight[at] < options_.min_weight) return false;
   sdf = b->sdf[at];
   return true;
@@ -80,7 +83,8 @@ void TsdfVolume::integrate(const std::vector<RangeImage>& heads) {
       for (int y = 0; y < kBlock; ++y)
         for (int x = 0; x < kBlock; ++x) {
           const Eigen::Vector3d v = centre(b.bx * kBlock + x, b.by * kBlock + y, b.bz * kBlock + z);
-          const size_t at = (static_cast<size_t>(z) * kBlock + static_cast<size_t>(y)) * kBlock + static_cast<size_t>(x);
+          const size_t at =
+              (static_cast<size_t>(z) * kBlock + static_cast<size_t>(y)) * kBlock + static_cast<size_t>(x);
           double sum = b.sdf[at] * b.weight[at], weight = b.weight[at];
           for (const RangeImage& head : heads) {
             const int row = static_cast<int>(std::lround((v(1) - head.y0) / head.dy));
@@ -93,7 +97,8 @@ void TsdfVolume::integrate(const std::vector<RangeImage>& heads) {
             if (col < 0 || col >= head.cols) continue;
             const float range = head.at(row, col);
             if (range < 0) continue;
-            const double w = head.cosine[static_cast<size_t>(row) * static_cast<size_t>(head.cols) + static_cast<size_t>(col)];
+            const double w =
+                head.cosine[static_cast<size_t>(row) * static_cast<size_t>(head.cols) + static_cast<size_t>(col)];
             // Distance along the ray times the cosine of incidence approximates the distance
             // along the surface normal, which is what the volume stores.
             const double sdf = (range - std::sqrt(dx * dx + dz * dz)) * w;
@@ -105,15 +110,8 @@ void TsdfVolume::integrate(const std::vector<RangeImage>& heads) {
           b.sdf[at] = weight > 0 ? static_cast<float>(sum / weight) : 0.0f;
         }
   };
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < blocks_.size();) update_block(blocks_[i]);
-  };
-  const unsigned n = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  parallel_for(static_cast<std::int64_t>(blocks_.size()), options_.threads,
+               [&](std::int64_t i, int) { update_block(blocks_[static_cast<size_t>(i)]); });
 }
 
 mesh::Mesh TsdfVolume::extract() const {
@@ -127,8 +125,10 @@ mesh::Mesh TsdfVolume::extract() const {
   // Surface-nets vertices: one per cell whose 8 corners are all observed and differ in
   // sign, at the mean of the zero crossings on its edges. Cells are visited in block
   // order, so vertex ids are deterministic.
-  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
-  static constexpr int kEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
+                                        {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+  static constexpr int kEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                       {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   std::unordered_map<std::uint64_t, int> cell_vertex;
   std::vector<double> pos;
   for (const Block& b : blocks_)
@@ -165,7 +165,10 @@ mesh::Mesh TsdfVolume::extract() const {
   };
   auto emit_quad = [&](int q0, int q1, int q2, int q3) {
     // Split along the shorter diagonal.
-    auto P = [&](int v) { return Eigen::Vector3d(pos[3 * static_cast<size_t>(v)], pos[3 * static_cast<size_t>(v) + 1], pos[3 * static_cast<size_t>(v) + 2]); };
+    auto P = [&](int v) {
+      return Eigen::Vector3d(pos[3 * static_cast<size_t>(v)], pos[3 * static_cast<size_t>(v) + 1],
+                             pos[3 * static_cast<size_t>(v) + 2]);
+    };
     if ((P(q0) - P(q2)).squaredNorm() <= (P(q1) - P(q3)).squaredNorm()) {
       tri.insert(tri.end(), {q0, q1, q2, q0, q2, q3});
     } else {
@@ -192,15 +195,19 @@ mesh::Mesh TsdfVolume::extract() const {
             const int c2 = vertex_at(i, j, k);
             const int c3 = vertex_at(i - u[0], j - u[1], k - u[2]);
             if (c0 < 0 || c1 < 0 || c2 < 0 || c3 < 0) continue;
-            if (sa < 0) emit_quad(c0, c1, c2, c3);  // inside at (i,j,k): the surface faces +axis
-            else emit_quad(c3, c2, c1, c0);
+            if (sa < 0)
+              emit_quad(c0, c1, c2, c3);  // inside at (i,j,k): the surface faces +axis
+            else
+              emit_quad(c3, c2, c1, c0);
           }
         }
   mesh::Mesh out;
   out.positions.resize(static_cast<Eigen::Index>(pos.size() / 3), 3);
-  for (size_t i = 0; i < pos.size(); ++i) out.positions(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = pos[i];
+  for (size_t i = 0; i < pos.size(); ++i)
+    out.positions(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = pos[i];
   out.triangles.resize(static_cast<Eigen::Index>(tri.size() / 3), 3);
-  for (size_t i = 0; i < tri.size(); ++i) out.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = tri[i];
+  for (size_t i = 0; i < tri.size(); ++i)
+    out.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = tri[i];
   return out;
 }
 

@@ -14,6 +14,7 @@ struct FusionOptions {
   double truncation_m = 0.012;   ///< signed distances are clamped to +-truncation (3 voxels)
   double behind_m = 0.008;   ///< how far behind a measured point a voxel still counts as seen (2 voxels)
   double min_weight = 0.05;  ///< a voxel with less accumulated weight is unobserved
+  int threads = 0;           ///< 0: the process default (common/parallel.h)
 };
 
 class TsdfVolume {

@@ -124,7 +124,9 @@ Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanT
 
   // 2. One surface from all of them.
   const auto box = mesh::bounding_box(body);
-  TsdfVolume volume(box.min, box.max, o.fusion);
+  FusionOptions fusion = o.fusion;
+  fusion.threads = o.threads;
+  TsdfVolume volume(box.min, box.max, fusion);
   volume.integrate(heads);
   scan.mesh = volume.extract();
   CleanupOptions cleanup;

@@ -1,9 +1,9 @@
 #include "spatial/triangle_bvh.h"
 
+#include <embree3/rtcore.h>
+
 #include <cfenv>
 #include <cstring>
-
-#include <embree3/rtcore.h>
 
 #include "common/errors.h"
 #include "mesh/geometry.h"
@@ -88,12 +88,12 @@ RTCScene build_scene(const mesh::Points& positions, const mesh::Triangles& trian
   // against 0.6 s for a fit's two scan BVHs, 2 cores), with the same closest-point times.
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                        static_cast<size_t>(positions.rows())));
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), static_cast<size_t>(positions.rows())));
   for (Eigen::Index i = 0; i < positions.rows(); ++i)
     for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(positions(i, k));
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                             3 * sizeof(unsigned), static_cast<size_t>(triangles.rows())));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), static_cast<size_t>(triangles.rows())));
   for (Eigen::Index f = 0; f < triangles.rows(); ++f)
     for (int k = 0; k < 3; ++k) idx[3 * f + k] = static_cast<unsigned>(triangles(f, k));
   rtcCommitGeometry(geom);
@@ -108,7 +108,8 @@ RTCScene build_scene(const mesh::Points& positions, const mesh::Triangles& trian
 }
 }  // namespace
 
-TriangleBvh::TriangleBvh(const mesh::Points& positions, const mesh::Triangles& triangles) : impl_(std::make_unique<Impl>()) {
+TriangleBvh::TriangleBvh(const mesh::Points& positions, const mesh::Triangles& triangles)
+    : impl_(std::make_unique<Impl>()) {
   impl_->positions = positions;
   impl_->triangles = triangles;
   impl_->scene = build_scene(positions, triangles);
@@ -116,7 +117,8 @@ TriangleBvh::TriangleBvh(const mesh::Points& positions, const mesh::Triangles& t
   impl_->boundary_mask = mesh::boundary_edge_mask(triangles, static_cast<int>(positions.rows()));
 }
 
-TriangleBvh::TriangleBvh(const mesh::Points& positions, const TriangleBvh& same_topology) : impl_(std::make_unique<Impl>()) {
+TriangleBvh::TriangleBvh(const mesh::Points& positions, const TriangleBvh& same_topology)
+    : impl_(std::make_unique<Impl>()) {
   if (positions.rows() != same_topology.positions().rows())
     throw_internal("TriangleBvh: " + std::to_string(positions.rows()) + " positions for a mesh of " +
                    std::to_string(same_topology.positions().rows()) + " vertices");
@@ -169,7 +171,8 @@ RayHit TriangleBvh::intersect(const Eigen::Vector3d& origin, const Eigen::Vector
   return out;
 }
 
-bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min, double t_max) const {
+bool TriangleBvh::occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
+                           double t_max) const {
   FpTrapsOff traps_off;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

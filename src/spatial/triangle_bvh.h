@@ -1,12 +1,11 @@
 // Ray casting and closest-point queries on a triangle mesh, over an Embree BVH that is
 // built once and reused for any number of queries (from any number of threads).
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "mesh/mesh.h"
 
@@ -15,17 +14,17 @@ namespace bodyspace::spatial {
 struct RayHit {
   bool hit = false;
   int triangle = -1;
-  double t = 0;                      ///< distance along the (unit) direction
+  double t = 0;  ///< distance along the (unit) direction
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();  ///< weights of the triangle's corners
 };
 
 struct ClosestPoint {
-  int triangle = -1;                 ///< -1 when nothing lies within the search radius
+  int triangle = -1;  ///< -1 when nothing lies within the search radius
   double distance = std::numeric_limits<double>::infinity();
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
-  bool on_boundary = false;          ///< the point lies on a boundary edge (or boundary vertex)
+  bool on_boundary = false;  ///< the point lies on a boundary edge (or boundary vertex)
   bool found() const { return triangle >= 0; }
 };
 

@@ -1,17 +1,13 @@
 #include "store/import.h"
 
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
-#include <mutex>
-#include <optional>
-#include <thread>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"
+#include "common/parallel.h"
 #include "common/progress.h"
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
@@ -38,8 +34,8 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
     if (row.fitted) {
       const mesh::Mesh body = mesh::read_mesh(*row.fitted);
       if (body.vertex_count() != tmpl.rest_positions.rows())
-        throw_input(row.fitted->string() + ": " + std::to_string(body.vertex_count()) + " vertices, the template '" + tmpl.name +
-                    "' has " + std::to_string(tmpl.rest_positions.rows()) + " (not in template topology)");
+        throw_input(row.fitted->string() + ": " + std::to_string(body.vertex_count()) + " vertices, the template '" +
+                    tmpl.name + "' has " + std::to_string(tmpl.rest_positions.rows()) + " (not in template topology)");
       if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
         throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
       out.positions = body.positions;
@@ -49,8 +45,9 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
     const mesh::Mesh scan = mesh::read_mesh(*row.scan);
     const std::vector<scan::Marker> markers = scan::parse_markers(read_file(*row.markers), row.markers->string());
     if (!registration)
-      registration.emplace(fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
-                           fit_options);
+      registration.emplace(
+          fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
+          fit_options);
     fit::FitSummary r;
     try {
       r = registration->fit(scan, markers);
@@ -67,7 +64,8 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
     s.vertex_count = scan.vertex_count();
     s.triangle_count = scan.triangle_count();
     nlohmann::json mj = nlohmann::json::array();
-    for (const auto& m : markers) mj.push_back({{"name", m.name}, {"x", m.position(0)}, {"y", m.position(1)}, {"z", m.position(2)}});
+    for (const auto& m : markers)
+      mj.push_back({{"name", m.name}, {"x", m.position(0)}, {"y", m.position(1)}, {"z", m.position(2)}});
     s.markers_json = mj.dump();
     out.scan = s;
   } catch (const Error& e) {
@@ -112,103 +110,67 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     limit_blas_threads(1);    // nor inside each factorisation
   }
 
-  // Workers prepare rows in any order; the writer (this thread) commits them in manifest order.
-  std::vector<std::optional<Prepared>> ready(n);
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::atomic<size_t> next{0};
-  std::atomic<bool> stop{false};
-  size_t consumed = 0;  // rows the writer has taken (under mutex)
-  const size_t window = 4 * static_cast<size_t>(jobs);  // prepared bodies waiting at most: bounds memory
-  auto worker = [&] {
-    std::optional<fit::Registration> registration;
-    for (;;) {
-      const size_t i = next.fetch_add(1);
-      if (i >= n || stop) return;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        cv.wait(lock, [&] { return stop || i < consumed + window; });
-        if (stop) return;
-      }
-      Prepared p;
-      if (todo[i]) p = prepare_row(manifest.rows[i], tmpl, fit_options, registration);
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ready[i] = std::move(p);
-      }
-      cv.notify_all();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  struct Join {
-    std::vector<std::thread>& pool;
-    std::atomic<bool>& stop;
-    std::mutex& mutex;
-    std::condition_variable& cv;
-    ~Join() {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        stop = true;
-      }
-      cv.notify_all();
-      for (auto& t : pool) t.join();
-    }
-  } join{pool, stop, mutex, cv};
-
+  // Rows are prepared (read and fitted) a batch at a time by `jobs` workers, each with its
+  // own registration kept across batches; this thread then commits the batch in manifest
+  // order, one transaction a row. The batch bounds the bodies held in memory; a commit takes
+  // milliseconds against seconds a fit, so the workers hardly wait for the writer.
+  std::vector<std::optional<fit::Registration>> registrations(static_cast<size_t>(jobs));
+  const size_t batch = 4 * static_cast<size_t>(jobs);
+  std::vector<Prepared> prepared(batch);
   Progress progress("import", static_cast<long>(n), o.progress);
-  for (size_t i = 0; i < n; ++i) {
-    const ManifestRow& row = manifest.rows[i];
-    Prepared p;
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      cv.wait(lock, [&] { return ready[i].has_value(); });
-      p = std::move(*ready[i]);
-      ready[i].reset();
-      consumed = i + 1;
-    }
-    cv.notify_all();
-    progress.tick();
-    if (!row.error.empty()) {
-      fail(row, row.error);
-      continue;
-    }
-    if (!todo[i]) {
-      ++summary.skipped;
-      continue;
-    }
-    if (!p.error.empty()) {
-      fail(row, p.error);
-      continue;
-    }
-    try {
-      Transaction tx(db);
-      // Checked again inside the transaction: the same subject twice in one manifest, or
-      // another importer on the same file, must not make duplicates.
-      std::optional<std::int64_t> subject = find_subject(db, row.subject);
-      if (subject && subject_has_fit(db, *subject)) {
+  for (size_t begin = 0; begin < n; begin += batch) {
+    const size_t end = std::min(n, begin + batch);
+    parallel_for(static_cast<std::int64_t>(end - begin), jobs, [&](std::int64_t k, int worker) {
+      const size_t i = begin + static_cast<size_t>(k);
+      prepared[static_cast<size_t>(k)] =
+          todo[i] ? prepare_row(manifest.rows[i], tmpl, fit_options, registrations[static_cast<size_t>(worker)])
+                  : Prepared{};
+    });
+    for (size_t i = begin; i < end; ++i) {
+      const ManifestRow& row = manifest.rows[i];
+      Prepared p = std::move(prepared[i - begin]);
+      progress.tick();
+      if (!row.error.empty()) {
+        fail(row, row.error);
+        continue;
+      }
+      if (!todo[i]) {
         ++summary.skipped;
-        continue;  // the transaction rolls back: nothing was written
+        continue;
       }
-      if (!subject) subject = insert_subject(db, row.record);
-      FitRecord f;
-      f.subject_id = *subject;
-      f.template_id = tmpl.id;
-      f.method = p.method;
-      f.metrics_json = p.metrics;
-      if (p.scan) {
-        p.scan->subject_id = *subject;
-        f.scan_id = insert_scan(db, *p.scan);
+      if (!p.error.empty()) {
+        fail(row, p.error);
+        continue;
       }
-      insert_fit(db, f, codec, p.positions, o.codec);
-      tx.commit();
-      ++summary.imported;
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
-      // A row the database refuses (a constraint) fails alone; a database that cannot be
-      // written at all (disk full, locked) fails the same way on the next row, and the
-      // summary says so for each.
-      fail(row, e.what());
+      try {
+        Transaction tx(db);
+        // Checked again inside the transaction: the same subject twice in one manifest, or
+        // another importer on the same file, must not make duplicates.
+        std::optional<std::int64_t> subject = find_subject(db, row.subject);
+        if (subject && subject_has_fit(db, *subject)) {
+          ++summary.skipped;
+          continue;  // the transaction rolls back: nothing was written
+        }
+        if (!subject) subject = insert_subject(db, row.record);
+        FitRecord f;
+        f.subject_id = *subject;
+        f.template_id = tmpl.id;
+        f.method = p.method;
+        f.metrics_json = p.metrics;
+        if (p.scan) {
+          p.scan->subject_id = *subject;
+          f.scan_id = insert_scan(db, *p.scan);
+        }
+        insert_fit(db, f, codec, p.positions, o.codec);
+        tx.commit();
+        ++summary.imported;
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
+        // A row the database refuses (a constraint) fails alone; a database that cannot be
+        // written at all (disk full, locked) fails the same way on the next row, and the
+        // summary says so for each.
+        fail(row, e.what());
+      }
     }
   }
   progress.finish();

@@ -3,11 +3,10 @@
 #include <atomic>
 #include <cctype>
 #include <mutex>
-#include <thread>
-
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "common/parallel.h"
 
 namespace bodyspace::store {
 
@@ -15,7 +14,8 @@ std::string feature_sql(const Connection& db, const std::string& column, const s
   bool ok = !column.empty();
   for (char ch : column) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
   if (!ok) throw_usage("feature '" + column + "' is not a column name");
-  const bool is_column = db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
+  const bool is_column =
+      db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
   return is_column ? alias + "." + column : "json_extract(" + alias + ".attributes, '$." + column + "')";
 }
 
@@ -35,8 +35,10 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   CodecCache codecs(db);
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
-    if (out.fit_ids.empty()) out.template_id = tmpl;
-    else if (tmpl != out.template_id) throw_usage("the selection spans several templates; choose bodies of one");
+    if (out.fit_ids.empty())
+      out.template_id = tmpl;
+    else if (tmpl != out.template_id)
+      throw_usage("the selection spans several templates; choose bodies of one");
     out.fit_ids.push_back(fit);
     out.subjects.push_back(st.text(1));
     blobs.emplace_back(st.blob(3));
@@ -52,7 +54,8 @@ Selection read_selection(const Connection& db, const std::string& where, const s
     }
     feats.push_back(f);
   }
-  if (out.fit_ids.empty()) throw_usage("the selection holds no bodies" + (where.empty() ? std::string() : " (" + where + ")"));
+  if (out.fit_ids.empty())
+    throw_usage("the selection holds no bodies" + (where.empty() ? std::string() : " (" + where + ")"));
   if (!missing.empty()) {
     std::string list;
     for (size_t i = 0; i < missing.size() && i < 10; ++i) list += (i ? ", " : "") + missing[i];
@@ -68,27 +71,13 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   // pointer (undefined behaviour, found by UBSan).
   if (!features.empty())
     for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
-  std::atomic<Eigen::Index> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    mesh::Points p;
-    for (Eigen::Index i; (i = next.fetch_add(1)) < rows;) {
-      try {
-        codec.decode(blobs[static_cast<size_t>(i)], p, db.path().string() + ": fit " + std::to_string(out.fit_ids[static_cast<size_t>(i)]));
-        out.bodies.row(i) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  std::vector<mesh::Points> scratch(static_cast<size_t>(parallel_workers(rows)));
+  parallel_for(rows, 0, [&](std::int64_t i, int worker) {
+    mesh::Points& p = scratch[static_cast<size_t>(worker)];
+    codec.decode(blobs[static_cast<size_t>(i)], p,
+                 db.path().string() + ": fit " + std::to_string(out.fit_ids[static_cast<size_t>(i)]));
+    out.bodies.row(i) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
+  });
   return out;
 }
 
@@ -104,7 +93,8 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
     nlohmann::json residual = nlohmann::json::array();
     for (Eigen::Index i = 0; i < m.features->residual_covariance.rows(); ++i) {
       nlohmann::json row = nlohmann::json::array();
-      for (Eigen::Index j = 0; j < m.features->residual_covariance.cols(); ++j) row.push_back(m.features->residual_covariance(i, j));
+      for (Eigen::Index j = 0; j < m.features->residual_covariance.cols(); ++j)
+        row.push_back(m.features->residual_covariance(i, j));
       residual.push_back(row);
     }
     features = {{"names", m.features->names},
@@ -115,11 +105,17 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
   }
   Statement clash = db.prepare("SELECT 1 FROM models WHERE name = ?");
   clash.bind(1, m.name);
-  if (clash.step()) throw Error(ErrorKind::database, db.path().string() + ": a model named '" + m.name + "' exists (drop it first)");
+  if (clash.step())
+    throw Error(ErrorKind::database, db.path().string() + ": a model named '" + m.name + "' exists (drop it first)");
   Statement st = db.prepare(
-      "INSERT INTO models (name, template_id, selection, options, members, data, features, component_count, member_count) "
+      "INSERT INTO models (name, template_id, selection, options, members, data, features, component_count, "
+      "member_count) "
       "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  st.bind(1, m.name).bind(2, m.template_id).bind(3, m.selection).bind(4, m.options_json).bind(5, nlohmann::json(m.members).dump());
+  st.bind(1, m.name)
+      .bind(2, m.template_id)
+      .bind(3, m.selection)
+      .bind(4, m.options_json)
+      .bind(5, nlohmann::json(m.members).dump());
   st.bind_blob(6, model::serialize_model(m.model)).bind(7, features.dump());
   st.bind(8, static_cast<std::int64_t>(m.model.component_count())).bind(9, static_cast<std::int64_t>(m.members.size()));
   st.run("storing model '" + m.name + "'");
@@ -128,7 +124,8 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
 }
 
 StoredModel load_model(const Connection& db, const std::string& name) {
-  Statement st = db.prepare("SELECT id, template_id, selection, members, data, features, created_at, options FROM models WHERE name = ?");
+  Statement st = db.prepare(
+      "SELECT id, template_id, selection, members, data, features, created_at, options FROM models WHERE name = ?");
   st.bind(1, name);
   if (!st.step()) throw_usage(db.path().string() + ": no model named '" + name + "' (bodyspace model list shows them)");
   StoredModel m;
@@ -149,7 +146,8 @@ StoredModel load_model(const Connection& db, const std::string& name) {
       const auto& map = f.at("map");
       fm.map.resize(static_cast<Eigen::Index>(map.size()), static_cast<Eigen::Index>(fm.names.size() + 1));
       for (size_t i = 0; i < map.size(); ++i)
-        for (size_t j = 0; j < map[i].size(); ++j) fm.map(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = map[i][j].get<double>();
+        for (size_t j = 0; j < map[i].size(); ++j)
+          fm.map(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = map[i][j].get<double>();
       const auto r2 = f.at("r2").get<std::vector<double>>();
       fm.r2 = Eigen::Map<const Eigen::VectorXd>(r2.data(), static_cast<Eigen::Index>(r2.size()));
       fm.weights_r2 = f.value("weights_r2", 0.0);
@@ -158,8 +156,10 @@ StoredModel load_model(const Connection& db, const std::string& name) {
         const auto k = static_cast<Eigen::Index>(rc.size());
         fm.residual_covariance.resize(k, k);
         for (Eigen::Index i = 0; i < k; ++i) {
-          if (static_cast<Eigen::Index>(rc[static_cast<size_t>(i)].size()) != k) throw std::runtime_error("residual_covariance is not square");
-          for (Eigen::Index j = 0; j < k; ++j) fm.residual_covariance(i, j) = rc[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
+          if (static_cast<Eigen::Index>(rc[static_cast<size_t>(i)].size()) != k)
+            throw std::runtime_error("residual_covariance is not square");
+          for (Eigen::Index j = 0; j < k; ++j)
+            fm.residual_covariance(i, j) = rc[static_cast<size_t>(i)][static_cast<size_t>(j)].get<double>();
         }
       }
       m.features = fm;
@@ -171,7 +171,8 @@ StoredModel load_model(const Connection& db, const std::string& name) {
 }
 
 std::vector<ModelSummary> list_models(const Connection& db) {
-  Statement st = db.prepare("SELECT name, selection, created_at, component_count, member_count, length(data) FROM models ORDER BY name");
+  Statement st = db.prepare(
+      "SELECT name, selection, created_at, component_count, member_count, length(data) FROM models ORDER BY name");
   std::vector<ModelSummary> out;
   while (st.step()) out.push_back({st.text(0), st.text(1), st.text(2), st.int64(3), st.int64(4), st.int64(5)});
   return out;

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
-#include <thread>
 
 #include "body/population.h"
 #include "common/errors.h"
+#include "common/parallel.h"
 
 namespace bodyspace::transfer {
 
@@ -18,27 +18,13 @@ JointSet makehuman_joint_set(body::MakeHuman& model, int count, std::uint64_t se
   JointSet set;
   set.bodies.resize(static_cast<std::size_t>(count));
   set.joints.resize(static_cast<std::size_t>(count));
-  std::atomic<int> next{0};
-  std::exception_ptr failure;
-  std::mutex m;
-  auto work = [&] {
-    for (int i; (i = next.fetch_add(1)) < count;) {
-      try {
-        body::Person p = body::draw_person(o, i);
-        body::ComposedBody rest;
-        set.bodies[static_cast<std::size_t>(i)] = body::realise_person(model, p, &rest);
-        set.joints[static_cast<std::size_t>(i)] = body::joint_positions(model.skeleton(), rest.full);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(count, o.threads, [&](std::int64_t item, int) {
+    const auto i = static_cast<int>(item);
+    body::Person p = body::draw_person(o, i);
+    body::ComposedBody rest;
+    set.bodies[static_cast<std::size_t>(i)] = body::realise_person(model, p, &rest);
+    set.joints[static_cast<std::size_t>(i)] = body::joint_positions(model.skeleton(), rest.full);
+  });
   return set;
 }
 
