@@ -102,23 +102,59 @@ foreach(f ${BODYSPACE_MIGRATIONS})
 endforeach()
 configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY_DIR}/generated/migrations.cpp" @ONLY)
 
-file(GLOB_RECURSE BODYSPACE_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/*.cpp")
-add_library(bodyspace_core STATIC
-  ${BODYSPACE_CORE_SOURCES}
-  "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp"
-  "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp"
-  "${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp"
-  "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
-target_include_directories(bodyspace_core PUBLIC "${CMAKE_SOURCE_DIR}/src")
-target_include_directories(bodyspace_core SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}" "${EDIT_INCLUDE_DIR}")
-target_compile_options(bodyspace_core PRIVATE ${BODYSPACE_WARNINGS})
-target_compile_definitions(bodyspace_core PRIVATE
-  BODYSPACE_VERSION="${PROJECT_VERSION}"
-  BODYSPACE_DEFAULT_MAKEHUMAN_DATA="${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}"
-  _USE_MATH_DEFINES)
-target_link_libraries(bodyspace_core
-  PUBLIC Eigen3::Eigen
-  PRIVATE OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads PNG::PNG embree SQLite::SQLite3 draco::draco Spectra::Spectra ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES} ${EDIT_LIBRARY} TinyGLTF::TinyGLTF)
+# One library a module, in the layer order of ARCHITECTURE.md: a module may use those before
+# it in this list, never those after. The order is enforced at compile time: each module sees
+# the headers of its own folder and of the modules before it only, through a folder of links
+# in the build tree (build/layers/<module>/), not the whole of src/. An include against the
+# order is "No such file" (tests/layers/ checks that it is).
+set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer store query render)
+# What each module links: the modules it uses and the packages behind it.
+set(BODYSPACE_LINK_common PRIVATE PNG::PNG)
+set(BODYSPACE_LINK_mesh PUBLIC bodyspace_common PRIVATE OpenMeshCore OpenMeshTools draco::draco)
+set(BODYSPACE_LINK_spatial PUBLIC bodyspace_mesh PRIVATE embree)
+set(BODYSPACE_LINK_body PUBLIC bodyspace_mesh PRIVATE nlohmann_json::nlohmann_json)
+set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann_json::nlohmann_json)
+set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
+set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
+set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
+set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco)
+set(BODYSPACE_LINK_query PUBLIC bodyspace_store PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
+set(BODYSPACE_LINK_render PUBLIC bodyspace_model PRIVATE PNG::PNG)
+# Sources generated into the build tree, by module.
+set(BODYSPACE_GENERATED_body "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")
+set(BODYSPACE_GENERATED_transfer "${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp")
+set(BODYSPACE_GENERATED_store "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
+
+set(below "")
+foreach(layer ${BODYSPACE_LAYERS})
+  list(APPEND below ${layer})
+  set(view "${CMAKE_BINARY_DIR}/layers/${layer}")
+  file(MAKE_DIRECTORY "${view}")
+  foreach(visible ${below})
+    if(NOT EXISTS "${view}/${visible}")
+      file(CREATE_LINK "${CMAKE_SOURCE_DIR}/src/${visible}" "${view}/${visible}" SYMBOLIC)
+    endif()
+  endforeach()
+  file(GLOB layer_sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${layer}/*.cpp")
+  add_library(bodyspace_${layer} STATIC ${layer_sources} ${BODYSPACE_GENERATED_${layer}})
+  # Each module's own view; the modules above it add theirs (PUBLIC would hand this one's
+  # view up, which is harmless, since a higher view holds every lower module anyway).
+  target_include_directories(bodyspace_${layer} PRIVATE "${view}")
+  target_include_directories(bodyspace_${layer} SYSTEM PRIVATE "${CHOLMOD_INCLUDE_DIR}" "${EDIT_INCLUDE_DIR}")
+  target_compile_options(bodyspace_${layer} PRIVATE ${BODYSPACE_WARNINGS})
+  target_compile_definitions(bodyspace_${layer} PRIVATE
+    BODYSPACE_VERSION="${PROJECT_VERSION}"
+    BODYSPACE_DEFAULT_MAKEHUMAN_DATA="${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}"
+    _USE_MATH_DEFINES)
+  target_link_libraries(bodyspace_${layer} PUBLIC Eigen3::Eigen Threads::Threads ${BODYSPACE_LINK_${layer}})
+endforeach()
+target_link_libraries(bodyspace_common PRIVATE ${CMAKE_DL_LIBS})
+
+# Everything, for the program, the tests, the benchmarks and the fuzz targets: the whole of
+# src/ is theirs to include.
+add_library(bodyspace_core INTERFACE)
+target_include_directories(bodyspace_core INTERFACE "${CMAKE_SOURCE_DIR}/src")
+target_link_libraries(bodyspace_core INTERFACE bodyspace_render bodyspace_query bodyspace_transfer)
 
 file(GLOB BODYSPACE_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/cli/*.cpp")
 add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})
@@ -142,6 +178,22 @@ if(BODYSPACE_BUILD_TESTS)
   target_link_libraries(bodyspace_tests PRIVATE bodyspace_core Catch2::Catch2 nlohmann_json::nlohmann_json)
   add_dependencies(bodyspace_tests bodyspace)
   catch_discover_tests(bodyspace_tests)
+
+  # The layer order, tested: compiled with fit/'s view of the headers, an include of store/
+  # (after fit/) does not build, and one of scan/ (before it) does. The probes are built by
+  # the tests, not by default; one at a time (two builds in one folder would race).
+  foreach(probe fit_includes_store fit_includes_scan)
+    add_library(layer_probe_${probe} OBJECT EXCLUDE_FROM_ALL "${CMAKE_SOURCE_DIR}/tests/layers/${probe}.cpp")
+    target_include_directories(layer_probe_${probe} PRIVATE "${CMAKE_BINARY_DIR}/layers/fit")
+    target_link_libraries(layer_probe_${probe} PRIVATE Eigen3::Eigen)
+  endforeach()
+  add_test(NAME "layers: fit/ including a header of store/ fails to build"
+           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_store)
+  set_tests_properties("layers: fit/ including a header of store/ fails to build" PROPERTIES
+    PASS_REGULAR_EXPRESSION "store/models\\.h'?:? ?(No such file|file not found)" RESOURCE_LOCK build_tree)
+  add_test(NAME "layers: fit/ including a header of scan/ builds"
+           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
+  set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
 endif()
 
 if(BODYSPACE_BUILD_BENCH)

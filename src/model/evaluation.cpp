@@ -23,7 +23,7 @@ void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
 
 Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& o) {
   const auto m = bodies.rows();
-  const double n = static_cast<double>(bodies.cols() / 3);
+  const double n = static_cast<double>(bodies.cols()) / 3.0;
   if (m < 3) throw_usage("evaluating a model needs at least 3 bodies, got " + std::to_string(m));
   const int K = o.max_components;
   if (K < 1 || K >= m - 1)

@@ -122,7 +122,7 @@ const std::vector<Registration>& registrations() {
       {"distance", 2, true,
        [](const Call& c) {
          if (c.template_id(0) != c.template_id(1)) throw_usage("distance(): the two meshes belong to different templates");
-         const mesh::Points a = c.positions(0);
+         const mesh::Points a = c.positions(0);  // NOLINT(performance-unnecessary-copy-initialization): positions(1) reuses the buffer
          const auto& b = c.positions(1);
          c.result(1000 * (a - b).rowwise().norm().mean());
        }},
@@ -130,7 +130,7 @@ const std::vector<Registration>& registrations() {
        [](const Call& c) {
          const double t = c.number(2);
          if (c.template_id(0) != c.template_id(1)) throw_usage("morph(): the two meshes belong to different templates");
-         const mesh::Points a = c.positions(0);
+         const mesh::Points a = c.positions(0);  // NOLINT(performance-unnecessary-copy-initialization): positions(1) reuses the buffer
          const auto& b = c.positions(1);
          c.result_mesh(c.template_id(0), (1 - t) * a + t * b);
        }},

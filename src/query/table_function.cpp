@@ -109,6 +109,7 @@ int filter(sqlite3_vtab_cursor* cur, int, const char*, int argc, sqlite3_value**
   auto* t = static_cast<Table*>(cur->pVtab);
   try {
     std::vector<SqlValue> values;
+    values.reserve(static_cast<size_t>(argc));
     for (int i = 0; i < argc; ++i) values.push_back(SqlValue::from(argv[i]));
     Arguments args = split_arguments(std::move(values));
     // Parameters may also be named (synthesize('m', 10, seed => 3)), in their order.

@@ -103,7 +103,7 @@ int remove_small_components(mesh::Mesh& m, int min_triangles) {
   int removed = 0;
   for (int v = 0; v < nv; ++v) removed += find(v) == v && size[static_cast<size_t>(v)] > 0 && size[static_cast<size_t>(v)] < min_triangles;
   std::vector<char> keep(static_cast<size_t>(nf));
-  for (int f = 0; f < nf; ++f) keep[static_cast<size_t>(f)] = size[static_cast<size_t>(find(m.triangles(f, 0)))] >= min_triangles;
+  for (int f = 0; f < nf; ++f) keep[static_cast<size_t>(f)] = static_cast<char>(size[static_cast<size_t>(find(m.triangles(f, 0)))] >= min_triangles);
   compact(m, keep);
   return removed;
 }

@@ -63,7 +63,7 @@ inline void predict(const std::vector<std::int32_t>& q, const int* parents, int 
   }
   std::int64_t s[3] = {0, 0, 0};
   for (int k = 0; k < count; ++k)
-    for (int c = 0; c < 3; ++c) s[c] += q[static_cast<size_t>(3 * parents[k] + c)];
+    for (int c = 0; c < 3; ++c) s[c] += q[3 * static_cast<size_t>(parents[k]) + static_cast<size_t>(c)];
   for (int c = 0; c < 3; ++c) {
     // Floor division, the same on both sides for negative sums.
     const std::int64_t twice = 2 * s[c] + count;
@@ -138,7 +138,7 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
     std::int32_t pred[3];
     predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
     const int v = order_[k];
-    for (int c = 0; c < 3; ++c) residual[3 * k + c] = q[static_cast<size_t>(3 * v + c)] - pred[c];
+    for (int c = 0; c < 3; ++c) residual[3 * k + c] = q[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] - pred[c];
   }
   draco::PointCloudBuilder builder;
   builder.Start(static_cast<draco::PointIndex::ValueType>(n));
@@ -201,7 +201,7 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
       // by fuzz_body_codec): a body's grid values are a few thousand steps.
       const std::int64_t value = std::int64_t{pred[c]} + r[c];
       if (value != static_cast<std::int32_t>(value)) corrupt(what, "a residual is out of range");
-      q[static_cast<size_t>(3 * v + c)] = static_cast<std::int32_t>(value);
+      q[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] = static_cast<std::int32_t>(value);
     }
   }
   out.resize(n, 3);
