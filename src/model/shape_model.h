@@ -54,8 +54,4 @@ Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean);
 Eigen::RowVectorXd as_row(const mesh::Points& body);
 mesh::Points as_body(const Eigen::Ref<const Eigen::VectorXd>& coordinates);
 
-/// The model as bytes (for the database) and back; `what` names it in errors.
-std::string serialize_model(const ShapeModel& m);
-ShapeModel deserialize_model(std::string_view bytes, const std::string& what);
-
 }  // namespace bodyspace::model

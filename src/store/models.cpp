@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/parallel.h"
+#include "store/model_codec.h"
 
 namespace bodyspace::store {
 
@@ -116,7 +117,7 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
       .bind(3, m.selection)
       .bind(4, m.options_json)
       .bind(5, nlohmann::json(m.members).dump());
-  st.bind_blob(6, model::serialize_model(m.model)).bind(7, features.dump());
+  st.bind_blob(6, encode_model(m.model)).bind(7, features.dump());
   st.bind(8, static_cast<std::int64_t>(m.model.component_count())).bind(9, static_cast<std::int64_t>(m.members.size()));
   st.run("storing model '" + m.name + "'");
   m.id = db.last_insert_id();
@@ -136,7 +137,7 @@ StoredModel load_model(const Connection& db, const std::string& name) {
   m.created_at = st.text(6);
   m.options_json = st.text(7);
   const std::string what = db.path().string() + ": model '" + name + "'";
-  m.model = model::deserialize_model(st.blob(4), what);
+  m.model = decode_model(st.blob(4), what);
   try {
     m.members = nlohmann::json::parse(st.text(3)).get<std::vector<std::int64_t>>();
     const auto f = nlohmann::json::parse(st.text(5));

@@ -64,11 +64,6 @@ TEST_CASE("PCA through the Gram matrix matches a dense SVD of the same data", "[
   const Eigen::VectorXd w = m.project(p.positions[0]);
   CHECK(w.size() == 10);
   CHECK((m.body(w) - p.positions[0]).rowwise().norm().mean() < 0.01);
-  // Stored and read back: the same model (components as float).
-  const model::ShapeModel back = model::deserialize_model(model::serialize_model(m), "test");
-  CHECK((back.mean - m.mean).cwiseAbs().maxCoeff() == 0);
-  CHECK((back.components - m.components).cwiseAbs().maxCoeff() < 1e-6);
-  CHECK_THROWS_AS(model::deserialize_model(model::serialize_model(m).substr(0, 100), "test"), Error);
   // Chosen by variance: the fewest components that keep 99 %.
   model::PcaOptions f;
   f.variance_fraction = 0.99;
