@@ -9,11 +9,17 @@
 #include "common/parallel.h"
 #include "common/version.h"
 #include "context.h"
+#include "environment.h"
 
 namespace bodyspace::cli {
 
 body::MakeHuman& Context::model() {
-  if (!model_) model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(data));
+  if (!model_) {
+    if (data) model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(data, "--data"));
+    else if (const auto env = data_folder_from_environment())
+      model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(env, "$BODYSPACE_MAKEHUMAN_DATA"));
+    else model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data());
+  }
   return *model_;
 }
 
@@ -58,6 +64,7 @@ int run(int argc, char** argv) {
     c.attach(*sub, ctx);
   }
   try {
+    apply_environment();
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -1,18 +1,17 @@
 #include "body/data_dir.h"
 
-#include <cstdlib>
 #include <vector>
 
 #include "common/errors.h"
 
 namespace bodyspace::body {
 
-DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& explicit_path) {
+DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& explicit_path,
+                                 const std::string& found_by) {
   std::vector<std::pair<std::filesystem::path, std::string>> candidates;
   if (explicit_path) {
-    candidates.emplace_back(*explicit_path, "--data");
+    candidates.emplace_back(*explicit_path, found_by);
   } else {
-    if (const char* env = std::getenv(kDataEnvVar); env && *env) candidates.emplace_back(env, std::string("$") + kDataEnvVar);
     candidates.emplace_back(BODYSPACE_DEFAULT_MAKEHUMAN_DATA, "default");
     candidates.emplace_back("../shared/data/makehuman", "default");
   }
@@ -24,9 +23,10 @@ DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& exp
     }
     tried += "\n  " + path.string() + " (" + how + ")";
   }
-  throw_data("MakeHuman data folder not found (no base.obj in any of:" + tried +
-             ")\n  get it from a clone of makehumancommunity/makehuman, folder makehuman/data, and pass --data DIR or set " +
-             kDataEnvVar);
+  throw_data(
+      "MakeHuman data folder not found (no base.obj in any of:" + tried +
+      ")\n  get it from a clone of makehumancommunity/makehuman, folder makehuman/data (bodyspace: --data DIR or "
+      "$BODYSPACE_MAKEHUMAN_DATA)");
 }
 
 }  // namespace bodyspace::body

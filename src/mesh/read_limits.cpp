@@ -1,33 +1,26 @@
 #include "mesh/read_limits.h"
 
-#include <cstdlib>
+#include <atomic>
 
 #include "common/errors.h"
 
 namespace bodyspace::mesh {
 namespace {
-std::uint64_t from_env(const char* name, std::uint64_t fallback) {
-  const char* v = std::getenv(name);
-  if (!v || !*v) return fallback;
-  char* end = nullptr;
-  const unsigned long long n = std::strtoull(v, &end, 10);
-  if (*end != '\0' || n == 0 || v[0] == '-')
-    throw Error(ErrorKind::usage, std::string(name) + "='" + v + "': give a positive whole number");
-  return n;
-}
-
 void check(std::uint64_t count, std::uint64_t limit, const char* what, const char* variable, const std::string& src) {
   if (count <= limit) return;
   throw Error(ErrorKind::input, src + ": " + std::to_string(count) + " " + what + ", more than bodyspace reads (" +
                                     std::to_string(limit) + "; raise " + variable + " to read it)");
 }
+// Set once at start-up by the program, read by every reader on any thread.
+std::atomic<std::uint64_t> max_vertices{ReadLimits{}.vertices}, max_triangles{ReadLimits{}.triangles};
 }  // namespace
 
-ReadLimits read_limits() {
-  ReadLimits l;
-  l.vertices = from_env("BODYSPACE_MAX_VERTICES", l.vertices);
-  l.triangles = from_env("BODYSPACE_MAX_TRIANGLES", l.triangles);
-  return l;
+ReadLimits read_limits() { return {max_vertices.load(), max_triangles.load()}; }
+
+void set_read_limits(const ReadLimits& limits) {
+  if (limits.vertices == 0 || limits.triangles == 0) throw_usage("read limits must be positive");
+  max_vertices = limits.vertices;
+  max_triangles = limits.triangles;
 }
 
 void check_vertex_count(std::uint64_t count, const ReadLimits& limits, const std::string& src) {

@@ -10,13 +10,15 @@
 namespace bodyspace::mesh {
 
 struct ReadLimits {
-  std::uint64_t vertices = 6'000'000;    ///< BODYSPACE_MAX_VERTICES
-  std::uint64_t triangles = 10'000'000;  ///< BODYSPACE_MAX_TRIANGLES (after splitting polygons)
+  std::uint64_t vertices = 6'000'000;    ///< the CLI's BODYSPACE_MAX_VERTICES
+  std::uint64_t triangles = 10'000'000;  ///< the CLI's BODYSPACE_MAX_TRIANGLES (after splitting polygons)
 };
 
-/// The defaults, or the environment's values. \throw Error(usage) when a variable is set
-/// to something that is not a positive whole number.
+/// The limits every reader applies: the defaults, or what set_read_limits gave.
 ReadLimits read_limits();
+/// Sets the process's limits (the CLI does, from its environment). \throw Error(usage) for a
+/// zero limit.
+void set_read_limits(const ReadLimits& limits);
 
 /// \throw Error(input) "SRC: N vertices, more than bodyspace reads (LIMIT; raise
 /// BODYSPACE_MAX_VERTICES)" when `count` exceeds the limit. `what` is "vertices" or "triangles".

@@ -2,18 +2,20 @@
 
 #include <sqlite3.h>
 
-#include <cstdlib>
+#include <atomic>
 
 #include "common/errors.h"
 
 namespace bodyspace::store {
 
-Connection::Connection(const std::filesystem::path& path, Mode mode) : path_(path), read_only_(mode == Mode::read_only) {
+Connection::Connection(const std::filesystem::path& path, Mode mode)
+    : path_(path), read_only_(mode == Mode::read_only) {
   int flags = SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
   flags |= mode == Mode::read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
   if (mode == Mode::create) flags |= SQLITE_OPEN_CREATE;
   if (mode != Mode::create && !std::filesystem::exists(path))
-    throw Error(ErrorKind::database, path.string() + ": no such database (create one with `bodyspace db init " + path.string() + "`)");
+    throw Error(ErrorKind::database,
+                path.string() + ": no such database (create one with `bodyspace db init " + path.string() + "`)");
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -26,21 +28,24 @@ Connection::Connection(const std::filesystem::path& path, Mode mode) : path_(pat
   sqlite3_busy_timeout(db_, busy_timeout_ms());
 }
 
-int busy_timeout_ms() {
-  const char* env = std::getenv("BODYSPACE_BUSY_TIMEOUT_MS");
-  if (!env || !*env) return 10000;
-  char* end = nullptr;
-  const long v = std::strtol(env, &end, 10);
-  if (*end != '\0' || v < 0 || v > 86'400'000)
-    throw Error(ErrorKind::usage, std::string("BODYSPACE_BUSY_TIMEOUT_MS='") + env + "': give milliseconds, 0 to 86400000");
-  return static_cast<int>(v);
+namespace {
+std::atomic<int> busy_timeout{10000};
+}
+
+int busy_timeout_ms() { return busy_timeout.load(); }
+
+void set_busy_timeout_ms(int milliseconds) {
+  if (milliseconds < 0 || milliseconds > 86'400'000)
+    throw_usage("the busy timeout must be 0 to 86400000 ms, got " + std::to_string(milliseconds));
+  busy_timeout = milliseconds;
 }
 
 Connection::~Connection() {
   if (db_) sqlite3_close_v2(db_);
 }
 
-Connection::Connection(Connection&& other) noexcept : db_(other.db_), path_(std::move(other.path_)), read_only_(other.read_only_) {
+Connection::Connection(Connection&& other) noexcept
+    : db_(other.db_), path_(std::move(other.path_)), read_only_(other.read_only_) {
   other.db_ = nullptr;
 }
 
@@ -59,11 +64,13 @@ void Connection::fail(std::string_view doing) const {
   std::string msg = path_.string() + ": ";
   if (!doing.empty()) msg += std::string(doing) + ": ";
   const int code = sqlite3_extended_errcode(db_);
-  if ((code & 0xff) == SQLITE_NOTADB) msg += "not an SQLite database (is it a bodyspace .bodydb file?)";
+  if ((code & 0xff) == SQLITE_NOTADB)
+    msg += "not an SQLite database (is it a bodyspace .bodydb file?)";
   else if ((code & 0xff) == SQLITE_BUSY)
-    msg += "another process is writing to this database and did not finish within " + std::to_string(busy_timeout_ms()) +
-           " ms (wait longer with BODYSPACE_BUSY_TIMEOUT_MS)";
-  else msg += sqlite3_errmsg(db_);
+    msg += "another process is writing to this database and did not finish within " +
+           std::to_string(busy_timeout_ms()) + " ms (wait longer with BODYSPACE_BUSY_TIMEOUT_MS)";
+  else
+    msg += sqlite3_errmsg(db_);
   throw Error(ErrorKind::database, msg);
 }
 
@@ -75,7 +82,8 @@ void Connection::exec(std::string_view sql, std::string_view doing) {
 Statement Connection::prepare(std::string_view sql) const {
   sqlite3_stmt* stmt = nullptr;
   const char* tail = nullptr;
-  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, &tail) != SQLITE_OK) fail("SQL does not compile");
+  if (sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, &tail) != SQLITE_OK)
+    fail("SQL does not compile");
   Statement st(*this, stmt);
   if (!stmt) throw Error(ErrorKind::database, path_.string() + ": an empty SQL statement");
   for (const char* p = tail; p && p < sql.data() + sql.size(); ++p)
@@ -112,7 +120,8 @@ Statement& Statement::bind(int index, std::string_view text) {
   return *this;
 }
 Statement& Statement::bind_blob(int index, std::string_view bytes) {
-  if (sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_TRANSIENT) != SQLITE_OK) connection_->fail("binding a value");
+  if (sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_TRANSIENT) != SQLITE_OK)
+    connection_->fail("binding a value");
   return *this;
 }
 Statement& Statement::bind_null(int index) {
@@ -144,14 +153,18 @@ std::int64_t Statement::int64(int i) const { return sqlite3_column_int64(stmt_, 
 double Statement::real(int i) const { return sqlite3_column_double(stmt_, i); }
 std::string Statement::text(int i) const {
   const auto* p = sqlite3_column_text(stmt_, i);
-  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, i))) : std::string();
+  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, i)))
+           : std::string();
 }
 std::string_view Statement::blob(int i) const {
   const void* p = sqlite3_column_blob(stmt_, i);
-  return p ? std::string_view(static_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, i))) : std::string_view();
+  return p ? std::string_view(static_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, i)))
+           : std::string_view();
 }
 
-Transaction::Transaction(Connection& connection) : connection_(connection) { connection_.exec("BEGIN IMMEDIATE", "starting a transaction"); }
+Transaction::Transaction(Connection& connection) : connection_(connection) {
+  connection_.exec("BEGIN IMMEDIATE", "starting a transaction");
+}
 
 Transaction::~Transaction() {
   if (open_) sqlite3_exec(connection_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);

@@ -14,9 +14,12 @@ struct sqlite3_stmt;
 
 namespace bodyspace::store {
 
-/// How long a writer waits for another one's lock: BODYSPACE_BUSY_TIMEOUT_MS, else 10 s.
-/// \throw Error(usage) when the variable is not a number of milliseconds.
+/// How long a writer waits for another one's lock, for every connection opened after it is
+/// set: 10 s unless set_busy_timeout_ms changed it (the CLI does, from
+/// BODYSPACE_BUSY_TIMEOUT_MS).
 int busy_timeout_ms();
+/// \throw Error(usage) outside 0 .. 86400000.
+void set_busy_timeout_ms(int milliseconds);
 
 class Statement;
 

@@ -77,13 +77,20 @@ TEST_CASE("a missing data folder is a clear data error", "[body][data_dir][error
   CHECK_THROWS_WITH(body::find_makehuman_data(empty.path()), Contains(empty.path().string()));
 }
 
-TEST_CASE("the data folder can come from the environment", "[body][data_dir]") {
+TEST_CASE("the program takes the data folder from $BODYSPACE_MAKEHUMAN_DATA", "[body][data_dir][cli]") {
+  // The library reads no environment: the program does, and says how it found the folder.
   const auto real = test::makehuman().location().path;
-  ::setenv(body::kDataEnvVar, real.c_str(), 1);
-  const auto found = body::find_makehuman_data();
-  ::unsetenv(body::kDataEnvVar);
-  CHECK(found.path == real);
-  CHECK(found.found_by == std::string("$") + body::kDataEnvVar);
+  ::setenv("BODYSPACE_MAKEHUMAN_DATA", real.c_str(), 1);
+  const auto found = test::run_cli("template info");
+  ::setenv("BODYSPACE_MAKEHUMAN_DATA", "/nonexistent/makehuman", 1);
+  const auto missing = test::run_cli("template info");
+  ::unsetenv("BODYSPACE_MAKEHUMAN_DATA");
+  CHECK(found.code == 0);
+  CHECK_THAT(found.output, Contains(real.string()) && Contains("$BODYSPACE_MAKEHUMAN_DATA"));
+  CHECK(missing.code != 0);
+  CHECK_THAT(missing.output, Contains("/nonexistent/makehuman") && Contains("$BODYSPACE_MAKEHUMAN_DATA"));
+  // Found by name, the folder is used alone: no silent fall back on the default.
+  CHECK_THAT(missing.output, !Contains("(default)"));
 }
 
 TEST_CASE("a broken MakeHuman folder names the file at fault", "[body][template][errors]") {

@@ -7,6 +7,7 @@
 #include "helpers.h"
 #include "mesh/obj_io.h"
 #include "mesh/ply_io.h"
+#include "mesh/read_limits.h"
 
 using namespace bodyspace;
 using Catch::Matchers::Contains;
@@ -209,16 +210,15 @@ TEST_CASE("mesh readers check counts against the file's bytes and the limits bef
   CHECK_THROWS_WITH(mesh::parse_ply(more, "more.ply"), Contains("more.ply:4") && Contains("30 items of at least 12 bytes"));
 
   const std::string obj = mesh::serialize_obj(cube);
-  setenv("BODYSPACE_MAX_VERTICES", "5", 1);
+  const mesh::ReadLimits defaults = mesh::read_limits();
+  mesh::set_read_limits({5, defaults.triangles});
   CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"),
                     Contains("cube.ply:4") && Contains("8 vertices, more than bodyspace reads (5; raise BODYSPACE_MAX_VERTICES"));
   CHECK_THROWS_WITH(mesh::parse_obj(obj, "cube.obj"), Contains("cube.obj:") && Contains("more than bodyspace reads (5;"));
-  unsetenv("BODYSPACE_MAX_VERTICES");
-  setenv("BODYSPACE_MAX_TRIANGLES", "10", 1);
+  mesh::set_read_limits({defaults.vertices, 10});
   CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"), Contains("12 triangles, more than bodyspace reads (10; raise BODYSPACE_MAX_TRIANGLES"));
   CHECK_THROWS_WITH(mesh::parse_obj(obj, "cube.obj"), Contains("11 triangles, more than bodyspace reads (10;"));
-  setenv("BODYSPACE_MAX_TRIANGLES", "lots", 1);
-  CHECK_THROWS_WITH(mesh::parse_ply(binary, "cube.ply"), Contains("BODYSPACE_MAX_TRIANGLES='lots'"));
-  unsetenv("BODYSPACE_MAX_TRIANGLES");
+  CHECK_THROWS_WITH(mesh::set_read_limits({0, 10}), Contains("positive"));
+  mesh::set_read_limits(defaults);
   CHECK(mesh::parse_ply(binary, "cube.ply").triangle_count() == 12);
 }

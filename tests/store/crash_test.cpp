@@ -230,9 +230,10 @@ TEST_CASE("two writers at once: the second waits its turn, a reader never waits,
     return pid;
   };
   const pid_t first = start_import("a.csv"), second = start_import("b.csv");
-  setenv("BODYSPACE_BUSY_TIMEOUT_MS", "0", 1);
+  const int patience = store::busy_timeout_ms();
+  store::set_busy_timeout_ms(0);
   store::Connection reader = store::open_database(db, false);
-  unsetenv("BODYSPACE_BUSY_TIMEOUT_MS");
+  store::set_busy_timeout_ms(patience);
   int reads = 0, running = 2, status = 0, failures = 0;
   std::int64_t last = 0;
   while (running > 0) {
