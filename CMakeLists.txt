@@ -107,7 +107,7 @@ configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY
 # the headers of its own folder and of the modules before it only, through a folder of links
 # in the build tree (build/layers/<module>/), not the whole of src/. An include against the
 # order is "No such file" (tests/layers/ checks that it is).
-set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer store query render)
+set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer store app query render)
 # What each module links: the modules it uses and the packages behind it.
 set(BODYSPACE_LINK_common PRIVATE PNG::PNG)
 set(BODYSPACE_LINK_mesh PUBLIC bodyspace_common PRIVATE OpenMeshCore OpenMeshTools draco::draco)
@@ -118,7 +118,8 @@ set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_jso
 set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
 set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco)
-set(BODYSPACE_LINK_query PUBLIC bodyspace_store PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
+set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
+set(BODYSPACE_LINK_query PUBLIC bodyspace_app PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
 set(BODYSPACE_LINK_render PUBLIC bodyspace_model PRIVATE PNG::PNG)
 # Sources generated into the build tree, by module.
 set(BODYSPACE_GENERATED_body "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")

@@ -30,9 +30,10 @@
 #include "scan/virtual_scanner.h"
 #include "spatial/triangle_bvh.h"
 #include "store/database.h"
-#include "store/import.h"
+#include "app/import.h"
+#include "query/selection.h"
 #include "store/models.h"
-#include "store/template_record.h"
+#include "app/template_record.h"
 
 using namespace bodyspace;
 
@@ -76,14 +77,14 @@ int main(int argc, char** argv) {
   const std::filesystem::path db_path = out / "bench.bodydb";
   for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(db_path.string() + s);
   store::Connection db = store::create_database(db_path);
-  store::ImportOptions io;
+  app::ImportOptions io;
   io.progress = false;
-  store::import_manifest(db, pop / "manifest.csv", store::makehuman_template_record(model), io);
+  app::import_manifest(db, pop / "manifest.csv", app::makehuman_template_record(model), io);
   std::printf("setup: %d bodies generated and imported in %.1f s\n", count, since(t0));
 
   // PCA of all of them, k = 50, reading included.
   t0 = std::chrono::steady_clock::now();
-  store::Selection sel = store::read_selection(db, "", {"height", "weight"});
+  store::Selection sel = store::read_selection(db, store::all_fit_ids(db), {"height", "weight"});
   const double read_s = since(t0);
   const model::BodyMatrix first200 = sel.bodies.topRows(200);  // for the SVD check below (outside the timing)
   t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(read_s));
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
 
   // Feature analysis, per sex (as the paper does).
   for (const char* sex : {"F", "M"}) {
-    const store::Selection s = store::read_selection(db, std::string("sex = '") + sex + "'", {"height", "weight"});
+    const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), std::string("sex = '") + sex + "'"), {"height", "weight"});
     model::PcaOptions p40;
     p40.components = 40;
     const model::ShapeModel sm = model::build_model(s.bodies, p40);
@@ -235,7 +236,7 @@ int main(int argc, char** argv) {
   // Evaluation curves of a 300-body model.
   {
     t0 = std::chrono::steady_clock::now();
-    const store::Selection s = store::read_selection(db, "subject_id <= 300", {});
+    const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), "subject_id <= 300"), {});
     model::EvaluationOptions eo;
     eo.max_components = 40;
     const model::Evaluation e = model::evaluate_model(s.bodies, eo);

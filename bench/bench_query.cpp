@@ -14,8 +14,8 @@
 #include "query/output.h"
 #include "query/session.h"
 #include "store/database.h"
-#include "store/import.h"
-#include "store/template_record.h"
+#include "app/import.h"
+#include "app/template_record.h"
 
 using namespace bodyspace;
 
@@ -56,9 +56,9 @@ int main(int argc, char** argv) {
     po.seed = 1;
     body::generate_population(model, po, out / "population");
     store::Connection db = store::create_database(db_path);
-    store::ImportOptions io;
+    app::ImportOptions io;
     io.progress = false;
-    store::import_manifest(db, out / "population" / "manifest.csv", store::makehuman_template_record(model), io);
+    app::import_manifest(db, out / "population" / "manifest.csv", app::makehuman_template_record(model), io);
     std::printf("setup: 1000 bodies generated and imported in %.1f s (kept for the next run)\n", since(t0));
   }
   query::Session s(db_path);

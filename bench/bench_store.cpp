@@ -12,8 +12,8 @@
 #include "body/population.h"
 #include "store/catalogue.h"
 #include "store/database.h"
-#include "store/import.h"
-#include "store/template_record.h"
+#include "app/import.h"
+#include "app/template_record.h"
 
 using namespace bodyspace;
 
@@ -41,11 +41,11 @@ int main(int argc, char** argv) {
   for (int jobs : {1, 2}) {
     const std::filesystem::path db_path = dir / ("bench-" + std::to_string(jobs) + ".bodydb");
     store::Connection db = store::create_database(db_path);
-    store::ImportOptions o;
+    app::ImportOptions o;
     o.jobs = jobs;
     o.progress = false;
     t0 = std::chrono::steady_clock::now();
-    const store::ImportSummary s = store::import_manifest(db, dir / "pop" / "manifest.csv", store::makehuman_template_record(model), o);
+    const app::ImportSummary s = app::import_manifest(db, dir / "pop" / "manifest.csv", app::makehuman_template_record(model), o);
     const double import_s = since(t0);
     db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
     const auto bytes = static_cast<double>(std::filesystem::file_size(db_path));

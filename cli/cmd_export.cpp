@@ -4,7 +4,8 @@
 #include "common/errors.h"
 #include "context.h"
 #include "store/database.h"
-#include "store/export.h"
+#include "app/export.h"
+#include "query/selection.h"
 #include "transfer/gltf_export.h"
 
 namespace bodyspace::cli {
@@ -25,17 +26,18 @@ void attach_export(CLI::App& sub, Context& ctx) {
     const store::Connection db = store::open_database(path, false);
     if (!subject.empty() && std::filesystem::path(out).extension() == ".glb") {
       store::CodecCache codecs(db);
-      const mesh::Mesh body = store::subject_body(db, codecs, subject);
+      const mesh::Mesh body = app::subject_body(db, codecs, subject);
       transfer::write_glb(transfer::makehuman_gltf_body(ctx.model(), body.positions), out);
       std::cout << "wrote " << out << " (skinned: " << ctx.model().skeleton().bones.size() << " joints)\n";
       return;
     }
     if (!subject.empty()) {
-      store::export_subject(db, subject, out);
+      app::export_subject(db, subject, out);
       std::cout << "wrote " << out << "\n";
       return;
     }
-    const int n = store::export_selection(db, where, out, "." + format);
+    // The condition runs through the query engine (read-only, one statement).
+    const int n = app::export_fits(db, query::select_fit_ids(path, where), out, "." + format);
     std::cout << "wrote " << n << " bodies to " << out << "\n";
   });
 }

@@ -5,8 +5,8 @@
 #include "common/table.h"
 #include "context.h"
 #include "store/database.h"
-#include "store/import.h"
-#include "store/template_record.h"
+#include "app/import.h"
+#include "app/template_record.h"
 
 namespace bodyspace::cli {
 
@@ -23,10 +23,10 @@ void attach_import(CLI::App& sub, Context& ctx) {
   sub.callback([&ctx] {
     if (create && !store::is_bodyspace_database(path)) store::create_database(path);
     store::Connection db = store::open_database(path, true);
-    store::ImportOptions o;
+    app::ImportOptions o;
     o.jobs = jobs;
     o.progress = !ctx.quiet;
-    const store::ImportSummary s = store::import_manifest(db, manifest, store::makehuman_template_record(ctx.model()), o);
+    const app::ImportSummary s = app::import_manifest(db, manifest, app::makehuman_template_record(ctx.model()), o);
     for (const auto& f : s.failures)
       std::cerr << manifest << ":" << f.line << ": " << (f.subject.empty() ? "" : "subject '" + f.subject + "': ") << f.reason << "\n";
     std::cout << "imported " << s.imported << ", skipped " << s.skipped << " (already there), failed " << s.failed << " in "

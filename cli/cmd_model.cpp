@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/model_building.h"
 #include "body/measurements.h"
 #include "common/errors.h"
 #include "common/file_util.h"
@@ -13,11 +14,12 @@
 #include "mesh/mesh_file.h"
 #include "model/evaluation.h"
 #include "model/synthesis.h"
+#include "query/selection.h"
 #include "render/evaluation_plot.h"
 #include "scan/markers.h"
 #include "store/database.h"
-#include "store/export.h"
-#include "store/model_actions.h"
+#include "app/export.h"
+#include "app/model_actions.h"
 #include "store/models.h"
 
 namespace bodyspace::cli {
@@ -75,38 +77,26 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
       ->capture_default_str();
   build->add_flag("--replace", replace, "Replace a model of that name");
   build->callback([] {
-    store::Connection db = store::open_database(path, true);
-    const std::vector<std::string> f = split(features, ',');
     const auto t0 = std::chrono::steady_clock::now();
-    store::Selection sel = store::read_selection(db, where, f);
-    model::PcaOptions o;
-    o.components = components;
-    o.variance_fraction = variance;
-    store::StoredModel m;
-    m.name = name;
-    m.selection = where.empty() ? "all bodies" : where;
-    m.template_id = sel.template_id;
-    m.members = sel.fit_ids;
-    Eigen::MatrixXd w;
-    const auto bodies = sel.bodies.rows();
-    m.model = model::build_model_in_place(sel.bodies, o, &w);
-    if (!f.empty()) m.features = model::fit_feature_map(w, sel.features, f);
-    {
-      store::Transaction tx(db);
-      if (replace) {
-        store::Statement del = db.prepare("DELETE FROM models WHERE name = ?");
-        del.bind(1, name);
-        del.run("replacing model '" + name + "'");
-      }
-      store::save_model(db, m);
-      tx.commit();
-    }
+    // The condition runs through the query engine (read-only, one statement); the fits it
+    // chose are then read by id.
+    const std::vector<std::int64_t> ids = query::select_fit_ids(path, where);
+    store::Connection db = store::open_database(path, true);
+    app::ModelSpec spec;
+    spec.name = name;
+    spec.selection = where.empty() ? "all bodies" : where;
+    if (components > 0) spec.components = components;
+    else spec.variance = variance;
+    spec.features = split(features, ',');
+    spec.if_exists = replace ? app::ModelSpec::IfExists::replace : app::ModelSpec::IfExists::fail;
+    store::Selection sel = store::read_selection(db, ids, spec.features);
+    app::ModelMembers members{sel.template_id, std::move(sel.fit_ids), std::move(sel.bodies), std::move(sel.features)};
+    const app::BuiltModel built = app::build_model(db, spec, std::move(members));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "model '" << name << "': " << m.model.component_count() << " components of " << bodies << " bodies ("
-              << fixed(100 * m.model.variances.sum() / m.model.total_variance, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
-    if (m.features)
-      for (size_t j = 0; j < f.size(); ++j)
-        std::cout << "  feature " << f[j] << ": R^2 " << fixed(m.features->r2(static_cast<Eigen::Index>(j)), 3) << "\n";
+    std::cout << "model '" << name << "': " << built.components << " components of " << built.bodies << " bodies ("
+              << fixed(100 * built.variance_explained, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
+    for (size_t j = 0; j < built.feature_r2.size(); ++j)
+      std::cout << "  feature " << spec.features[j] << ": R^2 " << fixed(built.feature_r2[j], 3) << "\n";
   });
 
   CLI::App* list = app.add_subcommand("list", "The models in a database");
@@ -180,7 +170,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
     if (!with.empty()) {
-      const mesh::Mesh body = store::person_with_features(db, m, assignments(with, "--features"));
+      const mesh::Mesh body = app::person_with_features(db, m, assignments(with, "--features"));
       mesh::write_mesh(body, out);
       std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4) << " m\n";
       return;
@@ -212,7 +202,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   edit->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    const store::EditedBody e = store::edit_subject(db, m, subject, assignments(delta, "--delta"));
+    const app::EditedBody e = app::edit_subject(db, m, subject, assignments(delta, "--delta"));
     const mesh::Mesh& person = e.before;
     const mesh::Mesh& edited = e.after;
     mesh::write_mesh(edited, out);
@@ -231,7 +221,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const store::StoredModel m = store::load_model(db, name);
     const auto ms = scan::parse_markers(read_file(markers), markers);
     double rms = 0;
-    mesh::write_mesh(store::fit_model_to_markers(db, m, ms, sigma_mm / 1000, &rms), out);
+    mesh::write_mesh(app::fit_model_to_markers(db, m, ms, sigma_mm / 1000, &rms), out);
     std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * rms, 2) << " mm RMS\n";
   });
   CLI::App* fs = app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
@@ -248,14 +238,14 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     if (!markers.empty()) {
       if (no_refine) throw_usage("--no-refine is for the markerless search; with --markers, model fit-markers gives the fit alone");
       const auto ms = scan::parse_markers(read_file(markers), markers);
-      fit::MarkerlessResult r = store::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000);
-      mesh::write_mesh(store::model_mesh(db, m, std::move(r.positions)), out);
+      fit::MarkerlessResult r = app::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000);
+      mesh::write_mesh(app::model_mesh(db, m, std::move(r.positions)), out);
       std::cout << "wrote " << out << ": from the model's fit to " << ms.size() << " markers (" << fixed(1000 * r.search.rms_m, 2)
                 << " mm RMS), refined on the scan\n";
       return;
     }
     double rms = 0;
-    mesh::write_mesh(store::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
+    mesh::write_mesh(app::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
     std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";
   });
   CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");
@@ -267,7 +257,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   mo->callback([] {
     const store::Connection db = store::open_database(path, false);
     store::CodecCache codecs(db);
-    const mesh::Mesh a = store::subject_body(db, codecs, from), b = store::subject_body(db, codecs, to);
+    const mesh::Mesh a = app::subject_body(db, codecs, from), b = app::subject_body(db, codecs, to);
     mesh::Mesh m = a;
     m.positions = model::morph(a.positions, b.positions, blend);
     mesh::write_mesh(m, out);
@@ -285,9 +275,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   ev->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    std::string ids;
-    for (auto id : m.members) ids += (ids.empty() ? "" : ",") + std::to_string(id);
-    const store::Selection sel = store::read_selection(db, "fit_id IN (" + ids + ")", {});
+    const store::Selection sel = store::read_selection(db, m.members, {});
     model::EvaluationOptions o;
     o.max_components = max_k;
     o.samples = samples;

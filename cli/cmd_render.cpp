@@ -9,7 +9,7 @@
 #include "render/heat_map.h"
 #include "render/shaded_view.h"
 #include "store/database.h"
-#include "store/export.h"
+#include "app/export.h"
 #include "store/models.h"
 
 namespace bodyspace::cli {
@@ -60,7 +60,7 @@ void attach_render(CLI::App& sub, Context& /*ctx*/) {
         img = render::model_sheet(m.model, store::load_template(db, m.template_id).triangles, components, sigma, height / 2);
       }
       store::CodecCache codecs(db);
-      for (const auto& s : subjects) add(store::subject_body(db, codecs, s), "subject " + s);
+      for (const auto& s : subjects) add(app::subject_body(db, codecs, s), "subject " + s);
     } else if (!subjects.empty() || !model_name.empty()) {
       throw_usage("--subject and --model need --db");
     }

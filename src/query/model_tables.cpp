@@ -10,8 +10,8 @@
 #include "model/synthesis.h"
 #include "query/body_context.h"
 #include "query/feature_values.h"
-#include "store/export.h"
-#include "store/model_actions.h"
+#include "app/export.h"
+#include "app/model_actions.h"
 
 namespace bodyspace::query {
 namespace {
@@ -138,7 +138,7 @@ class EditTable : public ModelTable {
     auto row = std::make_unique<Row>();
     row->subject = subject;
     row->template_id = m.template_id;
-    row->original = store::subject_body(c_.db(), c_.codecs(), subject).positions;
+    row->original = app::subject_body(c_.db(), c_.codecs(), subject).positions;
     if (row->original.rows() != m.model.vertex_count()) throw_usage("edit(): subject '" + subject + "' is not of model '" + m.name + "''s template");
     const Eigen::VectorXd dp = model::delta_weights(*m.features, f.after - f.before);
     row->edited = row->original + model::as_body(m.model.components.leftCols(dp.size()) * dp);
@@ -189,7 +189,7 @@ class FitMarkersTable : public ModelTable {
     const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
     if (!(sigma_mm > 0)) throw_usage("fit_markers(): sigma_mm must be > 0");
     const auto markers = scan::parse_markers(read_file(path), path.string());
-    const fit::PcaFitResult r = store::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000);
+    const fit::PcaFitResult r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000);
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
     row->positions = r.positions;
@@ -220,10 +220,10 @@ class FitScanTable : public ModelTable {
       const auto mpath = c_.resolve(mk->second.s);
       const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
       if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
-      r = store::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
+      r = app::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
                                           c_.cancelled);
     } else {
-      r = store::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine, c_.cancelled);
+      r = app::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine, c_.cancelled);
     }
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;

@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "common/table.h"
+#include "app/model_building.h"
 #include "query/body_context.h"
 #include "query/functions.h"
 #include "query/model_tables.h"
@@ -277,12 +278,7 @@ struct Session::Impl {
   void create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
   void drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only);
   void export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
-  bool model_exists(const std::string& name) {
-    store::Statement st = db.prepare("SELECT count(*) FROM models WHERE name = ?");
-    st.bind(1, name);
-    st.step();
-    return st.int64(0) > 0;
-  }
+  bool model_exists(const std::string& name) { return app::model_exists(db, name); }
   SqlText member_query(const CreateModel& c, const Source& src, std::size_t at, bool& has_fit_id);
 };
 

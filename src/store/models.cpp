@@ -7,6 +7,7 @@
 
 #include "common/errors.h"
 #include "common/parallel.h"
+#include "store/body_rows.h"
 #include "store/model_codec.h"
 
 namespace bodyspace::store {
@@ -20,13 +21,21 @@ std::string feature_sql(const Connection& db, const std::string& column, const s
   return is_column ? alias + "." + column : "json_extract(" + alias + ".attributes, '$." + column + "')";
 }
 
-Selection read_selection(const Connection& db, const std::string& where, const std::vector<std::string>& features) {
-  std::string sql = "SELECT b.fit_id, b.subject, b.template_id, f.positions";
+std::vector<std::int64_t> all_fit_ids(const Connection& db) {
+  Statement st = db.prepare("SELECT fit_id FROM bodies ORDER BY subject_id");
+  std::vector<std::int64_t> ids;
+  while (st.step()) ids.push_back(st.int64(0));
+  return ids;
+}
+
+Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::vector<std::string>& features) {
+  if (fit_ids.empty()) throw_usage("the selection holds no bodies");
+  // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
+  std::string sql = "SELECT f.id, s.external_id, f.template_id, f.positions";
   for (const auto& name : features) sql += ", " + feature_sql(db, model::feature_column(name), "s");
-  // The condition sees the bodies view's columns alone (no ambiguity with subjects').
-  sql += " FROM (SELECT * FROM bodies" + (where.empty() ? std::string() : " WHERE " + where) +
-         ") b JOIN subjects s ON s.id = b.subject_id JOIN fits f ON f.id = b.fit_id ORDER BY b.subject_id";
+  sql += " FROM json_each(?) j JOIN fits f ON f.id = j.value JOIN subjects s ON s.id = f.subject_id ORDER BY j.key";
   Statement st = db.prepare(sql);
+  st.bind(1, nlohmann::json(fit_ids).dump());
   Selection out;
   std::vector<Eigen::RowVectorXd> feats;
   std::vector<std::string> missing;
@@ -36,10 +45,8 @@ Selection read_selection(const Connection& db, const std::string& where, const s
   CodecCache codecs(db);
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
-    if (out.fit_ids.empty())
-      out.template_id = tmpl;
-    else if (tmpl != out.template_id)
-      throw_usage("the selection spans several templates; choose bodies of one");
+    if (out.fit_ids.empty()) out.template_id = tmpl;
+    else if (tmpl != out.template_id) throw_usage("the selection spans several templates; choose bodies of one");
     out.fit_ids.push_back(fit);
     out.subjects.push_back(st.text(1));
     blobs.emplace_back(st.blob(3));
@@ -55,30 +62,25 @@ Selection read_selection(const Connection& db, const std::string& where, const s
     }
     feats.push_back(f);
   }
-  if (out.fit_ids.empty())
-    throw_usage("the selection holds no bodies" + (where.empty() ? std::string() : " (" + where + ")"));
+  if (out.fit_ids.size() != fit_ids.size())
+    throw Error(ErrorKind::database, db.path().string() + ": " + std::to_string(fit_ids.size() - out.fit_ids.size()) +
+                                         " of the selected fits are not in the database");
   if (!missing.empty()) {
     std::string list;
     for (size_t i = 0; i < missing.size() && i < 10; ++i) list += (i ? ", " : "") + missing[i];
     if (missing.size() > 10) list += ", and " + std::to_string(missing.size() - 10) + " more";
     throw_usage("features missing for " + std::to_string(missing.size()) + " row(s): " + list);
   }
-  const BodyCodec& codec = codecs.codec(out.template_id);
-  const int n = codec.vertex_count();
   const auto rows = static_cast<Eigen::Index>(out.fit_ids.size());
-  out.bodies.resize(rows, 3 * n);
   out.features.resize(rows, static_cast<Eigen::Index>(features.size()));
   // With no features the matrix has no storage: a row of it would be an offset from a null
   // pointer (undefined behaviour, found by UBSan).
   if (!features.empty())
     for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
-  std::vector<mesh::Points> scratch(static_cast<size_t>(parallel_workers(rows)));
-  parallel_for(rows, 0, [&](std::int64_t i, int worker) {
-    mesh::Points& p = scratch[static_cast<size_t>(worker)];
-    codec.decode(blobs[static_cast<size_t>(i)], p,
-                 db.path().string() + ": fit " + std::to_string(out.fit_ids[static_cast<size_t>(i)]));
-    out.bodies.row(i) = Eigen::Map<const Eigen::RowVectorXd>(p.data(), 3 * n);
-  });
+  std::vector<BodyBytes> bytes(blobs.size());
+  for (size_t i = 0; i < blobs.size(); ++i) bytes[i].bytes = blobs[i];
+  decode_bodies(codecs.codec(out.template_id), bytes, out.bodies,
+                [&](std::size_t i) { return db.path().string() + ": fit " + std::to_string(out.fit_ids[i]); });
   return out;
 }
 

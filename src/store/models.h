@@ -27,10 +27,14 @@ struct Selection {
   Eigen::MatrixXd features;  ///< rows x features (values as feature_value gives them)
 };
 
-/// Reads the latest fit of every subject the SQL condition over `bodies` selects (empty:
-/// all), and the named features of each. \throw Error(usage) when the selection is empty,
-/// spans several templates, or a feature is missing for some rows (they are named).
-Selection read_selection(const Connection& db, const std::string& where, const std::vector<std::string>& features);
+/// The latest fit of every subject (the `bodies` view), in subject order.
+std::vector<std::int64_t> all_fit_ids(const Connection& db);
+
+/// Reads these fits, in this order, and the named features of each subject (bound as data:
+/// choosing the fits by a condition is the query engine's work, query/selection.h).
+/// \throw Error(usage) when the selection is empty, spans several templates, or a feature is
+/// missing for some rows (they are named); Error(database) for ids that are not there.
+Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::vector<std::string>& features);
 
 struct StoredModel {
   std::int64_t id = 0;

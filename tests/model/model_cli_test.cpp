@@ -26,6 +26,22 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   REQUIRE(build.code == 0);
   CHECK_THAT(build.output, Contains("6 components of 12 bodies") && Contains("feature height: R^2"));
   CHECK(test::run_cli("model build " + db + " all -k 3").code != 0);  // the name is taken
+  // The CLI records how it built a model, as CREATE MODEL does (one use case, app/).
+  {
+    const auto opts = test::run_cli("query " + db + " \"SELECT options, selection FROM models WHERE name = 'all'\" --format csv");
+    CHECK_THAT(opts.output, Contains("components") && Contains("6") && Contains("height") && Contains("all bodies"));
+  }
+  // --where is a condition compiled by the query engine, read-only: it cannot close the
+  // statement and run another, nor write.
+  const auto sneaky = test::run_cli("model build " + db + " bad --where \"1) UNION SELECT 1; DELETE FROM models; --\"");
+  CHECK(sneaky.code != 0);
+  const auto writes = test::run_cli("model build " + db + " bad --where \"(SELECT count(*) FROM models) >= 0 AND sqlite_version() AND load_extension('x')\"");
+  CHECK(writes.code != 0);
+  CHECK_THAT(writes.output, Contains("load_extension"));
+  CHECK_THAT(test::run_cli("model list " + db).output, Contains("all"));  // still there
+  const auto women = test::run_cli("model build " + db + " women -k 2 --where \"sex = 'F'\" --features height");
+  CHECK(women.code == 0);
+  CHECK(test::run_cli("model drop " + db + " women").code == 0);
   CHECK_THAT(test::run_cli("model list " + db).output, Contains("all"));
   CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("sigma_vertex_rms_mm"));
   const auto synth = test::run_cli("model synthesize " + db + " all -n 3 --seed 2 --out " + (dir / "syn").string());

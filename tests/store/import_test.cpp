@@ -16,12 +16,12 @@
 #include "mesh/mesh_file.h"
 #include "store/catalogue.h"
 #include "store/database.h"
-#include "store/export.h"
-#include "store/import.h"
+#include "app/export.h"
+#include "app/import.h"
 #include "store/inspect.h"
 #include "store/manifest.h"
 #include "store/merge.h"
-#include "store/template_record.h"
+#include "app/template_record.h"
 
 using namespace bodyspace;
 using Catch::Matchers::Contains;
@@ -32,8 +32,8 @@ mesh::Points write_body(const test::TempDir& dir, const std::string& name, std::
   return test::write_drawn_body(dir.path(), name, seed);
 }
 
-store::ImportOptions quiet() {
-  store::ImportOptions o;
+app::ImportOptions quiet() {
+  app::ImportOptions o;
   o.progress = false;
   return o;
 }
@@ -100,7 +100,7 @@ TEST_CASE("an import takes the good rows, reports each bad one, and a rerun adds
                    "b,M,45,1.78,80,,bodies/b.ply,,,York\n"
                    "scanned,M,50,1.75,75,,,notamesh.ply,markers.csv,York\n");
   store::Connection db = store::create_database(dir / "a.bodydb");
-  const store::ImportSummary s = store::import_manifest(db, dir / "manifest.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary s = app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
   CHECK(s.imported == 2);
   CHECK(s.failed == 4);
   REQUIRE(s.failures.size() == 4);
@@ -118,11 +118,11 @@ TEST_CASE("an import takes the good rows, reports each bad one, and a rerun adds
   // Free attributes and the demographics arrive; the body comes back in template order.
   CHECK(db.scalar("SELECT count(*) FROM subjects WHERE json_extract(attributes, '$.site') = 'Leeds, UK' AND ethnicity = 'asian'") == 1);
   store::CodecCache codecs(db);
-  const mesh::Mesh back = store::subject_body(db, codecs, "a");
+  const mesh::Mesh back = app::subject_body(db, codecs, "a");
   CHECK((back.positions - a).cwiseAbs().maxCoeff() <= 1e-4);
   CHECK(back.triangles == test::makehuman().body_template().mesh.triangles);
   // Rerun: everything good is already there.
-  const store::ImportSummary again = store::import_manifest(db, dir / "manifest.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary again = app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
   CHECK(again.imported == 0);
   CHECK(again.skipped == 2);
   CHECK(again.failed == 4);
@@ -244,7 +244,7 @@ TEST_CASE("kill -9 in the middle of an import leaves a sound database, readers s
 
 TEST_CASE("merging databases whose templates differ under one name is refused", "[store][data]") {
   test::TempDir dir;
-  store::TemplateRecord t = store::makehuman_template_record(test::makehuman());
+  store::TemplateRecord t = app::makehuman_template_record(test::makehuman());
   {
     store::Connection a = store::create_database(dir / "a.bodydb");
     store::ensure_template(a, t);
@@ -272,12 +272,12 @@ TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan 
   REQUIRE(sim.code == 0);
   test::write_text(dir / "m.csv", "subject,sex,age_years,height_m,weight_kg,scan,markers\nscanned,F,33,1.65,60,scan/scan.ply,scan/markers.csv\n");
   store::Connection db = store::create_database(dir / "s.bodydb");
-  const store::ImportSummary s = store::import_manifest(db, dir / "m.csv", store::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary s = app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), quiet());
   REQUIRE(s.imported == 1);
   CHECK(db.scalar("SELECT count(*) FROM scans WHERE length(source_hash) = 16 AND vertex_count > 100000 AND json_array_length(markers) = 116") == 1);
   CHECK(db.scalar("SELECT count(*) FROM fits WHERE method = 'fit:fast' AND scan_id IS NOT NULL AND json_extract(metrics, '$.seconds') > 0") == 1);
   store::CodecCache codecs(db);
-  const mesh::Mesh fitted = store::subject_body(db, codecs, "scanned");
+  const mesh::Mesh fitted = app::subject_body(db, codecs, "scanned");
   const double mean_error = (fitted.positions - truth).rowwise().norm().mean();
   CHECK(mean_error < 0.012);  // the registration's accuracy (issue 4), not the codec's
 }

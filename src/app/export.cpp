@@ -1,10 +1,14 @@
-#include "store/export.h"
+#include "app/export.h"
 #include <cctype>
+
+#include <nlohmann/json.hpp>
 
 #include "common/errors.h"
 #include "mesh/mesh_file.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
+// The records and codecs the export reads.
+using namespace store;
 namespace {
 // A subject id becomes a file name: anything but letters, digits, '-', '_' and '.' is '_'.
 std::string file_stem(const std::string& subject) {
@@ -32,14 +36,15 @@ void export_subject(const Connection& db, const std::string& subject, const std:
   mesh::write_mesh(subject_body(db, codecs, subject), out);
 }
 
-int export_selection(const Connection& db, const std::string& where, const std::filesystem::path& dir,
-                     const std::string& extension) {
+int export_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
+                const std::string& extension) {
   if (extension != ".ply" && extension != ".obj" && extension != ".drc")
     throw_usage("unknown export format '" + extension + "' (expected .ply, .obj or .drc)");
-  // The expression is the user's own SQL over their own database, opened read-only by the CLI;
-  // prepare() refuses a second statement smuggled in after it.
-  Statement st = db.prepare("SELECT subject, fit_id, template_id FROM bodies" + (where.empty() ? std::string() : " WHERE " + where) +
-                            " ORDER BY subject_id");
+  // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
+  Statement st = db.prepare(
+      "SELECT s.external_id, f.id, f.template_id FROM json_each(?) j JOIN fits f ON f.id = j.value "
+      "JOIN subjects s ON s.id = f.subject_id ORDER BY j.key");
+  st.bind(1, nlohmann::json(fit_ids).dump());
   std::filesystem::create_directories(dir);
   CodecCache codecs(db);
   int written = 0;
@@ -49,7 +54,10 @@ int export_selection(const Connection& db, const std::string& where, const std::
                      dir / (file_stem(subject) + extension));
     ++written;
   }
+  if (written != static_cast<int>(fit_ids.size()))
+    throw Error(ErrorKind::database, db.path().string() + ": " + std::to_string(fit_ids.size() - static_cast<size_t>(written)) +
+                                         " of the selected fits are not in the database");
   return written;
 }
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

@@ -1,12 +1,14 @@
-#include "store/model_actions.h"
+#include "app/model_actions.h"
 
 #include <algorithm>
 
 #include "common/errors.h"
 #include "fit/pca_fit.h"
-#include "store/export.h"
+#include "app/export.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
+// The records, statements and codecs this use case reads and writes.
+using namespace store;
 namespace {
 fit::PcaModelView view(const model::ShapeModel& m) { return {&m.mean, &m.components, &m.variances}; }
 
@@ -118,4 +120,4 @@ fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m
   return fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine, options);
 }
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

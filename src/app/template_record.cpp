@@ -1,8 +1,10 @@
-#include "store/template_record.h"
+#include "app/template_record.h"
 
 #include "fit/poor_regions.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
+// The records, statements and codecs this use case reads and writes.
+using namespace store;
 
 TemplateRecord makehuman_template_record(body::MakeHuman& model) {
   const body::Template& t = model.body_template();
@@ -16,4 +18,4 @@ TemplateRecord makehuman_template_record(body::MakeHuman& model) {
   return r;
 }
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

@@ -13,12 +13,12 @@
 #include "store/catalogue.h"
 #include "store/sqlite.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
 
 struct ImportOptions {
   int jobs = 1;                 ///< rows read and fitted at once
   fit::FitOptions fit;          ///< for rows with a scan and markers
-  CodecOptions codec;
+  store::CodecOptions codec;
   bool progress = true;         ///< on a terminal
 };
 
@@ -37,7 +37,7 @@ struct ImportSummary {
 /// Imports every row of the manifest. `tmpl` is stored (once) and every body must be in its
 /// topology. \throw Error(input) when the manifest as a whole is unreadable; Error(database)
 /// when the database itself fails (rows already committed stay).
-ImportSummary import_manifest(Connection& db, const std::filesystem::path& manifest, TemplateRecord tmpl,
+ImportSummary import_manifest(store::Connection& db, const std::filesystem::path& manifest, store::TemplateRecord tmpl,
                               const ImportOptions& options);
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

@@ -4,11 +4,11 @@
 #include "body/makehuman.h"
 #include "store/catalogue.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
 
 /// Name under which the MakeHuman base mesh's body is stored.
 inline constexpr const char* kMakeHumanTemplateName = "makehuman-base";
 
-TemplateRecord makehuman_template_record(body::MakeHuman& model);
+store::TemplateRecord makehuman_template_record(body::MakeHuman& model);
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

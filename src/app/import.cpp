@@ -1,4 +1,4 @@
-#include "store/import.h"
+#include "app/import.h"
 
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -13,7 +13,9 @@
 #include "scan/markers.h"
 #include "store/manifest.h"
 
-namespace bodyspace::store {
+namespace bodyspace::app {
+// The records, statements and codecs this use case reads and writes.
+using namespace store;
 namespace {
 
 // What the parallel part makes of a row: the body, and the scan it came from.
@@ -178,4 +180,4 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   return summary;
 }
 
-}  // namespace bodyspace::store
+}  // namespace bodyspace::app

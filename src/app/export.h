@@ -1,0 +1,26 @@
+// Bodies out of the database as files: one subject, or every subject a selection names.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "store/catalogue.h"
+#include "store/sqlite.h"
+
+namespace bodyspace::app {
+
+/// The subject's latest fit as a mesh in its template's topology (triangles, UVs).
+/// \throw Error(database) naming the subject when it is unknown or has no fit.
+mesh::Mesh subject_body(const store::Connection& db, store::CodecCache& codecs, const std::string& subject);
+
+/// Writes the subject's latest fit; the format follows the extension (.ply, .obj, .drc).
+void export_subject(const store::Connection& db, const std::string& subject, const std::filesystem::path& out);
+
+/// Writes `<dir>/<subject><extension>` for each of these fits (a selection the query engine
+/// chose: query/selection.h). Returns how many were written.
+/// \throw Error(usage) for another extension; Error(database) for ids that are not there.
+int export_fits(const store::Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
+                const std::string& extension);
+
+}  // namespace bodyspace::app
