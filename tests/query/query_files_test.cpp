@@ -1,13 +1,17 @@
 // The data-driven query tests: tests/queries/*.test, in the spirit of SQLite's sqllogictest.
 //
 // A file is a list of records separated by blank lines; '#' lines are comments.
-//   query table|csv|json     a script (statements, dot commands); after '----', exactly
-//                            what it prints
+//   query table|csv|json [tolerance=T]
+//                            a script (statements, dot commands); after '----', exactly
+//                            what it prints, except that with a tolerance, numbers in CSV
+//                            fields may differ from those written by up to T (absolute)
 //   error                    a script that must fail; after '----', lines that must appear
 //                            in its output, in that order
 //   contains table|csv|json   a script that must succeed; after '----', lines that must
 //                            appear in its output, in that order (for query plans)
 //   statement ok             a script that must succeed (its output is not checked)
+//   statement error          a script that must fail; after an optional '----', lines that
+//                            must appear in its output, in that order
 //   files DIR                after '----', the names of the files in DIR, sorted
 //   missing PATH             PATH must not exist
 //   limits NAME=VALUE ...    reopens the session with limits (max_seconds, max_rows,
@@ -18,6 +22,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -34,6 +40,35 @@ struct Record {
   std::string directive;
   std::vector<std::string> input, expected;
 };
+
+// Whether `got` matches `want` field by field (CSV), numbers within `tolerance`.
+bool same_within(const std::string& got, const std::string& want, double tolerance) {
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out(1);
+    for (char c : line) {
+      if (c == ',') out.emplace_back();
+      else out.back() += c;
+    }
+    return out;
+  };
+  const auto g = fields(got), w = fields(want);
+  if (g.size() != w.size()) return false;
+  for (size_t i = 0; i < g.size(); ++i) {
+    if (g[i] == w[i]) continue;
+    char* end_g = nullptr;
+    char* end_w = nullptr;
+    const double a = std::strtod(g[i].c_str(), &end_g), b = std::strtod(w[i].c_str(), &end_w);
+    if (g[i].empty() || w[i].empty() || *end_g != '\0' || *end_w != '\0' || !(std::abs(a - b) <= tolerance)) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
 
 std::vector<Record> parse_records(const std::string& text) {
   std::vector<Record> out;
@@ -112,10 +147,21 @@ void run_file(const std::string& name) {
     if (kind == "query") {
       const auto got = test::run_query_script(*session, script, query::parse_output_format(arg));
       CHECK_FALSE(got.failed);
-      CHECK(got.text == joined(r.expected));
-    } else if (kind == "error" || kind == "contains") {
+      std::string option;
+      if (words >> option) {
+        REQUIRE(option.rfind("tolerance=", 0) == 0);
+        REQUIRE(arg == "csv");
+        const double tolerance = std::stod(option.substr(10));
+        const auto got_lines = lines_of(got.text);
+        INFO("got:\n" << got.text);
+        REQUIRE(got_lines.size() == r.expected.size());
+        for (size_t i = 0; i < got_lines.size(); ++i) CHECK(same_within(got_lines[i], r.expected[i], tolerance));
+      } else {
+        CHECK(got.text == joined(r.expected));
+      }
+    } else if (kind == "error" || kind == "contains" || (kind == "statement" && arg == "error")) {
       const auto got = test::run_query_script(*session, script, kind == "error" ? query::OutputFormat::csv : query::parse_output_format(arg));
-      CHECK(got.failed == (kind == "error"));
+      CHECK(got.failed == (kind != "contains"));
       std::size_t at = 0;
       for (const auto& want : r.expected) {
         INFO("expected line: " << want << "\nin:\n" << got.text);
@@ -124,6 +170,7 @@ void run_file(const std::string& name) {
         if (found != std::string::npos) at = found + want.size();
       }
     } else if (kind == "statement") {
+      if (arg != "ok") FAIL("'statement' takes ok or error, not '" << arg << "'");
       const auto got = test::run_query_script(*session, script, query::OutputFormat::csv);
       INFO(got.text);
       CHECK_FALSE(got.failed);
