@@ -18,6 +18,51 @@ ScanTarget::ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology)
       face_normals_(mesh::face_normals(moved.positions, same_topology.triangles())),
       confidence_(moved.confidence) {}
 
+void closest_points(const ScanTarget& scan, const mesh::Points& deformed, int threads, std::vector<spatial::ClosestPoint>& out) {
+  const auto n = static_cast<int>(deformed.rows());
+  out.resize(static_cast<size_t>(n));
+  parallel_for(
+      n, threads, [&](std::int64_t i, int) { out[static_cast<size_t>(i)] = scan.bvh().closest_point(deformed.row(i).transpose()); },
+      /*min_items_per_worker=*/1000);
+}
+
+std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std::vector<spatial::ClosestPoint>& closest,
+                                              const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
+                                              const CorrespondenceOptions& o, Eigen::VectorXd* weights) {
+  const auto n = static_cast<int>(closest.size());
+  std::vector<PointConstraint> out(static_cast<size_t>(n));
+  const bool has_conf = scan.confidence().size() > 0;
+  for (int i = 0; i < n; ++i) {
+    const spatial::ClosestPoint& cp = closest[static_cast<size_t>(i)];
+    PointConstraint& c = out[static_cast<size_t>(i)];
+    c.vertex[0] = i;
+    c.weight = 0;
+    if (!cp.found()) continue;
+    c.target = cp.point.transpose();
+    if (o.closest_only) {
+      c.weight = 1;
+      continue;
+    }
+    // Beyond reach, or a hole: fill from the template.
+    if (cp.distance > o.max_distance || cp.on_boundary) continue;
+    // Compatible: normals no more than 90 degrees apart.
+    if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) continue;
+    double w = 1.0;
+    if (has_conf) {
+      double conf = 0;
+      for (int k = 0; k < 3; ++k) conf += cp.barycentric(k) * scan.confidence()(scan.triangles()(cp.triangle, k));
+      w = std::clamp(conf / o.full_confidence, 0.0, 1.0);
+    }
+    if (region_factor.size()) w *= region_factor(i);
+    c.weight = w;
+  }
+  if (weights) {
+    weights->resize(n);
+    for (int i = 0; i < n; ++i) (*weights)(i) = out[static_cast<size_t>(i)].weight;
+  }
+  return out;
+}
+
 std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
                                               const mesh::Points& deformed_normals,
                                               const Eigen::VectorXd& region_factor, const CorrespondenceOptions& o,

@@ -41,6 +41,16 @@ class ScanTarget {
   Eigen::VectorXf confidence_;
 };
 
+/// The closest point of the scan to every vertex of `deformed`, with no radius: what both
+/// kinds of constraints below are made from. `out` is resized.
+void closest_points(const ScanTarget& scan, const mesh::Points& deformed, int threads, std::vector<spatial::ClosestPoint>& out);
+
+/// The constraints of closest points found by closest_points (see data_constraints): one
+/// closest-point pass then serves a frozen-weight step and the weight renewal after it.
+std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std::vector<spatial::ClosestPoint>& closest,
+                                              const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
+                                              const CorrespondenceOptions& options, Eigen::VectorXd* weights = nullptr);
+
 /// One constraint per vertex of `deformed` (vertex ids as in `deformed`), targets on the
 /// scan; `weights` receives each vertex's data weight (0 = filled from the template).
 /// `region_factor` (empty = all ones) multiplies the weights.

@@ -37,11 +37,19 @@ void StageRunner::apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* 
     }
 }
 
+const std::vector<spatial::ClosestPoint>& StageRunner::closest_at(const mesh::Points& positions) {
+  if (closest_positions_.rows() != positions.rows() || closest_positions_ != positions) {
+    closest_points(*level_.scan, positions, options_.threads, closest_points_);
+    closest_positions_ = positions;
+  }
+  return closest_points_;
+}
+
 std::vector<PointConstraint> StageRunner::correspond(const Transforms& X, Eigen::VectorXd* weights) {
   const auto t0 = now();
   const mesh::Points p = apply_transforms(level_.source, X);
   const mesh::Points n = mesh::vertex_normals(p, topo_.triangles);
-  auto cs = data_constraints(*level_.scan, p, n, topo_.region, correspondence_, weights);
+  auto cs = constraints_from(*level_.scan, closest_at(p), n, topo_.region, correspondence_, weights);
   apply_mask(cs, weights);  // masked vertices have no data term
   report_.closest_points_s += seconds_since(t0);
   return cs;
@@ -49,7 +57,7 @@ std::vector<PointConstraint> StageRunner::correspond(const Transforms& X, Eigen:
 
 std::vector<PointConstraint> StageRunner::frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen) {
   const auto t0 = now();
-  auto cs = data_constraints(*level_.scan, positions, positions, Eigen::VectorXd(), closest_, nullptr);
+  auto cs = constraints_from(*level_.scan, closest_at(positions), positions, Eigen::VectorXd(), closest_, nullptr);
   for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
   report_.closest_points_s += seconds_since(t0);
   return cs;

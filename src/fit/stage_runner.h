@@ -56,6 +56,9 @@ class StageRunner {
  private:
   std::vector<PointConstraint> correspond(const Transforms& X, Eigen::VectorXd* weights);
   std::vector<PointConstraint> frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen);
+  /// The closest points at `positions`, found once: a frozen-weight step and the weight
+  /// renewal that follows it ask for the same positions.
+  const std::vector<spatial::ClosestPoint>& closest_at(const mesh::Points& positions);
   EnergyTerms terms_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
   double energy_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
   void apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* weights) const;
@@ -72,6 +75,8 @@ class StageRunner {
   CorrespondenceOptions correspondence_;  ///< the data term's rules (rims, normals, confidence, regions)
   CorrespondenceOptions closest_;         ///< closest points alone, for the frozen-weight steps
   StageSummary report_;
+  mesh::Points closest_positions_;                 ///< where closest_ was found
+  std::vector<spatial::ClosestPoint> closest_points_;
 };
 
 }  // namespace bodyspace::fit
