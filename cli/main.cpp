@@ -76,7 +76,7 @@ int run(int argc, char** argv) {
     std::cerr << "bodyspace: error: " << e.what() << "\nRun 'bodyspace --help' for usage.\n";
     return 2;
   } catch (const Error& e) {
-    std::cerr << "bodyspace: error: " << e.what() << "\n";
+    std::cerr << "bodyspace: error: " << describe(e) << "\n";
     return exit_code(e.kind());
   } catch (const std::exception& e) {
     std::cerr << "bodyspace: error: internal: " << e.what() << "\n";

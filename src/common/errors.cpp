@@ -22,6 +22,19 @@ int exit_code(ErrorKind kind) {
   }
 }
 
+std::string caret_lines(const SourceLocation& at) {
+  std::string pad;
+  for (int i = 1; i < at.column && static_cast<std::size_t>(i - 1) < at.line_text.size(); ++i)
+    pad += at.line_text[static_cast<std::size_t>(i - 1)] == '\t' ? '\t' : ' ';
+  return "  " + at.line_text + "\n  " + pad + "^";
+}
+
+std::string describe(const Error& e) {
+  std::string out = e.what();
+  if (e.location()) out += "\n" + caret_lines(*e.location());
+  return out;
+}
+
 void throw_usage(const std::string& message) { throw Error(ErrorKind::usage, message); }
 void throw_input(const std::string& message) { throw Error(ErrorKind::input, message); }
 void throw_data(const std::string& message) { throw Error(ErrorKind::data, message); }

@@ -73,7 +73,7 @@ bool Shell::run_script(const Source& source) {
     }
     return true;
   } catch (const Error& e) {
-    err_ << "bodyspace: error: " << e.what() << "\n";
+    err_ << "bodyspace: error: " << describe(e) << "\n";
     return false;
   }
 }
@@ -141,7 +141,7 @@ void Shell::interactive(const std::filesystem::path& history) {
         if (quit_) break;
       }
     } catch (const Error& e) {
-      err_ << "error: " << e.what() << "\n";
+      err_ << "error: " << describe(e) << "\n";
     }
   }
   if (!history.empty()) write_history(history.c_str());

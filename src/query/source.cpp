@@ -20,7 +20,7 @@ Source::Position Source::position(std::size_t offset) const {
   return p;
 }
 
-std::string Source::describe(std::size_t offset, const std::string& message) const {
+SourceLocation Source::location(std::size_t offset) const {
   offset = std::min(offset, text_.size());
   const Position p = position(offset);
   std::size_t start = 0;
@@ -28,15 +28,11 @@ std::string Source::describe(std::size_t offset, const std::string& message) con
     if (const std::size_t nl = text_.rfind('\n', offset - 1); nl != std::string::npos) start = nl + 1;
   std::size_t stop = text_.find('\n', offset);
   if (stop == std::string::npos) stop = text_.size();
-  std::string line = text_.substr(start, stop - start);
-  // Tabs keep their width under the caret.
-  std::string pad;
-  for (std::size_t i = start; i < offset; ++i) pad += text_[i] == '\t' ? '\t' : ' ';
-  return name_ + ":" + std::to_string(p.line) + ":" + std::to_string(p.column) + ": " + message + "\n  " + line + "\n  " + pad + "^";
+  return {name_, offset, p.line, p.column, text_.substr(start, stop - start)};
 }
 
 void throw_at(const Source& source, std::size_t offset, const std::string& message) {
-  throw Error(ErrorKind::query, source.describe(offset, message));
+  throw Error(ErrorKind::query, message, source.location(offset));
 }
 
 }  // namespace bodyspace::query

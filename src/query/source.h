@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include "common/errors.h"
+
 namespace bodyspace::query {
 
 class Source {
@@ -17,14 +19,14 @@ class Source {
     int line = 1, column = 1;  ///< 1-based; columns count bytes
   };
   Position position(std::size_t offset) const;
-  /// "NAME:LINE:COL: message", then the line and a caret under the column.
-  std::string describe(std::size_t offset, const std::string& message) const;
+  /// The offset's place as an error carries it: name, line, column and the line's text.
+  SourceLocation location(std::size_t offset) const;
 
  private:
   std::string text_, name_;
 };
 
-/// Error(query) with Source::describe's text.
+/// Error(query) with the message and Source::location(offset).
 [[noreturn]] void throw_at(const Source& source, std::size_t offset, const std::string& message);
 
 }  // namespace bodyspace::query
