@@ -40,17 +40,38 @@ class Staging {
   bool created_target_ = false, done_ = false;
 };
 
+// EXPORT, planned: the rows' query compiled.
+class ExportPlan : public Plan {
+ public:
+  ExportPlan(Session::Impl& s, const ExportBodies& e, const Source& src, std::size_t at)
+      : s_(s), e_(e), src_(src), at_(at), rows_(s.query_plan(e.select, src, at)) {}
+
+  std::vector<std::string> describe() const override {
+    std::vector<std::string> rows = {"rows of: " + e_.select.sql().substr(e_.select.sql().find_first_not_of(" \t\n"))};
+    rows.insert(rows.end(), rows_.begin(), rows_.end());
+    rows.push_back("write one ." + e_.format + " file a row into " + e_.folder +
+                   (e_.overwrite ? ", replacing files of the same names" : ", refusing to overwrite files"));
+    return rows;
+  }
+
+  void execute(ResultSink& sink) override { s_.export_bodies(e_, src_, at_, sink); }
+
+ private:
+  Session::Impl& s_;
+  const ExportBodies& e_;
+  const Source& src_;
+  std::size_t at_;
+  std::vector<std::string> rows_;  ///< SQLite's plan of the rows' query
+};
+
 }  // namespace
 
-void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink, bool explain_only) {
+std::unique_ptr<Plan> plan_export(Session::Impl& s, const ExportBodies& e, const Source& src, std::size_t at) {
+  return std::make_unique<ExportPlan>(s, e, src, at);
+}
+
+void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink) {
   const std::filesystem::path folder = context.resolve(e.folder);
-  if (explain_only) {
-    std::vector<std::vector<std::string>> rows = {{"rows of: " + e.select.sql().substr(e.select.sql().find_first_not_of(" \t\n"))}};
-    for (auto& r : query_plan(e.select, src, at)) rows.push_back(std::move(r));
-    rows.push_back({"write one ." + e.format + " file a row into " + e.folder +
-                    (e.overwrite ? ", replacing files of the same names" : ", refusing to overwrite files")});
-    return emit_plan(sink, rows);
-  }
   Stmt st = prepare(e.select, src, at);
   const auto cols = column_names(st.get());
   auto index_of = [&](const char* name) {

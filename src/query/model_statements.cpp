@@ -50,26 +50,86 @@ SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std
   return w;
 }
 
-void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink,
-                                 bool explain_only) {
-  bool has_fit_id = false;
-  const SqlText members = member_query(c, src, at, has_fit_id);
-  const bool exists = model_exists(c.name);
-  if (explain_only) {
-    std::vector<std::vector<std::string>> rows = {{"read the members: " + c.select_text}};
-    for (auto& r : query_plan(members, src, at)) rows.push_back(std::move(r));
-    rows.push_back({"PCA of their bodies: " + spec_of(c).pca_description() + " (Gram matrix by BLAS, eigenpairs by Spectra)"});
-    if (!c.features.empty()) {
+namespace {
+
+// CREATE MODEL, planned: the members' query compiled, whether the name is taken.
+class CreateModelPlan : public Plan {
+ public:
+  CreateModelPlan(Session::Impl& s, const CreateModel& c, const Source& src, std::size_t at)
+      : s_(s), c_(c), src_(src), at_(at), members_(s.member_query(c, src, at, has_fit_id_)), exists_(s.model_exists(c.name)) {}
+
+  std::vector<std::string> describe() const override {
+    std::vector<std::string> rows = {"read the members: " + c_.select_text};
+    for (auto& r : s_.query_plan(members_, src_, at_)) rows.push_back(std::move(r));
+    rows.push_back("PCA of their bodies: " + spec_of(c_).pca_description() + " (Gram matrix by BLAS, eigenpairs by Spectra)");
+    if (!c_.features.empty()) {
       std::string list;
-      for (const auto& f : c.features) list += (list.empty() ? "" : ", ") + f.text;
-      rows.push_back({"feature map: PCA weights from (" + list + ") by least squares"});
+      for (const auto& f : c_.features) list += (list.empty() ? "" : ", ") + f.text;
+      rows.push_back("feature map: PCA weights from (" + list + ") by least squares");
     }
-    rows.push_back({exists ? (c.or_replace      ? "replace the model '" + c.name + "' in one transaction"
-                              : c.if_not_exists ? "nothing: a model '" + c.name + "' exists"
-                                                : "fail: a model '" + c.name + "' exists")
-                           : "store the model '" + c.name + "' in one transaction"});
-    return emit_plan(sink, rows);
+    rows.push_back(exists_ ? (c_.or_replace      ? "replace the model '" + c_.name + "' in one transaction"
+                              : c_.if_not_exists ? "nothing: a model '" + c_.name + "' exists"
+                                                 : "fail: a model '" + c_.name + "' exists")
+                           : "store the model '" + c_.name + "' in one transaction");
+    return rows;
   }
+
+  void execute(ResultSink& sink) override { s_.create_model(c_, src_, at_, members_, has_fit_id_, exists_, sink); }
+
+ private:
+  Session::Impl& s_;
+  const CreateModel& c_;
+  const Source& src_;
+  std::size_t at_;
+  bool has_fit_id_ = false;
+  SqlText members_;
+  bool exists_;
+};
+
+// DROP MODEL, planned: whether there is such a model (none, without IF EXISTS, is an error now).
+class DropModelPlan : public Plan {
+ public:
+  DropModelPlan(Session::Impl& s, const DropModel& d, const Source& src) : s_(s), d_(d), exists_(s.model_exists(d.name)) {
+    if (!exists_ && !d.if_exists) {
+      std::string names;
+      for (const auto& m : store::list_models(s.db)) names += (names.empty() ? "" : ", ") + m.name;
+      throw_at(src, d.name_at, "no model named '" + d.name + "'" + (names.empty() ? "" : " (models: " + names + ")"));
+    }
+  }
+
+  std::vector<std::string> describe() const override {
+    return {exists_ ? "delete the model '" + d_.name + "' in one transaction" : "nothing: there is no model '" + d_.name + "'"};
+  }
+
+  void execute(ResultSink& sink) override {
+    if (exists_) {
+      store::Connection writer = store::open_database(s_.db.path(), true);
+      store::Transaction tx(writer);
+      store::drop_model(writer, d_.name);
+      tx.commit();
+      s_.context.forget_models();
+    }
+    emit(sink, {"model", "dropped"}, {{d_.name, std::int64_t{exists_ ? 1 : 0}}});
+  }
+
+ private:
+  Session::Impl& s_;
+  const DropModel& d_;
+  bool exists_;
+};
+
+}  // namespace
+
+std::unique_ptr<Plan> plan_create_model(Session::Impl& s, const CreateModel& c, const Source& src, std::size_t at) {
+  return std::make_unique<CreateModelPlan>(s, c, src, at);
+}
+
+std::unique_ptr<Plan> plan_drop_model(Session::Impl& s, const DropModel& d, const Source& src) {
+  return std::make_unique<DropModelPlan>(s, d, src);
+}
+
+void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, const SqlText& members, bool has_fit_id,
+                                 bool exists, ResultSink& sink) {
   if (exists && c.if_not_exists) return emit(sink, {"model", "created"}, {{c.name, std::int64_t{0}}});
   if (exists && !c.or_replace)
     throw_at(src, c.name_at,
@@ -133,26 +193,6 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   emit(sink, {"model", "bodies", "components", "variance_explained"},
        {{c.name, static_cast<std::int64_t>(count), static_cast<std::int64_t>(built.components),
          std::round(built.variance_explained * 1e4) / 1e4}});
-}
-
-void Session::Impl::drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only) {
-  const bool exists = model_exists(d.name);
-  if (!exists && !d.if_exists) {
-    std::string names;
-    for (const auto& s : store::list_models(db)) names += (names.empty() ? "" : ", ") + s.name;
-    throw_at(src, d.name_at, "no model named '" + d.name + "'" + (names.empty() ? "" : " (models: " + names + ")"));
-  }
-  if (explain_only)
-    return emit_plan(sink, {{exists ? "delete the model '" + d.name + "' in one transaction"
-                                    : "nothing: there is no model '" + d.name + "'"}});
-  if (exists) {
-    store::Connection writer = store::open_database(db.path(), true);
-    store::Transaction tx(writer);
-    store::drop_model(writer, d.name);
-    tx.commit();
-    context.forget_models();
-  }
-  emit(sink, {"model", "dropped"}, {{d.name, std::int64_t{exists ? 1 : 0}}});
 }
 
 }  // namespace bodyspace::query

@@ -11,29 +11,23 @@ Session::~Session() = default;
 const std::filesystem::path& Session::path() const { return impl_->db.path(); }
 const SessionOptions& Session::options() const { return impl_->options; }
 
+// Parse -> plan -> execute: EXPLAIN is the plan described instead of executed.
 void Session::run(const Source& source, std::size_t begin, std::size_t end, ResultSink& sink) {
   const ParsedStatement ps = parse_statement(source, begin, end);
   impl_->start_clock();
-  if (ps.explain) return impl_->explain(ps, source, sink);
-  switch (ps.kind) {
-    case ParsedStatement::sql: return impl_->run_sql(ps.text, source, ps.begin, sink);
-    case ParsedStatement::create_model: return impl_->create_model(ps.create, source, ps.begin, sink, false);
-    case ParsedStatement::drop_model: return impl_->drop_model(ps.drop, source, sink, false);
-    case ParsedStatement::export_bodies: return impl_->export_bodies(ps.exported, source, ps.begin, sink, false);
-  }
+  const std::unique_ptr<Plan> plan = impl_->plan(ps, source);
+  if (ps.explain) return emit_plan(sink, plan->describe());
+  plan->execute(sink);
 }
 
-void Session::Impl::explain(const ParsedStatement& ps, const Source& src, ResultSink& sink) {
+std::unique_ptr<Plan> Session::Impl::plan(const ParsedStatement& ps, const Source& src) {
   switch (ps.kind) {
-    case ParsedStatement::sql: {
-      std::vector<std::vector<std::string>> rows = {{"SQL: " + ps.text.sql().substr(ps.text.sql().find_first_not_of(" \t\n"))}};
-      for (auto& r : query_plan(ps.text, src, ps.begin)) rows.push_back(std::move(r));
-      return emit_plan(sink, rows);
-    }
-    case ParsedStatement::create_model: return create_model(ps.create, src, ps.begin, sink, true);
-    case ParsedStatement::drop_model: return drop_model(ps.drop, src, sink, true);
-    case ParsedStatement::export_bodies: return export_bodies(ps.exported, src, ps.begin, sink, true);
+    case ParsedStatement::sql: return plan_select(*this, ps.text, src, ps.begin);
+    case ParsedStatement::create_model: return plan_create_model(*this, ps.create, src, ps.begin);
+    case ParsedStatement::drop_model: return plan_drop_model(*this, ps.drop, src);
+    case ParsedStatement::export_bodies: return plan_export(*this, ps.exported, src, ps.begin);
   }
+  throw_internal("a statement of no known kind");
 }
 
 std::string Session::schema(const std::string& name) const {

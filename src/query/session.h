@@ -63,8 +63,11 @@ class Session {
   /// Tables and views of the catalogue, and the table functions.
   std::vector<std::string> tables() const;
 
- private:
+  /// The engine's inside (session_impl.h), named here so that the plans of each kind of
+  /// statement (plan.h) can be written in files of their own.
   struct Impl;
+
+ private:
   std::unique_ptr<Impl> impl_;
 };
 

@@ -15,6 +15,7 @@
 #include "query/body_context.h"
 #include "query/functions.h"
 #include "query/model_tables.h"
+#include "query/plan.h"
 #include "query/session.h"
 #include "store/database.h"
 
@@ -75,10 +76,10 @@ inline void emit(ResultSink& sink, const std::vector<std::string>& columns, cons
   sink.end();
 }
 
-// A plan: one text column, a line a row.
-inline void emit_plan(ResultSink& sink, const std::vector<std::vector<std::string>>& lines) {
+// A plan as EXPLAIN's result: one text column, a line a row.
+inline void emit_plan(ResultSink& sink, const std::vector<std::string>& lines) {
   std::vector<std::vector<Value>> rows;
-  for (const auto& l : lines) rows.push_back({l.at(0)});
+  for (const auto& l : lines) rows.push_back({l});
   emit(sink, {"plan"}, rows);
 }
 
@@ -256,7 +257,8 @@ struct Session::Impl {
     sink.end();
   }
 
-  std::vector<std::vector<std::string>> query_plan(const SqlText& sql, const Source& src, std::size_t at) {
+  // SQLite's plan of a statement, a line a step, indented by depth.
+  std::vector<std::string> query_plan(const SqlText& sql, const Source& src, std::size_t at) {
     Stmt st = prepare(sql, src, at);  // checks it first
     SqlText explain;
     explain.append("EXPLAIN QUERY PLAN ", at, false);
@@ -264,22 +266,32 @@ struct Session::Impl {
     sqlite3_stmt* raw = nullptr;
     if (sqlite3_prepare_v2(db.handle(), explain.sql().c_str(), -1, &raw, nullptr) != SQLITE_OK) throw_at(src, at, sqlite3_errmsg(db.handle()));
     Stmt plan(raw);
-    std::vector<std::vector<std::string>> rows;
+    std::vector<std::string> rows;
     std::map<int, int> depth;
     while (step(plan.get(), src, at)) {
       const int id = sqlite3_column_int(plan.get(), 0), parent = sqlite3_column_int(plan.get(), 1);
       depth[id] = depth.count(parent) ? depth[parent] + 1 : 1;
-      rows.push_back({std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.get(), 3))});
+      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.get(), 3)));
     }
     return rows;
   }
 
-  void explain(const ParsedStatement& ps, const Source& src, ResultSink& sink);
-  void create_model(const CreateModel& c, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
-  void drop_model(const DropModel& d, const Source& src, ResultSink& sink, bool explain_only);
-  void export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink, bool explain_only);
   bool model_exists(const std::string& name) { return app::model_exists(db, name); }
+  /// CREATE MODEL's execution (model_statements.cpp), from what its plan found.
+  void create_model(const CreateModel& c, const Source& src, std::size_t at, const SqlText& members, bool has_fit_id,
+                    bool exists, ResultSink& sink);
+  /// EXPORT's execution (export_bodies.cpp).
+  void export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink);
   SqlText member_query(const CreateModel& c, const Source& src, std::size_t at, bool& has_fit_id);
+
+  /// The statement planned (plan.h): one kind of plan a kind of statement, each in its file
+  /// (plan_select.cpp, model_statements.cpp, export_bodies.cpp).
+  std::unique_ptr<Plan> plan(const ParsedStatement& ps, const Source& src);
 };
+
+std::unique_ptr<Plan> plan_select(Session::Impl& s, const SqlText& sql, const Source& src, std::size_t at);
+std::unique_ptr<Plan> plan_create_model(Session::Impl& s, const CreateModel& c, const Source& src, std::size_t at);
+std::unique_ptr<Plan> plan_drop_model(Session::Impl& s, const DropModel& d, const Source& src);
+std::unique_ptr<Plan> plan_export(Session::Impl& s, const ExportBodies& e, const Source& src, std::size_t at);
 
 }  // namespace bodyspace::query
