@@ -73,7 +73,7 @@ std::unique_ptr<Plan> plan_export(Session::Impl& s, const ExportBodies& e, const
 void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std::size_t at, ResultSink& sink) {
   const std::filesystem::path folder = context.resolve(e.folder);
   Stmt st = prepare(e.select, src, at);
-  const auto cols = column_names(st.get());
+  const auto cols = column_names(st.handle());
   auto index_of = [&](const char* name) {
     const auto it = std::find(cols.begin(), cols.end(), name);
     return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
@@ -86,11 +86,11 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
   std::vector<std::string> files;
   std::set<std::string> seen;
   std::int64_t row = 0;
-  while (step(st.get(), src, at)) {
+  while (step(st.handle(), src, at)) {
     ++row;
     std::string name;
-    if (name_col >= 0 && sqlite3_column_type(st.get(), name_col) != SQLITE_NULL) {
-      name = reinterpret_cast<const char*>(sqlite3_column_text(st.get(), name_col));
+    if (name_col >= 0 && sqlite3_column_type(st.handle(), name_col) != SQLITE_NULL) {
+      name = reinterpret_cast<const char*>(sqlite3_column_text(st.handle(), name_col));
     } else {
       char buf[32];
       std::snprintf(buf, sizeof buf, "body_%05lld", static_cast<long long>(row));
@@ -103,15 +103,15 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
     if (!seen.insert(file).second) throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + ": the name '" + name + "' comes twice");
     if (!e.overwrite && std::filesystem::exists(folder / file))
       throw_at(src, e.folder_at, "EXPORT: " + (folder / file).string() + " exists (add OVERWRITE to replace it)");
-    if (sqlite3_column_type(st.get(), mesh_col) != SQLITE_BLOB) throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + " has no mesh");
-    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.get(), mesh_col)),
-                             static_cast<std::size_t>(sqlite3_column_bytes(st.get(), mesh_col)));
+    if (sqlite3_column_type(st.handle(), mesh_col) != SQLITE_BLOB) throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + " has no mesh");
+    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.handle(), mesh_col)),
+                             static_cast<std::size_t>(sqlite3_column_bytes(st.handle(), mesh_col)));
     MeshHeader h;
     const mesh::Points& p = context.positions(v, "EXPORT: the mesh of row " + std::to_string(row), &h);
     mesh::write_mesh(store::template_mesh(context.template_record(h.template_id), p), staging.dir() / file);
     files.push_back(file);
   }
-  st.reset();
+  st.finalize();  // the read is over: release its lock before anything is written
   for (const auto& f : files)
     if (!e.overwrite && std::filesystem::exists(folder / f)) throw_at(src, e.folder_at, "EXPORT: " + (folder / f).string() + " exists (add OVERWRITE to replace it)");
   for (const auto& f : files) std::filesystem::rename(staging.dir() / f, folder / f);

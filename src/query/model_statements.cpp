@@ -31,7 +31,7 @@ app::ModelSpec spec_of(const CreateModel& c) {
 SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std::size_t at, bool& has_fit_id) {
   // The selection alone first: it must give a mesh column (and, from bodies, fit_id).
   Stmt inner = prepare(c.select, src, at);
-  const auto cols = column_names(inner.get());
+  const auto cols = column_names(inner.handle());
   const bool has_mesh = std::find(cols.begin(), cols.end(), "mesh") != cols.end();
   has_fit_id = std::find(cols.begin(), cols.end(), "fit_id") != cols.end();
   if (!has_mesh)
@@ -141,12 +141,12 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   std::vector<double> features;
   const int f = static_cast<int>(c.features.size());
   std::int64_t vertices = 0;
-  while (step(st.get(), src, at)) {
+  while (step(st.handle(), src, at)) {
     const std::size_t row = meshes.size() + 1;
-    if (sqlite3_column_type(st.get(), 0) != SQLITE_BLOB)
+    if (sqlite3_column_type(st.handle(), 0) != SQLITE_BLOB)
       throw_at(src, c.select.source_begin(), "CREATE MODEL: row " + std::to_string(row) + " has no mesh");
-    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.get(), 0)),
-                             static_cast<std::size_t>(sqlite3_column_bytes(st.get(), 0)));
+    const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.handle(), 0)),
+                             static_cast<std::size_t>(sqlite3_column_bytes(st.handle(), 0)));
     const MeshHeader h = read_mesh_header(v, "CREATE MODEL: the mesh of row " + std::to_string(row));
     if (meshes.empty()) {
       input.template_id = h.template_id;
@@ -157,16 +157,16 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
     if (h.vertex_count != static_cast<std::uint32_t>(vertices))
       throw_at(src, c.select.source_begin(), "CREATE MODEL: the mesh of row " + std::to_string(row) + " has the wrong number of vertices");
     meshes.emplace_back(v);
-    if (has_fit_id) input.fit_ids.push_back(sqlite3_column_int64(st.get(), 1));
+    if (has_fit_id) input.fit_ids.push_back(sqlite3_column_int64(st.handle(), 1));
     for (int j = 0; j < f; ++j) {
-      if (sqlite3_column_type(st.get(), 2 + j) == SQLITE_NULL)
+      if (sqlite3_column_type(st.handle(), 2 + j) == SQLITE_NULL)
         throw_at(src, c.features[static_cast<std::size_t>(j)].sql.source_begin(),
                  "CREATE MODEL: the feature " + c.features[static_cast<std::size_t>(j)].text + " is NULL in row " +
                      std::to_string(row));
-      features.push_back(sqlite3_column_double(st.get(), 2 + j));
+      features.push_back(sqlite3_column_double(st.handle(), 2 + j));
     }
   }
-  st.reset();
+  st.finalize();  // the read is over: release its lock before anything is written
   if (meshes.size() < 2)
     throw_at(src, c.select.source_begin(),
              "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");

@@ -24,10 +24,9 @@ namespace detail {
 
 using Clock = std::chrono::steady_clock;
 
-struct Finalizer {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, Finalizer>;
+// The engine's statements are the store's (one wrapper), compiled here with the engine's own
+// checks (offsets, one statement, read-only).
+using Stmt = store::Statement;
 
 inline std::vector<std::string> column_names(sqlite3_stmt* s) {
   std::vector<std::string> out;
@@ -195,7 +194,7 @@ struct Session::Impl {
     const char* tail = nullptr;
     denied.clear();
     const int rc = sqlite3_prepare_v2(db.handle(), sql.sql().c_str(), static_cast<int>(sql.sql().size()), &raw, &tail);
-    Stmt st(raw);
+    Stmt st(db, raw);
     if (rc != SQLITE_OK) {
       const int off = sqlite3_error_offset(db.handle());
       std::size_t at = off >= 0 ? sql.source_offset(static_cast<std::size_t>(off)) : statement_at;
@@ -207,11 +206,11 @@ struct Session::Impl {
       }
       throw_at(src, at, message);
     }
-    if (!st) throw_at(src, statement_at, "an empty statement");
+    if (!st.handle()) throw_at(src, statement_at, "an empty statement");
     for (const char* p = tail; p && *p; ++p)
       if (!std::isspace(static_cast<unsigned char>(*p)))
         throw_at(src, sql.source_offset(static_cast<std::size_t>(tail - sql.sql().c_str())), "only one statement at a time");
-    if (!sqlite3_stmt_readonly(st.get())) throw_at(src, statement_at, "only statements that read run here");
+    if (!sqlite3_stmt_readonly(st.handle())) throw_at(src, statement_at, "only statements that read run here");
     return st;
   }
 
@@ -246,14 +245,14 @@ struct Session::Impl {
     bool begun = false;
     std::vector<Cell> cells;
     std::int64_t rows = 0;
-    while (step(st.get(), src, at)) {
-      if (!begun) sink.begin(column_names(st.get())), begun = true;
+    while (step(st.handle(), src, at)) {
+      if (!begun) sink.begin(column_names(st.handle())), begun = true;
       if (options.max_rows > 0 && ++rows > options.max_rows)
         throw_at(src, at, "the result has more than " + std::to_string(options.max_rows) + " rows (--max-rows)");
-      read_cells(st.get(), cells);
+      read_cells(st.handle(), cells);
       sink.row(cells);
     }
-    if (!begun) sink.begin(column_names(st.get()));
+    if (!begun) sink.begin(column_names(st.handle()));
     sink.end();
   }
 
@@ -265,13 +264,13 @@ struct Session::Impl {
     explain.append(sql);
     sqlite3_stmt* raw = nullptr;
     if (sqlite3_prepare_v2(db.handle(), explain.sql().c_str(), -1, &raw, nullptr) != SQLITE_OK) throw_at(src, at, sqlite3_errmsg(db.handle()));
-    Stmt plan(raw);
+    Stmt plan(db, raw);
     std::vector<std::string> rows;
     std::map<int, int> depth;
-    while (step(plan.get(), src, at)) {
-      const int id = sqlite3_column_int(plan.get(), 0), parent = sqlite3_column_int(plan.get(), 1);
+    while (step(plan.handle(), src, at)) {
+      const int id = sqlite3_column_int(plan.handle(), 0), parent = sqlite3_column_int(plan.handle(), 1);
       depth[id] = depth.count(parent) ? depth[parent] + 1 : 1;
-      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.get(), 3)));
+      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.handle(), 3)));
     }
     return rows;
   }

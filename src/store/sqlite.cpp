@@ -141,6 +141,11 @@ void Statement::run(std::string_view doing) {
   }
 }
 
+void Statement::finalize() {
+  if (stmt_) sqlite3_finalize(stmt_);
+  stmt_ = nullptr;
+}
+
 void Statement::reset() {
   sqlite3_reset(stmt_);
   sqlite3_clear_bindings(stmt_);

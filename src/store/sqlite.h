@@ -57,8 +57,11 @@ class Connection {
   bool read_only_ = false;
 };
 
+/// A compiled statement, finalised when it goes (the one SQLite statement type of the project:
+/// the query engine adopts the statements it compiles itself into it).
 class Statement {
  public:
+  /// Adopts `stmt` (may be null: an empty statement).
   Statement(const Connection& connection, sqlite3_stmt* stmt) : connection_(&connection), stmt_(stmt) {}
   ~Statement();
   Statement(Statement&& other) noexcept : connection_(other.connection_), stmt_(other.stmt_) { other.stmt_ = nullptr; }
@@ -83,6 +86,9 @@ class Statement {
   /// Runs to completion (for statements without results).
   void run(std::string_view doing = {});
   void reset();
+  /// Finalises now (a read statement's lock released before a write, say); the object is then empty.
+  void finalize();
+  sqlite3_stmt* handle() const { return stmt_; }
 
   int columns() const;
   std::string column_name(int i) const;
