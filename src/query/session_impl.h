@@ -1,5 +1,7 @@
-// The inside of a query session, shared by the files that run its kinds of statement
-// (session.cpp: SQL and EXPLAIN; model_statements.cpp; export_bodies.cpp).
+// The inside of a query session, shared by the files that plan and run its kinds of
+// statement (plan_select.cpp, model_statements.cpp, export_bodies.cpp): the connection with the
+// body functions and table functions, the sandbox (sandbox.h), compiling and stepping with
+// errors that point into the source, and the result rows a statement makes itself.
 #pragma once
 #include <chrono>
 #include <cstring>
@@ -16,6 +18,7 @@
 #include "query/functions.h"
 #include "query/model_tables.h"
 #include "query/plan.h"
+#include "query/sandbox.h"
 #include "query/session.h"
 #include "store/database.h"
 
@@ -82,11 +85,6 @@ inline void emit_plan(ResultSink& sink, const std::vector<std::string>& lines) {
   emit(sink, {"plan"}, rows);
 }
 
-inline const char* const kReadablePragmas[] = {"table_info", "table_xinfo", "table_list", "index_list", "index_info", "index_xinfo",
-                                         "foreign_key_list", "user_version", "application_id", "schema_version", "page_count",
-                                         "page_size", "freelist_count", "encoding", "collation_list", "function_list",
-                                         "module_list", "pragma_list", "compile_options", "database_list", "data_version"};
-
 }  // namespace detail
 
 using namespace detail;
@@ -96,15 +94,13 @@ struct Session::Impl {
   store::Connection db;
   BodyContext context;
   std::vector<std::unique_ptr<TableFunction>> tables;
-  std::string denied;  // why the authorizer refused, for the error message
-  Clock::time_point deadline{};
-  bool limited = false, timed_out = false;
+  std::unique_ptr<Sandbox> sandbox;  // installed once the session's own objects are made
 
   Impl(const std::filesystem::path& path, SessionOptions o)
       : options(std::move(o)), db(store::open_database(path, false)), context(db) {
     context.base_dir = options.base_dir;
     context.max_synthesize = options.max_synthesize;
-    context.cancelled = [this] { return past_deadline(); };
+    context.cancelled = [this] { return sandbox->past_deadline(); };
     sqlite3* h = db.handle();
     sqlite3_limit(h, SQLITE_LIMIT_ATTACHED, 0);
     sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
@@ -119,8 +115,7 @@ struct Session::Impl {
     db.exec("CREATE TEMP VIEW bodies AS SELECT b.*, _stored_mesh(b.template_id, f.positions) AS mesh "
             "FROM main.bodies b JOIN main.fits f ON f.id = b.fit_id",
             "adding the mesh column");
-    sqlite3_set_authorizer(h, &authorize, this);
-    sqlite3_progress_handler(h, 10000, &progress, this);
+    sandbox = std::make_unique<Sandbox>(h, options.max_seconds);
   }
 
   static void stored_mesh(sqlite3_context* ctx, int, sqlite3_value** argv) {
@@ -139,67 +134,20 @@ struct Session::Impl {
     }
   }
 
-  static int authorize(void* user, int action, const char* a, const char* b, const char*, const char*) {
-    auto* self = static_cast<Impl*>(user);
-    switch (action) {
-      case SQLITE_SELECT:
-      case SQLITE_READ:
-      case SQLITE_RECURSIVE:
-        return SQLITE_OK;
-      case SQLITE_FUNCTION:
-        if (b && std::strcmp(b, "load_extension") == 0) {
-          self->denied = "load_extension() is not allowed";
-          return SQLITE_DENY;
-        }
-        return SQLITE_OK;
-      case SQLITE_PRAGMA: {
-        const std::string name = a ? a : "";
-        for (const char* p : kReadablePragmas)
-          if (name == p && (!b || std::strstr(name.c_str(), "info") || std::strstr(name.c_str(), "list"))) return SQLITE_OK;
-        self->denied = "PRAGMA " + name + (b ? " with a value" : "") + " is not allowed (pragmas that read are: table_info, index_list, user_version, ...)";
-        return SQLITE_DENY;
-      }
-      case SQLITE_ATTACH:
-      case SQLITE_DETACH:
-        self->denied = "ATTACH and DETACH are not allowed: a session queries one database";
-        return SQLITE_DENY;
-      default:
-        // SQLite compiles the declaration of every table function it connects (json_each,
-        // pragma_table_info, synthesize, ...) under the authorizer too, as an UPDATE of the
-        // schema table; it writes nothing (the connection is read-only, and defensive).
-        if (action == SQLITE_UPDATE && a && (std::strcmp(a, "sqlite_master") == 0 || std::strcmp(a, "sqlite_temp_master") == 0))
-          return SQLITE_OK;
-        self->denied =
-            "statements that change the database are not allowed here (only SELECT, and CREATE MODEL, DROP MODEL, EXPORT); "
-            "bodies enter with `bodyspace import`";
-        return SQLITE_DENY;
-    }
-  }
-
-  bool past_deadline() {
-    if (limited && Clock::now() > deadline) timed_out = true;
-    return timed_out;
-  }
-  static int progress(void* user) { return static_cast<Impl*>(user)->past_deadline() ? 1 : 0; }
-
-  void start_clock() {
-    timed_out = false;
-    limited = options.max_seconds > 0;
-    if (limited) deadline = Clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(options.max_seconds * 1e6));
-  }
+  void start_clock() { sandbox->start_statement(); }
 
   // Compiles one statement. Errors point into the source through the SQL's map.
   Stmt prepare(const SqlText& sql, const Source& src, std::size_t statement_at) {
     sqlite3_stmt* raw = nullptr;
     const char* tail = nullptr;
-    denied.clear();
+    sandbox->clear_denied();
     const int rc = sqlite3_prepare_v2(db.handle(), sql.sql().c_str(), static_cast<int>(sql.sql().size()), &raw, &tail);
     Stmt st(db, raw);
     if (rc != SQLITE_OK) {
       const int off = sqlite3_error_offset(db.handle());
       std::size_t at = off >= 0 ? sql.source_offset(static_cast<std::size_t>(off)) : statement_at;
       if (off < 0) at = guess_offset(sql, sqlite3_errmsg(db.handle()), statement_at);
-      std::string message = !denied.empty() ? denied : sqlite3_errmsg(db.handle());
+      std::string message = !sandbox->denied().empty() ? sandbox->denied() : sqlite3_errmsg(db.handle());
       if (message == "incomplete input") {
         // SQLite reached the end still expecting more: point there.
         throw_at(src, sql.source_offset(sql.sql().size() - 1) + 1, "the statement ends too early (incomplete input)");
@@ -233,7 +181,7 @@ struct Session::Impl {
     const int rc = sqlite3_step(st);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    if (timed_out || rc == SQLITE_INTERRUPT)
+    if (sandbox->timed_out() || rc == SQLITE_INTERRUPT)
       throw_at(src, statement_at, "the statement ran past its time limit of " + fixed(options.max_seconds, 0) + " s (--max-seconds)");
     throw_at(src, statement_at, sqlite3_errmsg(db.handle()));
   }
