@@ -64,45 +64,11 @@ std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std:
 }
 
 std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
-                                              const mesh::Points& deformed_normals,
-                                              const Eigen::VectorXd& region_factor, const CorrespondenceOptions& o,
-                                              Eigen::VectorXd* weights) {
-  const auto n = static_cast<int>(deformed.rows());
-  std::vector<PointConstraint> out(static_cast<size_t>(n));
-  const bool has_conf = scan.confidence().size() > 0;
-  parallel_for(
-      n, o.threads,
-      [&](std::int64_t item, int) {
-        const auto i = static_cast<int>(item);
-        PointConstraint& c = out[static_cast<size_t>(i)];
-        c.vertex[0] = i;
-        c.weight = 0;
-        const auto cp = scan.bvh().closest_point(
-            deformed.row(i).transpose(), o.closest_only ? std::numeric_limits<double>::infinity() : o.max_distance);
-        if (o.closest_only && cp.found()) {
-          c.weight = 1;
-          c.target = cp.point.transpose();
-          return;
-        }
-        if (!cp.found() || cp.on_boundary) return;  // beyond reach, or a hole: fill from the template
-        // Compatible: normals no more than 90 degrees apart.
-        if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) return;
-        double w = 1.0;
-        if (has_conf) {
-          double conf = 0;
-          for (int k = 0; k < 3; ++k) conf += cp.barycentric(k) * scan.confidence()(scan.triangles()(cp.triangle, k));
-          w = std::clamp(conf / o.full_confidence, 0.0, 1.0);
-        }
-        if (region_factor.size()) w *= region_factor(i);
-        c.weight = w;
-        c.target = cp.point.transpose();
-      },
-      /*min_items_per_worker=*/1000);
-  if (weights) {
-    weights->resize(n);
-    for (int i = 0; i < n; ++i) (*weights)(i) = out[static_cast<size_t>(i)].weight;
-  }
-  return out;
+                                              const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
+                                              const CorrespondenceOptions& o, Eigen::VectorXd* weights) {
+  std::vector<spatial::ClosestPoint> closest;
+  closest_points(scan, deformed, o.threads, closest);
+  return constraints_from(scan, closest, deformed_normals, region_factor, o, weights);
 }
 
 }  // namespace bodyspace::fit
