@@ -1,11 +1,11 @@
 // bodyspace export DB (--subject ID --out FILE | --where EXPR --out DIR [--format ply|obj|drc])
 #include <iostream>
 
+#include "app/export.h"
 #include "common/errors.h"
 #include "context.h"
-#include "store/database.h"
-#include "app/export.h"
 #include "query/selection.h"
+#include "store/database.h"
 #include "transfer/gltf_export.h"
 
 namespace bodyspace::cli {
@@ -15,10 +15,14 @@ void attach_export(CLI::App& sub, Context& ctx) {
   static bool all = false;
   sub.add_option("DB", path, "The database")->required();
   sub.add_option("--subject", subject, "One subject (its id as imported); --out is then a file (.ply, .obj, .drc)");
-  sub.add_option("--where", where, "An SQL condition over the bodies view (e.g. \"sex = 'F' AND height_m > 1.7\"); --out is a folder");
+  sub.add_option("--where", where,
+                 "An SQL condition over the bodies view (e.g. \"sex = 'F' AND height_m > 1.7\"); --out is a folder");
   sub.add_flag("--all", all, "Every subject; --out is a folder");
-  sub.add_option("--format", format, "File format for a selection")->check(CLI::IsMember({"ply", "obj", "drc"}))->capture_default_str();
-  sub.add_option("--out,-o", out, "Output file (one subject: .ply, .obj, .drc, or .glb with skeleton and skin) or folder (a selection)")
+  sub.add_option("--format", format, "File format for a selection")
+      ->check(CLI::IsMember({"ply", "obj", "drc"}))
+      ->capture_default_str();
+  sub.add_option("--out,-o", out,
+                 "Output file (one subject: .ply, .obj, .drc, or .glb with skeleton and skin) or folder (a selection)")
       ->required();
   sub.callback([&ctx] {
     const int modes = !subject.empty() + !where.empty() + all;

@@ -2,9 +2,10 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
-
 #include <nlohmann/json.hpp>
 
+#include "app/export.h"
+#include "app/model_actions.h"
 #include "app/model_building.h"
 #include "body/measurements.h"
 #include "common/errors.h"
@@ -18,8 +19,6 @@
 #include "render/evaluation_plot.h"
 #include "scan/markers.h"
 #include "store/database.h"
-#include "app/export.h"
-#include "app/model_actions.h"
 #include "store/models.h"
 
 namespace bodyspace::cli {
@@ -61,7 +60,8 @@ std::map<std::string, double> assignments(const std::string& s, const char* opti
 
 void attach_model(CLI::App& app, Context& /*ctx*/) {
   app.require_subcommand(1);
-  static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with, plot;
+  static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with,
+                                        plot;
   static int components = 0, count = 10, max_k = 30, samples = 1000;
   static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
   static std::uint64_t seed = 1;
@@ -72,8 +72,11 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   build->add_option("NAME", name)->required();
   build->add_option("--where", where, "SQL condition over the bodies view (default: every body)");
   build->add_option("--components,-k", components, "Components to keep (default: by --variance)");
-  build->add_option("--variance", variance, "Keep the fewest components that explain this share")->capture_default_str();
-  build->add_option("--features", features, "Features for the feature map (height, weight, age, or subject columns; '' for none)")
+  build->add_option("--variance", variance, "Keep the fewest components that explain this share")
+      ->capture_default_str();
+  build
+      ->add_option("--features", features,
+                   "Features for the feature map (height, weight, age, or subject columns; '' for none)")
       ->capture_default_str();
   build->add_flag("--replace", replace, "Replace a model of that name");
   build->callback([] {
@@ -85,8 +88,10 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     app::ModelSpec spec;
     spec.name = name;
     spec.selection = where.empty() ? "all bodies" : where;
-    if (components > 0) spec.components = components;
-    else spec.variance = variance;
+    if (components > 0)
+      spec.components = components;
+    else
+      spec.variance = variance;
     spec.features = split(features, ',');
     spec.if_exists = replace ? app::ModelSpec::IfExists::replace : app::ModelSpec::IfExists::fail;
     store::Selection sel = store::read_selection(db, ids, spec.features);
@@ -105,8 +110,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const store::Connection db = store::open_database(path, false);
     TextTable table({"model", "components", "members", "MB", "selection", "created"});
     for (const auto& m : store::list_models(db))
-      table.add_row({m.name, std::to_string(m.components), std::to_string(m.members), fixed(static_cast<double>(m.bytes) / 1048576, 1),
-                     m.selection, m.created_at});
+      table.add_row({m.name, std::to_string(m.components), std::to_string(m.members),
+                     fixed(static_cast<double>(m.bytes) / 1048576, 1), m.selection, m.created_at});
     std::cout << table.render();
   });
 
@@ -117,8 +122,11 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   show->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    nlohmann::ordered_json j = {{"name", m.name}, {"selection", m.selection}, {"members", m.members.size()},
-                                {"components", m.model.component_count()}, {"created_at", m.created_at}};
+    nlohmann::ordered_json j = {{"name", m.name},
+                                {"selection", m.selection},
+                                {"members", m.members.size()},
+                                {"components", m.model.component_count()},
+                                {"created_at", m.created_at}};
     std::vector<double> sd, cumulative;
     double c = 0;
     // Per component: the RMS displacement of a vertex at one standard deviation, in mm.
@@ -142,11 +150,13 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     std::cout << "model " << m.name << ": " << m.model.component_count() << " components of " << m.members.size()
               << " bodies (" << m.selection << "), made " << m.created_at << "\n";
     TextTable table({"component", "sigma_vertex_rms_mm", "cumulative_variance"});
-    for (size_t i = 0; i < sd.size() && i < 10; ++i) table.add_row({std::to_string(i + 1), fixed(sd[i], 2), fixed(cumulative[i], 4)});
+    for (size_t i = 0; i < sd.size() && i < 10; ++i)
+      table.add_row({std::to_string(i + 1), fixed(sd[i], 2), fixed(cumulative[i], 4)});
     std::cout << table.render();
     if (m.features)
       for (size_t i = 0; i < m.features->names.size(); ++i)
-        std::cout << "feature " << m.features->names[i] << ": R^2 " << fixed(m.features->r2(static_cast<Eigen::Index>(i)), 3) << "\n";
+        std::cout << "feature " << m.features->names[i] << ": R^2 "
+                  << fixed(m.features->r2(static_cast<Eigen::Index>(i)), 3) << "\n";
   });
 
   CLI::App* drop = app.add_subcommand("drop", "Delete a model");
@@ -158,7 +168,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     std::cout << "dropped model '" << name << "'\n";
   });
 
-  CLI::App* synth = app.add_subcommand("synthesize", "New bodies: random draws from the model, or the average person with given features");
+  CLI::App* synth = app.add_subcommand(
+      "synthesize", "New bodies: random draws from the model, or the average person with given features");
   synth->add_option("DB", path)->required();
   synth->add_option("NAME", name)->required();
   synth->add_option("--count,-n", count, "How many random bodies")->capture_default_str();
@@ -172,7 +183,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     if (!with.empty()) {
       const mesh::Mesh body = app::person_with_features(db, m, assignments(with, "--features"));
       mesh::write_mesh(body, out);
-      std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4) << " m\n";
+      std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4)
+                << " m\n";
       return;
     }
     model::SynthesisOptions o;
@@ -193,11 +205,13 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     std::cout << "wrote " << bodies.rows() << " bodies to " << out << "\n";
   });
 
-  CLI::App* edit = app.add_subcommand("edit", "Change a subject's features (delta p = M delta f): taller by 5 cm, 10 kg heavier");
+  CLI::App* edit =
+      app.add_subcommand("edit", "Change a subject's features (delta p = M delta f): taller by 5 cm, 10 kg heavier");
   edit->add_option("DB", path)->required();
   edit->add_option("NAME", name)->required();
   edit->add_option("--subject", subject)->required();
-  edit->add_option("--delta", delta, "Feature changes, e.g. height=0.05,weight=10 (metres, kilograms, years)")->required();
+  edit->add_option("--delta", delta, "Feature changes, e.g. height=0.05,weight=10 (metres, kilograms, years)")
+      ->required();
   edit->add_option("--out,-o", out)->required();
   edit->callback([] {
     const store::Connection db = store::open_database(path, false);
@@ -206,11 +220,13 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const mesh::Mesh& person = e.before;
     const mesh::Mesh& edited = e.after;
     mesh::write_mesh(edited, out);
-    std::cout << "wrote " << out << ": stature " << fixed(body::measure(person.positions, person.triangles).stature_m, 4) << " -> "
+    std::cout << "wrote " << out << ": stature "
+              << fixed(body::measure(person.positions, person.triangles).stature_m, 4) << " -> "
               << fixed(body::measure(edited.positions, edited.triangles).stature_m, 4) << " m\n";
   });
 
-  CLI::App* fm = app.add_subcommand("fit-markers", "Fit the model to markers alone (pose + PCA weights under the prior)");
+  CLI::App* fm =
+      app.add_subcommand("fit-markers", "Fit the model to markers alone (pose + PCA weights under the prior)");
   fm->add_option("DB", path)->required();
   fm->add_option("NAME", name)->required();
   fm->add_option("--markers", markers, "name,x,y,z CSV in metres")->required()->check(CLI::ExistingFile);
@@ -224,29 +240,33 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     mesh::write_mesh(app::fit_model_to_markers(db, m, ms, sigma_mm / 1000, &rms), out);
     std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * rms, 2) << " mm RMS\n";
   });
-  CLI::App* fs = app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
+  CLI::App* fs =
+      app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
   fs->add_option("DB", path)->required();
   fs->add_option("NAME", name)->required();
   fs->add_option("--scan", scan)->required()->check(CLI::ExistingFile);
   fs->add_flag("--no-refine", no_refine, "Stop after the PCA search");
-  fs->add_option("--markers", markers, "The scan's markers: start from the model's fit to them instead of a search (the model as the prior)")
+  fs->add_option("--markers", markers,
+                 "The scan's markers: start from the model's fit to them instead of a search (the model as the prior)")
       ->check(CLI::ExistingFile);
   fs->add_option("--out,-o", out)->required();
   fs->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
     if (!markers.empty()) {
-      if (no_refine) throw_usage("--no-refine is for the markerless search; with --markers, model fit-markers gives the fit alone");
+      if (no_refine)
+        throw_usage("--no-refine is for the markerless search; with --markers, model fit-markers gives the fit alone");
       const auto ms = scan::parse_markers(read_file(markers), markers);
       fit::MarkerlessResult r = app::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000);
       mesh::write_mesh(app::model_mesh(db, m, std::move(r.positions)), out);
-      std::cout << "wrote " << out << ": from the model's fit to " << ms.size() << " markers (" << fixed(1000 * r.search.rms_m, 2)
-                << " mm RMS), refined on the scan\n";
+      std::cout << "wrote " << out << ": from the model's fit to " << ms.size() << " markers ("
+                << fixed(1000 * r.search.rms_m, 2) << " mm RMS), refined on the scan\n";
       return;
     }
     double rms = 0;
     mesh::write_mesh(app::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
-    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS" << (no_refine ? "" : ", refined") << "\n";
+    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS"
+              << (no_refine ? "" : ", refined") << "\n";
   });
   CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");
   mo->add_option("DB", path)->required();
@@ -271,7 +291,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   ev->add_option("--samples", samples, "Random samples for specificity")->capture_default_str();
   ev->add_option("--seed", seed)->capture_default_str();
   ev->add_option("--out,-o", out, "CSV file")->required();
-  ev->add_option("--plot", plot, "Also draw the three curves against k as PNG (compactness, generalisation mm, specificity mm)");
+  ev->add_option("--plot", plot,
+                 "Also draw the three curves against k as PNG (compactness, generalisation mm, specificity mm)");
   ev->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
@@ -283,9 +304,9 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const model::Evaluation e = model::evaluate_model(sel.bodies, o);
     write_file_atomic(out, model::evaluation_csv(e));
     if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
-    std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness " << fixed(e.compactness.back(), 3)
-              << ", generalisation " << fixed(e.generalisation_mm.back(), 2) << " mm, specificity " << fixed(e.specificity_mm.back(), 2)
-              << " mm\n";
+    std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness "
+              << fixed(e.compactness.back(), 3) << ", generalisation " << fixed(e.generalisation_mm.back(), 2)
+              << " mm, specificity " << fixed(e.specificity_mm.back(), 2) << " mm\n";
   });
 }
 

@@ -1,6 +1,6 @@
 #include "app/export.h"
-#include <cctype>
 
+#include <cctype>
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
@@ -24,7 +24,8 @@ mesh::Mesh subject_body(const Connection& db, CodecCache& codecs, const std::str
   Statement st = db.prepare("SELECT fit_id, template_id FROM bodies WHERE subject = ?");
   st.bind(1, subject);
   if (!st.step()) {
-    if (find_subject(db, subject)) throw Error(ErrorKind::database, db.path().string() + ": subject '" + subject + "' has no fit");
+    if (find_subject(db, subject))
+      throw Error(ErrorKind::database, db.path().string() + ": subject '" + subject + "' has no fit");
     throw Error(ErrorKind::database, db.path().string() + ": no subject '" + subject + "'");
   }
   const std::int64_t fit = st.int64(0), tmpl = st.int64(1);
@@ -55,7 +56,8 @@ int export_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids, 
     ++written;
   }
   if (written != static_cast<int>(fit_ids.size()))
-    throw Error(ErrorKind::database, db.path().string() + ": " + std::to_string(fit_ids.size() - static_cast<size_t>(written)) +
+    throw Error(ErrorKind::database, db.path().string() + ": " +
+                                         std::to_string(fit_ids.size() - static_cast<size_t>(written)) +
                                          " of the selected fits are not in the database");
   return written;
 }

@@ -16,10 +16,10 @@
 namespace bodyspace::app {
 
 struct ImportOptions {
-  int jobs = 1;                 ///< rows read and fitted at once
-  fit::FitOptions fit;          ///< for rows with a scan and markers
+  int jobs = 1;         ///< rows read and fitted at once
+  fit::FitOptions fit;  ///< for rows with a scan and markers
   store::CodecOptions codec;
-  bool progress = true;         ///< on a terminal
+  bool progress = true;  ///< on a terminal
 };
 
 struct RowFailure {

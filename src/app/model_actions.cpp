@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "app/export.h"
 #include "common/errors.h"
 #include "fit/pca_fit.h"
-#include "app/export.h"
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
@@ -22,7 +22,8 @@ mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points p
   return template_mesh(load_template(db, m.template_id), std::move(positions));
 }
 
-mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, const std::map<std::string, double>& features) {
+mesh::Mesh person_with_features(const Connection& db, const StoredModel& m,
+                                const std::map<std::string, double>& features) {
   const model::FeatureMap& f = feature_map(m);
   for (const auto& [name, value] : features)
     if (std::find(f.names.begin(), f.names.end(), name) == f.names.end())
@@ -30,7 +31,8 @@ mesh::Mesh person_with_features(const Connection& db, const StoredModel& m, cons
   Eigen::VectorXd x(static_cast<Eigen::Index>(f.names.size()));
   for (size_t i = 0; i < f.names.size(); ++i) {
     const auto it = features.find(f.names[i]);
-    if (it == features.end()) throw_usage("give a value for the feature '" + f.names[i] + "' of model '" + m.name + "'");
+    if (it == features.end())
+      throw_usage("give a value for the feature '" + f.names[i] + "' of model '" + m.name + "'");
     x(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
   }
   return model_mesh(db, m, m.model.body(model::weights_for(f, x)));
@@ -83,16 +85,18 @@ MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<scan::Ma
   std::string unknown;
   for (const auto& mk : markers) {
     const auto it = vertex.find(mk.name);
-    if (it == vertex.end()) unknown += (unknown.empty() ? "" : ", ") + mk.name;
-    else out.ids.push_back(it->second), out.positions.push_back(mk.position);
+    if (it == vertex.end())
+      unknown += (unknown.empty() ? "" : ", ") + mk.name;
+    else
+      out.ids.push_back(it->second), out.positions.push_back(mk.position);
   }
   if (!unknown.empty()) throw_input("markers the template '" + t.name + "' does not know: " + unknown);
   return out;
 }
 }  // namespace
 
-fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
-                                     double marker_sigma_m) {
+fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m,
+                                     const std::vector<scan::Marker>& markers, double marker_sigma_m) {
   const MarkerTargets mt = marker_targets(load_template(db, m.template_id), markers, marker_sigma_m);
   return fit::fit_markers_pca(view(m.model), mt.ids, mt.positions, mt.options);
 }
@@ -106,7 +110,8 @@ fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const Stored
   return fit::fit_scan_from_markers(view(m.model), t.triangles, t.poor_region, scan, mt.ids, mt.positions, mt.options);
 }
 
-mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine, double* search_rms_m) {
+mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
+                             double* search_rms_m) {
   fit::MarkerlessResult r = fit_scan_result(db, m, scan, refine);
   if (search_rms_m) *search_rms_m = r.search.rms_m;
   return model_mesh(db, m, std::move(r.positions));

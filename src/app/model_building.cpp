@@ -36,7 +36,8 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
   if (exists && spec.if_exists == ModelSpec::IfExists::keep) return out;
   if (exists && spec.if_exists == ModelSpec::IfExists::fail)
     throw_usage("a model named '" + spec.name + "' exists (replace it, or drop it first)");
-  if (members.features.rows() != members.bodies.rows() || members.features.cols() != static_cast<Eigen::Index>(spec.features.size()))
+  if (members.features.rows() != members.bodies.rows() ||
+      members.features.cols() != static_cast<Eigen::Index>(spec.features.size()))
     throw_internal("build_model: the features do not match the members or the spec");
   model::PcaOptions o;
   if (spec.components) o.components = *spec.components;

@@ -3,11 +3,10 @@
 // both end here; they differ only in how they choose the members (a --where condition, or a
 // query's rows).
 #pragma once
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/shape_model.h"
 #include "store/sqlite.h"
@@ -17,10 +16,10 @@ namespace bodyspace::app {
 /// What to build, as the user asked it; recorded with the model (models.options).
 struct ModelSpec {
   std::string name;
-  std::string selection;               ///< the members' description as the user gave it (stored)
-  std::optional<int> components;       ///< how many to keep; else the fewest that keep `variance`
-  std::optional<double> variance;      ///< share of the variance to keep (default 0.95)
-  std::vector<std::string> features;   ///< the feature map's names, in the order of ModelMembers::features' columns
+  std::string selection;              ///< the members' description as the user gave it (stored)
+  std::optional<int> components;      ///< how many to keep; else the fewest that keep `variance`
+  std::optional<double> variance;     ///< share of the variance to keep (default 0.95)
+  std::vector<std::string> features;  ///< the feature map's names, in the order of ModelMembers::features' columns
   enum class IfExists { fail, replace, keep };
   IfExists if_exists = IfExists::fail;
 
@@ -34,17 +33,17 @@ struct ModelSpec {
 /// column a feature of the spec, in its order).
 struct ModelMembers {
   std::int64_t template_id = 0;
-  std::vector<std::int64_t> fit_ids;   ///< empty when the bodies are not stored fits
-  model::BodyMatrix bodies;            ///< consumed: the PCA centres it in place
+  std::vector<std::int64_t> fit_ids;  ///< empty when the bodies are not stored fits
+  model::BodyMatrix bodies;           ///< consumed: the PCA centres it in place
   Eigen::MatrixXd features;
 };
 
 struct BuiltModel {
-  bool stored = false;                 ///< false: a model of that name existed and IfExists::keep kept it
+  bool stored = false;  ///< false: a model of that name existed and IfExists::keep kept it
   Eigen::Index bodies = 0;
   int components = 0;
-  double variance_explained = 0;       ///< share of the total variance the components keep
-  std::vector<double> feature_r2;      ///< per feature
+  double variance_explained = 0;   ///< share of the total variance the components keep
+  std::vector<double> feature_r2;  ///< per feature
   double seconds = 0;
 };
 

@@ -4,21 +4,30 @@ namespace bodyspace {
 
 std::string_view to_string(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::usage: return "usage";
-    case ErrorKind::input: return "input";
-    case ErrorKind::data: return "data";
-    case ErrorKind::database: return "database";
-    case ErrorKind::query: return "query";
-    case ErrorKind::internal: return "internal";
+    case ErrorKind::usage:
+      return "usage";
+    case ErrorKind::input:
+      return "input";
+    case ErrorKind::data:
+      return "data";
+    case ErrorKind::database:
+      return "database";
+    case ErrorKind::query:
+      return "query";
+    case ErrorKind::internal:
+      return "internal";
   }
   return "internal";
 }
 
 int exit_code(ErrorKind kind) {
   switch (kind) {
-    case ErrorKind::usage: return 2;
-    case ErrorKind::internal: return 70;
-    default: return 1;
+    case ErrorKind::usage:
+      return 2;
+    case ErrorKind::internal:
+      return 70;
+    default:
+      return 1;
   }
 }
 

@@ -43,7 +43,8 @@ class Error : public std::runtime_error {
  public:
   Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind), message_(message) {}
   Error(ErrorKind kind, const std::string& message, SourceLocation at)
-      : std::runtime_error(at.source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + message),
+      : std::runtime_error(at.source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " +
+                           message),
         kind_(kind),
         location_(std::move(at)),
         message_(message) {}

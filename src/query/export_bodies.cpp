@@ -97,13 +97,17 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
       name = buf;
     }
     if (!safe_file_name(name))
-      throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + ": '" + name +
-                                                 "' cannot be a file name (letters, digits, '.', '_' and '-' only, not starting with '.')");
+      throw_at(src, e.select.source_begin(),
+               "EXPORT: row " + std::to_string(row) + ": '" + name +
+                   "' cannot be a file name (letters, digits, '.', '_' and '-' only, not starting with '.')");
     const std::string file = name + "." + e.format;
-    if (!seen.insert(file).second) throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + ": the name '" + name + "' comes twice");
+    if (!seen.insert(file).second)
+      throw_at(src, e.select.source_begin(),
+               "EXPORT: row " + std::to_string(row) + ": the name '" + name + "' comes twice");
     if (!e.overwrite && std::filesystem::exists(folder / file))
       throw_at(src, e.folder_at, "EXPORT: " + (folder / file).string() + " exists (add OVERWRITE to replace it)");
-    if (sqlite3_column_type(st.handle(), mesh_col) != SQLITE_BLOB) throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + " has no mesh");
+    if (sqlite3_column_type(st.handle(), mesh_col) != SQLITE_BLOB)
+      throw_at(src, e.select.source_begin(), "EXPORT: row " + std::to_string(row) + " has no mesh");
     const std::string_view v(static_cast<const char*>(sqlite3_column_blob(st.handle(), mesh_col)),
                              static_cast<std::size_t>(sqlite3_column_bytes(st.handle(), mesh_col)));
     MeshHeader h;
@@ -113,7 +117,8 @@ void Session::Impl::export_bodies(const ExportBodies& e, const Source& src, std:
   }
   st.finalize();  // the read is over: release its lock before anything is written
   for (const auto& f : files)
-    if (!e.overwrite && std::filesystem::exists(folder / f)) throw_at(src, e.folder_at, "EXPORT: " + (folder / f).string() + " exists (add OVERWRITE to replace it)");
+    if (!e.overwrite && std::filesystem::exists(folder / f))
+      throw_at(src, e.folder_at, "EXPORT: " + (folder / f).string() + " exists (add OVERWRITE to replace it)");
   for (const auto& f : files) std::filesystem::rename(staging.dir() / f, folder / f);
   staging.done();
   emit(sink, {"files", "folder", "format"}, {{static_cast<std::int64_t>(files.size()), e.folder, e.format}});

@@ -20,7 +20,7 @@ app::ModelSpec spec_of(const CreateModel& c) {
   spec.components = c.components;
   spec.variance = c.variance;
   for (const auto& f : c.features) spec.features.push_back(f.text);
-  spec.if_exists = c.or_replace ? app::ModelSpec::IfExists::replace
+  spec.if_exists = c.or_replace      ? app::ModelSpec::IfExists::replace
                    : c.if_not_exists ? app::ModelSpec::IfExists::keep
                                      : app::ModelSpec::IfExists::fail;
   return spec;
@@ -56,12 +56,18 @@ namespace {
 class CreateModelPlan : public Plan {
  public:
   CreateModelPlan(Session::Impl& s, const CreateModel& c, const Source& src, std::size_t at)
-      : s_(s), c_(c), src_(src), at_(at), members_(s.member_query(c, src, at, has_fit_id_)), exists_(s.model_exists(c.name)) {}
+      : s_(s),
+        c_(c),
+        src_(src),
+        at_(at),
+        members_(s.member_query(c, src, at, has_fit_id_)),
+        exists_(s.model_exists(c.name)) {}
 
   std::vector<std::string> describe() const override {
     std::vector<std::string> rows = {"read the members: " + c_.select_text};
     for (auto& r : s_.query_plan(members_, src_, at_)) rows.push_back(std::move(r));
-    rows.push_back("PCA of their bodies: " + spec_of(c_).pca_description() + " (Gram matrix by BLAS, eigenpairs by Spectra)");
+    rows.push_back("PCA of their bodies: " + spec_of(c_).pca_description() +
+                   " (Gram matrix by BLAS, eigenpairs by Spectra)");
     if (!c_.features.empty()) {
       std::string list;
       for (const auto& f : c_.features) list += (list.empty() ? "" : ", ") + f.text;
@@ -89,7 +95,8 @@ class CreateModelPlan : public Plan {
 // DROP MODEL, planned: whether there is such a model (none, without IF EXISTS, is an error now).
 class DropModelPlan : public Plan {
  public:
-  DropModelPlan(Session::Impl& s, const DropModel& d, const Source& src) : s_(s), d_(d), exists_(s.model_exists(d.name)) {
+  DropModelPlan(Session::Impl& s, const DropModel& d, const Source& src)
+      : s_(s), d_(d), exists_(s.model_exists(d.name)) {
     if (!exists_ && !d.if_exists) {
       std::string names;
       for (const auto& m : store::list_models(s.db)) names += (names.empty() ? "" : ", ") + m.name;
@@ -98,7 +105,8 @@ class DropModelPlan : public Plan {
   }
 
   std::vector<std::string> describe() const override {
-    return {exists_ ? "delete the model '" + d_.name + "' in one transaction" : "nothing: there is no model '" + d_.name + "'"};
+    return {exists_ ? "delete the model '" + d_.name + "' in one transaction"
+                    : "nothing: there is no model '" + d_.name + "'"};
   }
 
   void execute(ResultSink& sink) override {
@@ -128,8 +136,8 @@ std::unique_ptr<Plan> plan_drop_model(Session::Impl& s, const DropModel& d, cons
   return std::make_unique<DropModelPlan>(s, d, src);
 }
 
-void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, const SqlText& members, bool has_fit_id,
-                                 bool exists, ResultSink& sink) {
+void Session::Impl::create_model(const CreateModel& c, const Source& src, std::size_t at, const SqlText& members,
+                                 bool has_fit_id, bool exists, ResultSink& sink) {
   if (exists && c.if_not_exists) return emit(sink, {"model", "created"}, {{c.name, std::int64_t{0}}});
   if (exists && !c.or_replace)
     throw_at(src, c.name_at,
@@ -155,7 +163,8 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
       throw_at(src, c.select.source_begin(), "CREATE MODEL: the rows span several templates; choose bodies of one");
     }
     if (h.vertex_count != static_cast<std::uint32_t>(vertices))
-      throw_at(src, c.select.source_begin(), "CREATE MODEL: the mesh of row " + std::to_string(row) + " has the wrong number of vertices");
+      throw_at(src, c.select.source_begin(),
+               "CREATE MODEL: the mesh of row " + std::to_string(row) + " has the wrong number of vertices");
     meshes.emplace_back(v);
     if (has_fit_id) input.fit_ids.push_back(sqlite3_column_int64(st.handle(), 1));
     for (int j = 0; j < f; ++j) {
@@ -170,6 +179,7 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   if (meshes.size() < 2)
     throw_at(src, c.select.source_begin(),
              "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");
+  rows.reserve(meshes.size());
   for (const std::string& m : meshes)
     rows.push_back({mesh_payload(m), read_mesh_header(m, "CREATE MODEL").encoding == MeshEncoding::positions});
   store::decode_bodies(context.codec(input.template_id), rows, input.bodies,
@@ -178,7 +188,8 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   meshes.clear();
   meshes.shrink_to_fit();
   const auto count = input.bodies.rows();
-  input.features = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(features.data(), count, f);
+  input.features = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      features.data(), count, f);
   app::BuiltModel built;
   {
     store::Connection writer = store::open_database(db.path(), true);

@@ -6,7 +6,8 @@ namespace {
 
 class SelectPlan : public Plan {
  public:
-  SelectPlan(Session::Impl& s, const SqlText& sql, const Source& src, std::size_t at) : s_(s), sql_(sql), src_(src), at_(at) {}
+  SelectPlan(Session::Impl& s, const SqlText& sql, const Source& src, std::size_t at)
+      : s_(s), sql_(sql), src_(src), at_(at) {}
 
   std::vector<std::string> describe() const override {
     std::vector<std::string> rows = {"SQL: " + sql_.sql().substr(sql_.sql().find_first_not_of(" \t\n"))};

@@ -1,16 +1,17 @@
 #include "query/sandbox.h"
 
-#include <cstring>
-
 #include <sqlite3.h>
+
+#include <cstring>
 
 namespace bodyspace::query {
 namespace {
 // Pragmas that only read, allowed without a value (or with one for the *_info / *_list ones).
-const char* const kReadablePragmas[] = {"table_info", "table_xinfo", "table_list", "index_list", "index_info", "index_xinfo",
-                                        "foreign_key_list", "user_version", "application_id", "schema_version", "page_count",
-                                        "page_size", "freelist_count", "encoding", "collation_list", "function_list",
-                                        "module_list", "pragma_list", "compile_options", "database_list", "data_version"};
+const char* const kReadablePragmas[] = {
+    "table_info",       "table_xinfo",   "table_list",     "index_list",     "index_info",  "index_xinfo",
+    "foreign_key_list", "user_version",  "application_id", "schema_version", "page_count",  "page_size",
+    "freelist_count",   "encoding",      "collation_list", "function_list",  "module_list", "pragma_list",
+    "compile_options",  "database_list", "data_version"};
 }  // namespace
 
 Sandbox::Sandbox(sqlite3* db, double max_seconds) : max_seconds_(max_seconds) {
@@ -23,7 +24,8 @@ void Sandbox::start_statement() {
   denied_.clear();
   limited_ = max_seconds_ > 0;
   if (limited_)
-    deadline_ = std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(max_seconds_ * 1e6));
+    deadline_ =
+        std::chrono::steady_clock::now() + std::chrono::microseconds(static_cast<std::int64_t>(max_seconds_ * 1e6));
 }
 
 bool Sandbox::past_deadline() {
@@ -49,7 +51,8 @@ int Sandbox::authorize(void* user, int action, const char* a, const char* b, con
     case SQLITE_PRAGMA: {
       const std::string name = a ? a : "";
       for (const char* p : kReadablePragmas)
-        if (name == p && (!b || std::strstr(name.c_str(), "info") || std::strstr(name.c_str(), "list"))) return SQLITE_OK;
+        if (name == p && (!b || std::strstr(name.c_str(), "info") || std::strstr(name.c_str(), "list")))
+          return SQLITE_OK;
       self->denied_ = "PRAGMA " + name + (b ? " with a value" : "") +
                       " is not allowed (pragmas that read are: table_info, index_list, user_version, ...)";
       return SQLITE_DENY;
@@ -62,10 +65,12 @@ int Sandbox::authorize(void* user, int action, const char* a, const char* b, con
       // SQLite compiles the declaration of every table function it connects (json_each,
       // pragma_table_info, synthesize, ...) under the authorizer too, as an UPDATE of the
       // schema table; it writes nothing (the connection is read-only, and defensive).
-      if (action == SQLITE_UPDATE && a && (std::strcmp(a, "sqlite_master") == 0 || std::strcmp(a, "sqlite_temp_master") == 0))
+      if (action == SQLITE_UPDATE && a &&
+          (std::strcmp(a, "sqlite_master") == 0 || std::strcmp(a, "sqlite_temp_master") == 0))
         return SQLITE_OK;
       self->denied_ =
-          "statements that change the database are not allowed here (only SELECT, and CREATE MODEL, DROP MODEL, EXPORT); "
+          "statements that change the database are not allowed here (only SELECT, and CREATE MODEL, DROP MODEL, "
+          "EXPORT); "
           "bodies enter with `bodyspace import`";
       return SQLITE_DENY;
   }

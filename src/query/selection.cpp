@@ -21,8 +21,8 @@ std::vector<std::int64_t> select_fit_ids(const std::filesystem::path& database, 
   SessionOptions o;
   o.max_seconds = 0;
   Session session(database, o);
-  const std::string text = "SELECT fit_id FROM bodies" + (condition.empty() ? std::string() : " WHERE (" + condition + ")") +
-                           " ORDER BY subject_id";
+  const std::string text = "SELECT fit_id FROM bodies" +
+                           (condition.empty() ? std::string() : " WHERE (" + condition + ")") + " ORDER BY subject_id";
   const Source source(text, "--where");
   FitIds sink;
   session.run(source, 0, text.size(), sink);

@@ -21,7 +21,8 @@ void decode_bodies(const BodyCodec& codec, const std::vector<BodyBytes>& rows, m
         const BodyBytes& b = rows[static_cast<size_t>(i)];
         auto row = out.row(static_cast<Eigen::Index>(i));
         if (b.raw_positions) {
-          if (b.bytes.size() != static_cast<std::size_t>(24 * n)) throw_usage(what(static_cast<size_t>(i)) + " has the wrong number of vertices");
+          if (b.bytes.size() != 24 * static_cast<std::size_t>(n))
+            throw_usage(what(static_cast<size_t>(i)) + " has the wrong number of vertices");
           std::memcpy(row.data(), b.bytes.data(), b.bytes.size());
           return;
         }

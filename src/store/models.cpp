@@ -28,7 +28,8 @@ std::vector<std::int64_t> all_fit_ids(const Connection& db) {
   return ids;
 }
 
-Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::vector<std::string>& features) {
+Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids,
+                         const std::vector<std::string>& features) {
   if (fit_ids.empty()) throw_usage("the selection holds no bodies");
   // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
   std::string sql = "SELECT f.id, s.external_id, f.template_id, f.positions";
@@ -45,8 +46,10 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   CodecCache codecs(db);
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
-    if (out.fit_ids.empty()) out.template_id = tmpl;
-    else if (tmpl != out.template_id) throw_usage("the selection spans several templates; choose bodies of one");
+    if (out.fit_ids.empty())
+      out.template_id = tmpl;
+    else if (tmpl != out.template_id)
+      throw_usage("the selection spans several templates; choose bodies of one");
     out.fit_ids.push_back(fit);
     out.subjects.push_back(st.text(1));
     blobs.emplace_back(st.blob(3));

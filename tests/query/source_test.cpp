@@ -6,7 +6,7 @@
 
 using namespace bodyspace;
 
-TEST_CASE("a query error carries its place as data; the caret is drawn by whoever shows it", "[query][errors]") {
+TEST_CASE("a query error carries its place as data, and whoever shows it draws the caret", "[query][errors]") {
   const query::Source src("SELECT 1;\nCREATE MODEL m OPTIONS (components = x) AS SELECT * FROM bodies", "q.sql");
   try {
     query::parse_statement(src, 10, src.text().size());
