@@ -40,15 +40,14 @@ class Staging {
   bool created_target_ = false, done_ = false;
 };
 
-// EXPORT, planned: the rows' query compiled.
-class ExportPlan : public Plan {
+// EXPORT, planned (its rows' query is compiled when it runs, and when it is described).
+class ExportPlan : public SessionPlan {
  public:
   ExportPlan(Session::Impl& s, const ExportBodies& e, const Source& src, std::size_t at)
-      : s_(s), e_(e), src_(src), at_(at), rows_(s.query_plan(e.select, src, at)) {}
+      : SessionPlan(s, src, at), e_(e) {}
 
   std::vector<std::string> describe() const override {
-    std::vector<std::string> rows = {"rows of: " + e_.select.sql().substr(e_.select.sql().find_first_not_of(" \t\n"))};
-    rows.insert(rows.end(), rows_.begin(), rows_.end());
+    std::vector<std::string> rows = s_.described_sql("rows of: ", e_.select, src_, at_);
     rows.push_back("write one ." + e_.format + " file a row into " + e_.folder +
                    (e_.overwrite ? ", replacing files of the same names" : ", refusing to overwrite files"));
     return rows;
@@ -57,11 +56,7 @@ class ExportPlan : public Plan {
   void execute(ResultSink& sink) override { s_.export_bodies(e_, src_, at_, sink); }
 
  private:
-  Session::Impl& s_;
   const ExportBodies& e_;
-  const Source& src_;
-  std::size_t at_;
-  std::vector<std::string> rows_;  ///< SQLite's plan of the rows' query
 };
 
 }  // namespace

@@ -53,13 +53,11 @@ SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std
 namespace {
 
 // CREATE MODEL, planned: the members' query compiled, whether the name is taken.
-class CreateModelPlan : public Plan {
+class CreateModelPlan : public SessionPlan {
  public:
   CreateModelPlan(Session::Impl& s, const CreateModel& c, const Source& src, std::size_t at)
-      : s_(s),
+      : SessionPlan(s, src, at),
         c_(c),
-        src_(src),
-        at_(at),
         members_(s.member_query(c, src, at, has_fit_id_)),
         exists_(s.model_exists(c.name)) {}
 
@@ -83,10 +81,7 @@ class CreateModelPlan : public Plan {
   void execute(ResultSink& sink) override { s_.create_model(c_, src_, at_, members_, has_fit_id_, exists_, sink); }
 
  private:
-  Session::Impl& s_;
   const CreateModel& c_;
-  const Source& src_;
-  std::size_t at_;
   bool has_fit_id_ = false;
   SqlText members_;
   bool exists_;

@@ -4,24 +4,18 @@
 namespace bodyspace::query {
 namespace {
 
-class SelectPlan : public Plan {
+class SelectPlan : public SessionPlan {
  public:
   SelectPlan(Session::Impl& s, const SqlText& sql, const Source& src, std::size_t at)
-      : s_(s), sql_(sql), src_(src), at_(at) {}
+      : SessionPlan(s, src, at), sql_(sql) {}
 
-  std::vector<std::string> describe() const override {
-    std::vector<std::string> rows = {"SQL: " + sql_.sql().substr(sql_.sql().find_first_not_of(" \t\n"))};
-    for (auto& r : s_.query_plan(sql_, src_, at_)) rows.push_back(std::move(r));
-    return rows;
-  }
+  // SQLite's plan is asked for only when described: a plain SELECT does not pay for it.
+  std::vector<std::string> describe() const override { return s_.described_sql("SQL: ", sql_, src_, at_); }
 
   void execute(ResultSink& sink) override { s_.run_sql(sql_, src_, at_, sink); }
 
  private:
-  Session::Impl& s_;
   const SqlText& sql_;
-  const Source& src_;
-  std::size_t at_;
 };
 
 }  // namespace

@@ -3,17 +3,17 @@
 // body functions and table functions, the sandbox (sandbox.h), compiling and stepping with
 // errors that point into the source, and the result rows a statement makes itself.
 #pragma once
+#include <sqlite3.h>
+
 #include <chrono>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <variant>
 
-#include <sqlite3.h>
-
+#include "app/model_building.h"
 #include "common/errors.h"
 #include "common/table.h"
-#include "app/model_building.h"
 #include "query/body_context.h"
 #include "query/functions.h"
 #include "query/model_tables.h"
@@ -42,8 +42,12 @@ inline void read_cells(sqlite3_stmt* s, std::vector<Cell>& cells) {
   for (int i = 0; i < static_cast<int>(cells.size()); ++i) {
     Cell& c = cells[static_cast<std::size_t>(i)];
     switch (sqlite3_column_type(s, i)) {
-      case SQLITE_INTEGER: c = {Cell::integer, sqlite3_column_int64(s, i), 0, {}}; break;
-      case SQLITE_FLOAT: c = {Cell::real, 0, sqlite3_column_double(s, i), {}}; break;
+      case SQLITE_INTEGER:
+        c = {Cell::integer, sqlite3_column_int64(s, i), 0, {}};
+        break;
+      case SQLITE_FLOAT:
+        c = {Cell::real, 0, sqlite3_column_double(s, i), {}};
+        break;
       case SQLITE_TEXT: {
         const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
         c = {Cell::text, 0, 0, std::string_view(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i)))};
@@ -54,7 +58,9 @@ inline void read_cells(sqlite3_stmt* s, std::vector<Cell>& cells) {
         c = {Cell::blob, 0, 0, std::string_view(b, static_cast<std::size_t>(sqlite3_column_bytes(s, i)))};
         break;
       }
-      default: c = {}; break;
+      default:
+        c = {};
+        break;
     }
   }
 }
@@ -63,15 +69,19 @@ inline void read_cells(sqlite3_stmt* s, std::vector<Cell>& cells) {
 using Value = std::variant<std::int64_t, double, std::string>;
 
 // The rows of a statement's own result (CREATE MODEL's summary, EXPLAIN's plan, ...).
-inline void emit(ResultSink& sink, const std::vector<std::string>& columns, const std::vector<std::vector<Value>>& rows) {
+inline void emit(ResultSink& sink, const std::vector<std::string>& columns,
+                 const std::vector<std::vector<Value>>& rows) {
   sink.begin(columns);
   std::vector<Cell> cells;
   for (const auto& r : rows) {
     cells.clear();
     for (const auto& v : r) {
-      if (const auto* i = std::get_if<std::int64_t>(&v)) cells.push_back({Cell::integer, *i, 0, {}});
-      else if (const auto* d = std::get_if<double>(&v)) cells.push_back({Cell::real, 0, *d, {}});
-      else cells.push_back({Cell::text, 0, 0, std::get<std::string>(v)});
+      if (const auto* i = std::get_if<std::int64_t>(&v))
+        cells.push_back({Cell::integer, *i, 0, {}});
+      else if (const auto* d = std::get_if<double>(&v))
+        cells.push_back({Cell::real, 0, *d, {}});
+      else
+        cells.push_back({Cell::text, 0, 0, std::get<std::string>(v)});
     }
     sink.row(cells);
   }
@@ -106,15 +116,16 @@ struct Session::Impl {
     sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
     sqlite3_db_config(h, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
     register_functions(h, context);
-    sqlite3_create_function_v2(h, "_stored_mesh", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, this, &stored_mesh, nullptr,
-                               nullptr, nullptr);
+    sqlite3_create_function_v2(h, "_stored_mesh", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, this,
+                               &stored_mesh, nullptr, nullptr, nullptr);
     tables = make_model_tables(context);
     for (auto& t : tables) register_table_function(h, *t);
     // `bodies` with a `mesh` column (the stored blob, decoded only where a function reads it):
     // a temporary view of this connection, so that the file stays an ordinary database.
-    db.exec("CREATE TEMP VIEW bodies AS SELECT b.*, _stored_mesh(b.template_id, f.positions) AS mesh "
-            "FROM main.bodies b JOIN main.fits f ON f.id = b.fit_id",
-            "adding the mesh column");
+    db.exec(
+        "CREATE TEMP VIEW bodies AS SELECT b.*, _stored_mesh(b.template_id, f.positions) AS mesh "
+        "FROM main.bodies b JOIN main.fits f ON f.id = b.fit_id",
+        "adding the mesh column");
     sandbox = std::make_unique<Sandbox>(h, options.max_seconds);
   }
 
@@ -157,7 +168,8 @@ struct Session::Impl {
     if (!st.handle()) throw_at(src, statement_at, "an empty statement");
     for (const char* p = tail; p && *p; ++p)
       if (!std::isspace(static_cast<unsigned char>(*p)))
-        throw_at(src, sql.source_offset(static_cast<std::size_t>(tail - sql.sql().c_str())), "only one statement at a time");
+        throw_at(src, sql.source_offset(static_cast<std::size_t>(tail - sql.sql().c_str())),
+                 "only one statement at a time");
     if (!sqlite3_stmt_readonly(st.handle())) throw_at(src, statement_at, "only statements that read run here");
     return st;
   }
@@ -172,7 +184,8 @@ struct Session::Impl {
     const std::string& text = sql.sql();
     auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
     for (std::size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1))
-      if ((at == 0 || !word(text[at - 1])) && (at + name.size() >= text.size() || !word(text[at + name.size()]))) return sql.source_offset(at);
+      if ((at == 0 || !word(text[at - 1])) && (at + name.size() >= text.size() || !word(text[at + name.size()])))
+        return sql.source_offset(at);
     return fallback;
   }
 
@@ -182,7 +195,8 @@ struct Session::Impl {
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
     if (sandbox->timed_out() || rc == SQLITE_INTERRUPT)
-      throw_at(src, statement_at, "the statement ran past its time limit of " + fixed(options.max_seconds, 0) + " s (--max-seconds)");
+      throw_at(src, statement_at,
+               "the statement ran past its time limit of " + fixed(options.max_seconds, 0) + " s (--max-seconds)");
     throw_at(src, statement_at, sqlite3_errmsg(db.handle()));
   }
 
@@ -211,15 +225,25 @@ struct Session::Impl {
     explain.append("EXPLAIN QUERY PLAN ", at, false);
     explain.append(sql);
     sqlite3_stmt* raw = nullptr;
-    if (sqlite3_prepare_v2(db.handle(), explain.sql().c_str(), -1, &raw, nullptr) != SQLITE_OK) throw_at(src, at, sqlite3_errmsg(db.handle()));
+    if (sqlite3_prepare_v2(db.handle(), explain.sql().c_str(), -1, &raw, nullptr) != SQLITE_OK)
+      throw_at(src, at, sqlite3_errmsg(db.handle()));
     Stmt plan(db, raw);
     std::vector<std::string> rows;
     std::map<int, int> depth;
     while (step(plan.handle(), src, at)) {
       const int id = sqlite3_column_int(plan.handle(), 0), parent = sqlite3_column_int(plan.handle(), 1);
       depth[id] = depth.count(parent) ? depth[parent] + 1 : 1;
-      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') + reinterpret_cast<const char*>(sqlite3_column_text(plan.handle(), 3)));
+      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') +
+                     reinterpret_cast<const char*>(sqlite3_column_text(plan.handle(), 3)));
     }
+    return rows;
+  }
+
+  // EXPLAIN's lines for a statement that reads: "<heading><its SQL>", then SQLite's plan.
+  std::vector<std::string> described_sql(const std::string& heading, const SqlText& sql, const Source& src,
+                                         std::size_t at) {
+    std::vector<std::string> rows = {heading + sql.sql().substr(sql.sql().find_first_not_of(" \t\n"))};
+    for (auto& r : query_plan(sql, src, at)) rows.push_back(std::move(r));
     return rows;
   }
 
@@ -234,6 +258,15 @@ struct Session::Impl {
   /// The statement planned (plan.h): one kind of plan a kind of statement, each in its file
   /// (plan_select.cpp, model_statements.cpp, export_bodies.cpp).
   std::unique_ptr<Plan> plan(const ParsedStatement& ps, const Source& src);
+};
+
+// What every plan of a statement holds: the session, the source, and where the statement starts.
+class SessionPlan : public Plan {
+ protected:
+  SessionPlan(Session::Impl& s, const Source& src, std::size_t at) : s_(s), src_(src), at_(at) {}
+  Session::Impl& s_;
+  const Source& src_;
+  std::size_t at_;
 };
 
 std::unique_ptr<Plan> plan_select(Session::Impl& s, const SqlText& sql, const Source& src, std::size_t at);
