@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
 
   // PCA of all of them, k = 50, reading included.
   t0 = std::chrono::steady_clock::now();
-  store::Selection sel = store::read_selection(db, store::all_fit_ids(db), {"height", "weight"});
+  store::Selection sel = store::read_selection(db, query::select_fit_ids(db.path(), ""), {"height", "weight"});
   const double read_s = since(t0);
   const model::BodyMatrix first200 = sel.bodies.topRows(200);  // for the SVD check below (outside the timing)
   t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(read_s));

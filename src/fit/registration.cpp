@@ -141,14 +141,6 @@ FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Mar
   return impl_->run(impl_->tmpl.positions, scan, markers, control);
 }
 
-FitSummary Registration::fit_from(const mesh::Points& start, const mesh::Mesh& scan,
-                                  const std::vector<scan::Marker>& markers, const FitControl& control) {
-  if (start.rows() != impl_->tmpl.positions.rows())
-    throw_input("the starting body has " + std::to_string(start.rows()) + " vertices, the template " +
-                std::to_string(impl_->tmpl.positions.rows()));
-  return impl_->run(start, scan, markers, control);
-}
-
 FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& scan_m,
                                    const std::vector<scan::Marker>& markers, const FitControl& control) {
   const auto t_all = now();

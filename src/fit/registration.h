@@ -53,12 +53,6 @@ class Registration {
   ///        whose names the landmarks lack (all listed), fewer than 3 markers when markers are used.
   FitSummary fit(const mesh::Mesh& scan, const std::vector<scan::Marker>& markers, const FitControl& control = {});
 
-  /// As fit(), starting from `start` (template topology, metres: a PCA fit's body, say) in
-  /// place of the template's rest positions; the template's edges, regions and coarse mesh
-  /// are kept. \pre start has the template's vertex count.
-  FitSummary fit_from(const mesh::Points& start, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
-                      const FitControl& control = {});
-
   const FitOptions& options() const;
   const RegistrationTemplate& registration_template() const;
   double preparation_seconds() const;  ///< the one-time work in the constructor

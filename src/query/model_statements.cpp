@@ -139,7 +139,7 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
              "a model named '" + c.name + "' exists (CREATE OR REPLACE MODEL replaces it; DROP MODEL removes it)");
   Stmt st = prepare(members, src, at);
   std::vector<std::string> meshes;
-  std::vector<store::BodyBytes> rows;
+  std::vector<char> raw;  // per row: raw positions rather than a stored fit (from its header)
   app::ModelMembers input;
   std::vector<double> features;
   const int f = static_cast<int>(c.features.size());
@@ -161,6 +161,7 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
       throw_at(src, c.select.source_begin(),
                "CREATE MODEL: the mesh of row " + std::to_string(row) + " has the wrong number of vertices");
     meshes.emplace_back(v);
+    raw.push_back(static_cast<char>(h.encoding == MeshEncoding::positions));
     if (has_fit_id) input.fit_ids.push_back(sqlite3_column_int64(st.handle(), 1));
     for (int j = 0; j < f; ++j) {
       if (sqlite3_column_type(st.handle(), 2 + j) == SQLITE_NULL)
@@ -174,9 +175,9 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   if (meshes.size() < 2)
     throw_at(src, c.select.source_begin(),
              "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");
+  std::vector<store::BodyBytes> rows;
   rows.reserve(meshes.size());
-  for (const std::string& m : meshes)
-    rows.push_back({mesh_payload(m), read_mesh_header(m, "CREATE MODEL").encoding == MeshEncoding::positions});
+  for (std::size_t i = 0; i < meshes.size(); ++i) rows.push_back({mesh_payload(meshes[i]), raw[i] != 0});
   store::decode_bodies(context.codec(input.template_id), rows, input.bodies,
                        [](std::size_t i) { return "CREATE MODEL: the mesh of row " + std::to_string(i + 1); });
   rows.clear();

@@ -21,13 +21,6 @@ std::string feature_sql(const Connection& db, const std::string& column, const s
   return is_column ? alias + "." + column : "json_extract(" + alias + ".attributes, '$." + column + "')";
 }
 
-std::vector<std::int64_t> all_fit_ids(const Connection& db) {
-  Statement st = db.prepare("SELECT fit_id FROM bodies ORDER BY subject_id");
-  std::vector<std::int64_t> ids;
-  while (st.step()) ids.push_back(st.int64(0));
-  return ids;
-}
-
 Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids,
                          const std::vector<std::string>& features) {
   if (fit_ids.empty()) throw_usage("the selection holds no bodies");

@@ -27,9 +27,6 @@ struct Selection {
   Eigen::MatrixXd features;  ///< rows x features (values as feature_value gives them)
 };
 
-/// The latest fit of every subject (the `bodies` view), in subject order.
-std::vector<std::int64_t> all_fit_ids(const Connection& db);
-
 /// Reads these fits, in this order, and the named features of each subject (bound as data:
 /// choosing the fits by a condition is the query engine's work, query/selection.h).
 /// \throw Error(usage) when the selection is empty, spans several templates, or a feature is
