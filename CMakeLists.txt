@@ -63,6 +63,8 @@ find_library(EDIT_LIBRARY edit REQUIRED)
 find_path(EDIT_INCLUDE_DIR editline/readline.h REQUIRED)
 # tinygltf (Debian's libtinygltf-dev: a shared library with a CMake package) writes .glb.
 find_package(TinyGLTF REQUIRED)
+# Ceres Solver (Debian's libceres-dev): the articulated body's nonlinear least squares.
+find_package(Ceres 2 REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -107,7 +109,7 @@ configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY
 # the headers of its own folder and of the modules before it only, through a folder of links
 # in the build tree (build/layers/<module>/), not the whole of src/. An include against the
 # order is "No such file" (tests/layers/ checks that it is).
-set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer store app query render)
+set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer match store app query render)
 # What each module links: the modules it uses and the packages behind it.
 set(BODYSPACE_LINK_common PRIVATE PNG::PNG)
 set(BODYSPACE_LINK_mesh PUBLIC bodyspace_common PRIVATE OpenMeshCore OpenMeshTools draco::draco)
@@ -117,7 +119,8 @@ set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann
 set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
-set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco)
+set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres)
+set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model bodyspace_match PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco)
 set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_query PUBLIC bodyspace_app PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
 set(BODYSPACE_LINK_render PUBLIC bodyspace_model PRIVATE PNG::PNG)

@@ -1,0 +1,65 @@
+// One nonlinear least-squares solver for the articulated body (Ceres' Levenberg-Marquardt,
+// analytic Jacobians): global rotation and translation, joint rotations and shape weights,
+// against point targets under robust losses, and a Gaussian prior on shape (the model's
+// variances) and pose. Marker-only fits, markerless fits and the prior of the non-rigid
+// registration all state their problem as point terms for it.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "match/articulated_body.h"
+
+namespace bodyspace::match {
+
+/// A point of the body (one vertex, or a point of a triangle: up to 3 vertices with
+/// barycentric weights) drawn to a target: residual = A (x - target), A = scale * (n n^T +
+/// tangential (I - n n^T)) for a surface target with normal n, or scale * I for a marker.
+struct PointTerm {
+  int count = 1;
+  int vertex[3] = {0, 0, 0};
+  double weight[3] = {1, 0, 0};
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();  ///< A
+};
+
+/// A marker term: vertex to a point, residual (x - p) / sigma.
+PointTerm marker_term(int vertex, const Eigen::Vector3d& position, double sigma_m);
+/// A surface term: point-to-plane with a weaker tangential pull, residual scaled by 1 / sigma.
+PointTerm surface_term(const int* vertices, const double* weights, int count, const Eigen::Vector3d& target,
+                       const Eigen::Vector3d& normal, double sigma_m, double tangential);
+
+enum class Loss { squared, huber, cauchy };
+
+/// A group of terms sharing one robust loss (its scale in residual units: sigmas).
+struct TermGroup {
+  std::vector<PointTerm> terms;
+  Loss loss = Loss::huber;
+  double loss_scale = 3;
+};
+
+struct SolveOptions {
+  double pose_sigma_rad = 0.35;  ///< prior on each joint rotation component (about 20 degrees)
+  double shape_prior = 1;        ///< multiplies the shape prior sum p_j^2 / var_j
+  bool solve_pose = true;        ///< false: joints held at their rotations
+  bool solve_shape = true;       ///< false: shape weights held
+  bool solve_rotation = true;    ///< false: the global rotation held
+  int max_iterations = 25;
+  int threads = 1;
+  std::function<bool()> cancelled;  ///< polled each iteration; true stops with Error(usage)
+};
+
+struct SolveSummary {
+  double initial_cost = 0, final_cost = 0;  ///< Ceres' 0.5 * sum of robustified squared residuals
+  int iterations = 0;
+};
+
+/// Moves `p` to the least cost of the groups plus the prior.
+/// \throw Error(usage) "the fit was cancelled" when options.cancelled says so.
+SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const std::vector<TermGroup>& groups, const SolveOptions& options);
+
+/// The prior's cost at p (the same 0.5 * sum of squares).
+double prior_cost(const ArticulatedBody& body, const BodyParameters& p, const SolveOptions& options);
+
+}  // namespace bodyspace::match
