@@ -156,8 +156,8 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
     for (int i = 0; i < 3; ++i) held.push_back(ParameterLayout::kRotation + i);
   if (!o.solve_pose)
     for (int i = ParameterLayout::kPose; i < L.shape(); ++i) held.push_back(i);
-  if (!o.solve_shape)
-    for (int i = L.shape(); i < L.size(); ++i) held.push_back(i);
+  const int free_shape = !o.solve_shape ? 0 : o.free_components < 0 ? L.components : std::min(o.free_components, L.components);
+  for (int i = L.shape() + free_shape; i < L.size(); ++i) held.push_back(i);
   if (!held.empty()) problem.SetManifold(x, new ceres::SubsetManifold(L.size(), held));
 
   ceres::Solver::Options so;

@@ -44,6 +44,7 @@ struct SolveOptions {
   double shape_prior = 1;        ///< multiplies the shape prior sum p_j^2 / var_j
   bool solve_pose = true;        ///< false: joints held at their rotations
   bool solve_shape = true;       ///< false: shape weights held
+  int free_components = -1;      ///< shape weights beyond this many are held (-1: none held)
   bool solve_rotation = true;    ///< false: the global rotation held
   int max_iterations = 25;
   int threads = 1;

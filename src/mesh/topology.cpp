@@ -165,4 +165,28 @@ Adjacency vertex_triangles(const Triangles& triangles, int vertex_count) {
   return compress(pairs, vertex_count, true);
 }
 
+std::vector<int> vertex_components(const Triangles& triangles, int vertex_count, int* count) {
+  // Union-find with path halving: linear in practice, no adjacency lists to build.
+  std::vector<int> up(static_cast<size_t>(vertex_count));
+  for (int v = 0; v < vertex_count; ++v) up[static_cast<size_t>(v)] = v;
+  auto find = [&](int v) {
+    while (up[static_cast<size_t>(v)] != v) v = up[static_cast<size_t>(v)] = up[static_cast<size_t>(up[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f)
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(triangles(f, 0)), b = find(triangles(f, k));
+      if (a != b) up[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  std::vector<int> id(static_cast<size_t>(vertex_count), -1), out(static_cast<size_t>(vertex_count));
+  int next = 0;
+  for (int v = 0; v < vertex_count; ++v) {
+    const int r = find(v);
+    if (id[static_cast<size_t>(r)] < 0) id[static_cast<size_t>(r)] = next++;
+    out[static_cast<size_t>(v)] = id[static_cast<size_t>(r)];
+  }
+  if (count) *count = next;
+  return out;
+}
+
 }  // namespace bodyspace::mesh

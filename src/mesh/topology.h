@@ -39,4 +39,8 @@ Adjacency vertex_adjacency(const Triangles& triangles, int vertex_count);
 /// Vertex-to-triangle incidence in the same compressed form.
 Adjacency vertex_triangles(const Triangles& triangles, int vertex_count);
 
+/// Per vertex: the id of its connected component (vertices joined by triangles), ids 0..count-1
+/// in order of each component's first vertex; `count` receives the number of components.
+std::vector<int> vertex_components(const Triangles& triangles, int vertex_count, int* count = nullptr);
+
 }  // namespace bodyspace::mesh

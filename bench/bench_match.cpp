@@ -1,0 +1,246 @@
+// Matching new people with the articulated shape model (issue 15): markerless fits, marker-only
+// fits and the model as the prior of the registration, on scans of people from a generator no
+// model and no tuning used, turned by any yaw and posed.
+//
+// The test people: MakeHuman bodies drawn with a fresh seed, whose individual detail comes from
+// 8-15 random local modifiers (torso, hips, stomach, buttocks, arms, legs, neck: the training
+// population uses a different set), posed on 14 joints of the full skeleton (minor bones
+// included, which the model's 19 major joints do not have), turned uniformly in +-180 degrees and
+// shifted up to 0.3 m, then scanned with the scanner's defaults.
+//
+// Usage: bench_match [--train N] [--cases N] [--seed S] [--components K]
+//   --train: rest-pose bodies per sex for the ground-truth model (default 150)
+//   --cases: scans per group, near rest (<= 5 degrees) and posed (10-15 degrees) (default 8)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "body/data_dir.h"
+#include "body/population.h"
+#include "common/random.h"
+#include "common/stopwatch.h"
+#include "fit/poor_regions.h"
+#include "fit/registration.h"
+#include "match/body_rig.h"
+#include "match/refine.h"
+#include "match/scan_search.h"
+#include "mesh/geometry.h"
+#include "model/shape_model.h"
+#include "scan/virtual_scanner.h"
+#include "transfer/joint_regressor.h"
+
+using namespace bodyspace;
+
+namespace {
+struct Errors {
+  double vertex_mm = 0, area_mm = 0;
+};
+Errors errors(const mesh::Points& a, const mesh::Points& truth, const Eigen::VectorXd& area) {
+  const Eigen::VectorXd d = (a - truth).rowwise().norm();
+  return {1000 * d.mean(), 1000 * d.dot(area) / area.sum()};
+}
+Eigen::VectorXd vertex_areas(const mesh::Points& p, const mesh::Triangles& t) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(p.rows());
+  for (Eigen::Index f = 0; f < t.rows(); ++f) {
+    const Eigen::Vector3d x = p.row(t(f, 0)), y = p.row(t(f, 1)), z = p.row(t(f, 2));
+    for (int k = 0; k < 3; ++k) a(t(f, k)) += (y - x).cross(z - x).norm() / 6;
+  }
+  return a;
+}
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
+// The other generator (see the header).
+struct TestPerson {
+  char sex = 'F';
+  mesh::Points truth;  // placed: turned and shifted
+  double yaw_deg = 0, pose_max_deg = 0;
+};
+TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, double pose_lo, double pose_hi) {
+  body::PopulationOptions po;
+  po.seed = seed;
+  body::Person person = body::draw_person(po, index);
+  Random rng = Random::stream(seed * 7919 + 13, static_cast<std::uint64_t>(index));
+  static const std::vector<std::string> groups = {"torso", "hip", "stomach", "buttocks", "armslegs", "neck", "pelvis"};
+  const auto& own = body::population_modifiers();
+  std::vector<const body::Modifier*> pool;
+  for (const body::Modifier& m : mh.modifiers())
+    if (std::find(groups.begin(), groups.end(), m.group) != groups.end() && std::find(own.begin(), own.end(), m.name) == own.end() &&
+        m.name.find("hand") == std::string::npos && m.name.find("trans") == std::string::npos)
+      pool.push_back(&m);
+  std::vector<body::LocalTarget> locals;
+  const int count = 8 + static_cast<int>(rng.uniform() * 8);
+  for (int k = 0; k < count && !pool.empty(); ++k) {
+    const size_t pick = static_cast<size_t>(rng.uniform() * static_cast<double>(pool.size()));
+    const body::Modifier* m = pool[pick];
+    pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(pick));
+    const double value = m->min_end.empty() ? rng.uniform(0, 0.6) : rng.uniform(-0.6, 0.6);
+    for (const body::LocalTarget& t : m->targets_for(value)) locals.push_back(t);
+  }
+  const body::ComposedBody composed = mh.compose(person.macro, locals);
+  static const std::vector<std::string> posed = {"spine04", "spine02", "neck02", "head", "upperarm01.L", "upperarm01.R",
+                                                 "lowerarm01.L", "lowerarm01.R", "upperleg01.L", "upperleg01.R", "lowerleg01.L",
+                                                 "lowerleg01.R", "foot.L", "foot.R"};
+  const body::Skeleton& sk = mh.skeleton();
+  std::vector<Eigen::Matrix3d> rot(sk.bones.size(), Eigen::Matrix3d::Identity());
+  TestPerson out;
+  for (const std::string& bone : posed) {
+    Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
+    const double deg = rng.uniform(pose_lo, pose_hi) * (rng.uniform() < 0.5 ? -1 : 1);
+    out.pose_max_deg = std::max(out.pose_max_deg, std::abs(deg));
+    rot[static_cast<size_t>(sk.bone_index(bone))] = Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()).toRotationMatrix();
+  }
+  const mesh::Points body = mh.body_positions(body::skin(sk, mh.skin_weights(), composed.bones, rot, composed.full));
+  out.yaw_deg = rng.uniform(-180, 180);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(out.yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const double shift_angle = rng.uniform(0, 2 * M_PI), shift = rng.uniform(0, 0.3);
+  const Eigen::RowVector3d t(shift * std::cos(shift_angle), 0, shift * std::sin(shift_angle));
+  out.truth = (body * R.transpose()).rowwise() + t;
+  out.sex = person.sex;
+  return out;
+}
+
+struct Row {
+  Errors templ, search, markerless, prior, markers_only;
+  double scan_mm = 0, markerless_s = 0, prior_s = 0, template_s = 0, markers_s = 0;
+  bool success = false;
+};
+}  // namespace
+
+int main(int argc, char** argv) {
+  int train = 150, cases = 8, components = 30;
+  std::uint64_t seed = 4242;
+  for (int a = 1; a + 1 < argc; a += 2) {
+    if (!std::strcmp(argv[a], "--train")) train = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--cases")) cases = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--seed")) seed = std::strtoull(argv[a + 1], nullptr, 10);
+    else if (!std::strcmp(argv[a], "--components")) components = std::atoi(argv[a + 1]);
+  }
+  body::MakeHuman mh(body::find_makehuman_data());
+  const auto& tmpl = mh.body_template();
+  const mesh::Triangles& tri = tmpl.mesh.triangles;
+  const std::vector<int> region = fit::default_poor_regions(mh);
+  const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+
+  // Ground-truth models, per sex: rest-pose bodies of the project's population generator.
+  SteadyTime t0 = now();
+  std::map<char, model::ShapeModel> models;
+  for (char sex : {'F', 'M'}) {
+    body::PopulationOptions po;
+    po.seed = 1;
+    po.sex = sex == 'F' ? body::SexChoice::female : body::SexChoice::male;
+    model::BodyMatrix X(train, 3 * tmpl.vertex_count());
+    for (int i = 0; i < train; ++i) {
+      body::Person p = body::draw_person(po, i);
+      X.row(i) = model::as_row(body::realise_person(mh, p));
+    }
+    model::PcaOptions pca;
+    pca.components = components;
+    models[sex] = model::build_model(X, pca);
+  }
+  std::printf("ground-truth models: %d rest-pose bodies a sex, %d components, %.1f s\n", train, components, seconds_since(t0));
+
+  for (int group = 0; group < 2; ++group) {
+    const double lo = group == 0 ? 0 : 10, hi = group == 0 ? 5 : 15;
+    std::vector<Row> rows;
+    for (int i = 0; i < cases; ++i) {
+      const TestPerson person = other_person(mh, seed, group * 1000 + i, lo, hi);
+      const model::ShapeModel& m = models.at(person.sex);
+      const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
+      const match::ArticulatedBody body(space, rig);
+      scan::ScanOptions so;
+      so.set_seed(seed + static_cast<std::uint64_t>(group * 1000 + i));
+      const scan::Scan s = scan::scan_body(person.truth, tmpl, scan::ScanTexture::checkerboard(), so);
+      const Eigen::VectorXd area = vertex_areas(person.truth, tri);
+      Row r;
+      // The template fit with markers (the registration alone).
+      SteadyTime t1 = now();
+      fit::FitInput fi;
+      fi.template_positions = &tmpl.mesh.positions;
+      fi.template_triangles = &tri;
+      fi.landmarks = &tmpl.landmarks;
+      fi.scan = &s.mesh;
+      fi.markers = &s.markers;
+      fi.poor_region = region;
+      const fit::FitSummary tf = fit::fit_template(fi, fit::FitOptions{});
+      r.template_s = seconds_since(t1);
+      r.templ = errors(tf.positions, person.truth, area);
+      // Markerless: the search, then the registration from it with the model's landmarks as soft markers.
+      match::MatchOptions mo;
+      mo.poor_region = region;
+      t1 = now();
+      const match::BodyMatch found = match::match_scan(body, tri, s.mesh, {}, mo);
+      match::RefineInput ri;
+      ri.start = &found.positions;
+      ri.triangles = &tri;
+      ri.landmarks = &tmpl.landmarks;
+      ri.poor_region = region;
+      ri.scan = &s.mesh;
+      const fit::FitSummary refined = match::refine(ri);
+      r.markerless_s = seconds_since(t1);
+      r.search = errors(found.positions, person.truth, area);
+      r.markerless = errors(refined.positions, person.truth, area);
+      {
+        const spatial::TriangleBvh bvh(s.mesh.positions, s.mesh.triangles);
+        double sum = 0;
+        int n = 0;
+        for (int v = 0; v < refined.positions.rows(); ++v) {
+          const auto cp = bvh.closest_point(refined.positions.row(v).transpose(), 0.02);
+          if (cp.found() && !cp.on_boundary) sum += cp.distance, ++n;
+        }
+        r.scan_mm = n ? 1000 * sum / n : 20;
+      }
+      r.success = r.markerless.vertex_mm <= 10 && r.scan_mm <= 1.5;
+      // Markers: marker-only, and the model as the prior of the registration.
+      match::MarkerTargets mt;
+      for (const scan::Marker& mk : s.markers) {
+        mt.vertices.push_back(tmpl.landmarks[static_cast<size_t>(tmpl.landmark_index(mk.name))].vertex);
+        mt.positions.push_back(mk.position);
+      }
+      t1 = now();
+      const match::BodyMatch mk_only = match::match_markers(body, mt, mo);
+      r.markers_s = seconds_since(t1);
+      r.markers_only = errors(mk_only.positions, person.truth, area);
+      t1 = now();
+      const match::BodyMatch with = match::match_scan(body, tri, s.mesh, mt, mo);
+      ri.start = &with.positions;
+      ri.markers = s.markers;
+      const fit::FitSummary prior = match::refine(ri);
+      r.prior_s = seconds_since(t1);
+      r.prior = errors(prior.positions, person.truth, area);
+      std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm %.1fs | markerless search %.1f, refined %.1f/%.1f mm, "
+                  "%.2f mm off the scan, yaw %+.0f, %.1fs %s | markers only %.1f mm %.2fs | prior %.1f/%.1f mm %.1fs\n",
+                  group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.templ.vertex_mm, r.templ.area_mm,
+                  r.template_s, r.search.vertex_mm, r.markerless.vertex_mm, r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s,
+                  r.success ? "ok" : "FAIL", r.markers_only.vertex_mm, r.markers_s, r.prior.vertex_mm, r.prior.area_mm, r.prior_s);
+      std::fflush(stdout);
+      rows.push_back(r);
+    }
+    auto col = [&](auto f) {
+      std::vector<double> v;
+      for (const Row& r : rows) v.push_back(f(r));
+      return v;
+    };
+    int ok = 0, prior_ok = 0;
+    for (const Row& r : rows) ok += r.success, prior_ok += r.prior.vertex_mm <= r.templ.vertex_mm + 0.3;
+    std::printf("%s (%zu scans): markerless success %d/%zu, median %.1f mm (area-weighted %.1f), %.1f s | template fit mean %.1f mm "
+                "(area %.1f), %.1f s | prior mean %.1f mm (area %.1f), no worse (+0.3) on %d/%zu, %.1f s | markers only mean %.1f mm, %.2f s\n",
+                group == 0 ? "near rest" : "posed", rows.size(), ok, rows.size(), median(col([](const Row& r) { return r.markerless.vertex_mm; })),
+                median(col([](const Row& r) { return r.markerless.area_mm; })), mean(col([](const Row& r) { return r.markerless_s; })),
+                mean(col([](const Row& r) { return r.templ.vertex_mm; })), mean(col([](const Row& r) { return r.templ.area_mm; })),
+                mean(col([](const Row& r) { return r.template_s; })), mean(col([](const Row& r) { return r.prior.vertex_mm; })),
+                mean(col([](const Row& r) { return r.prior.area_mm; })), prior_ok, rows.size(), mean(col([](const Row& r) { return r.prior_s; })),
+                mean(col([](const Row& r) { return r.markers_only.vertex_mm; })), mean(col([](const Row& r) { return r.markers_s; })));
+  }
+  return 0;
+}

@@ -1,0 +1,344 @@
+#include "match/scan_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "common/errors.h"
+#include "common/parallel.h"
+#include "common/random.h"
+#include "common/stopwatch.h"
+#include "fit/correspondence.h"
+#include "mesh/geometry.h"
+#include "mesh/topology.h"
+#include "spatial/triangle_bvh.h"
+
+namespace bodyspace::match {
+
+namespace {
+constexpr double kMinBodyHeight = 0.8, kMaxBodyHeight = 2.5;
+constexpr int kMinBodyVertices = 1000;
+constexpr double kCompatibleNormals = 0.5;  // cos 60 degrees
+constexpr double kTangential = 0.1;         // a surface term's tangential pull against its normal one
+
+// Per-vertex area (a third of each adjacent triangle's): what area-weighted sampling draws by.
+Eigen::VectorXd vertex_areas(const mesh::Points& p, const mesh::Triangles& t) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(p.rows());
+  for (Eigen::Index f = 0; f < t.rows(); ++f) {
+    const Eigen::Vector3d x = p.row(t(f, 0)), y = p.row(t(f, 1)), z = p.row(t(f, 2));
+    const double area = 0.5 * (y - x).cross(z - x).norm() / 3;
+    for (int k = 0; k < 3; ++k) a(t(f, k)) += area;
+  }
+  return a;
+}
+
+// `count` distinct vertices drawn with probability proportional to `weight` (systematic
+// sampling over the cumulative weight: evenly spread, deterministic in the seed).
+std::vector<int> weighted_samples(const Eigen::VectorXd& weight, int count, std::uint64_t seed) {
+  std::vector<int> out;
+  const double total = weight.sum();
+  if (!(total > 0) || count <= 0) return out;
+  Random rng(seed);
+  const double step = total / count;
+  double next = rng.uniform() * step, acc = 0;
+  for (Eigen::Index v = 0; v < weight.size(); ++v) {
+    acc += weight(v);
+    if (acc > next) {
+      out.push_back(static_cast<int>(v));
+      while (next < acc) next += step;
+    }
+  }
+  return out;
+}
+
+Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+
+struct Round {
+  int components;       // free shape weights (0: all)
+  double max_distance;  // metres
+  int iterations;
+  double pose_sigma;    // radians
+};
+}  // namespace
+
+ScanFrame scan_frame(const mesh::Mesh& scan) {
+  if (scan.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
+  scan.validate("the scan");
+  int pieces = 0;
+  const std::vector<int> piece = mesh::vertex_components(scan.triangles, scan.vertex_count(), &pieces);
+  std::vector<int> size(static_cast<size_t>(pieces), 0);
+  for (int c : piece) ++size[static_cast<size_t>(c)];
+  const int largest = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  ScanFrame f;
+  f.piece_vertices = size[static_cast<size_t>(largest)];
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int v = 0; v < scan.vertex_count(); ++v)
+    if (piece[static_cast<size_t>(v)] == largest) lo = std::min(lo, scan.positions(v, 1)), hi = std::max(hi, scan.positions(v, 1));
+  f.floor_y = lo;
+  f.height_m = hi - lo;
+  if (f.piece_vertices < kMinBodyVertices || f.height_m < kMinBodyHeight || f.height_m > kMaxBodyHeight) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f", f.height_m);
+    throw_input("the scan has no body-sized piece: its largest connected piece is " + std::string(buf) + " m tall with " +
+                std::to_string(f.piece_vertices) + " vertices (a standing person: 0.8 to 2.5 m, Y up, metres, at least " +
+                std::to_string(kMinBodyVertices) + " vertices)");
+  }
+  // Area-weighted centre and horizontal covariance of the piece.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double total = 0;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (Eigen::Index t = 0; t < scan.triangles.rows(); ++t) {
+    if (piece[static_cast<size_t>(scan.triangles(t, 0))] != largest) continue;
+    const Eigen::Vector3d a = scan.positions.row(scan.triangles(t, 0)), b = scan.positions.row(scan.triangles(t, 1)),
+                          d = scan.positions.row(scan.triangles(t, 2));
+    const double area = 0.5 * (b - a).cross(d - a).norm();
+    const Eigen::Vector3d m = (a + b + d) / 3;
+    c += area * m;
+    total += area;
+    const Eigen::Vector2d h(m.x(), m.z());
+    cov += area * h * h.transpose();
+  }
+  if (!(total > 0)) throw_input("the scan's largest piece has no area");
+  c /= total;
+  cov = cov / total - Eigen::Vector2d(c.x(), c.z()) * Eigen::Vector2d(c.x(), c.z()).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d major = eig.eigenvectors().col(1);
+  f.centre = c;
+  f.lateral = Eigen::Vector3d(major.x(), 0, major.y()).normalized();
+  return f;
+}
+
+namespace {
+class Matcher {
+ public:
+  Matcher(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh* scan, const MatchOptions& o)
+      : body_(body), triangles_(triangles), o_(o) {
+    region_.setOnes(body.vertex_count());
+    for (int v : o.poor_region)
+      if (v >= 0 && v < body.vertex_count()) region_(v) = 0.3;
+    const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
+    model_samples_ = weighted_samples(vertex_areas(mean, triangles).cwiseProduct(region_), o.model_samples, o.seed);
+    if (scan) {
+      scan_ = scan;
+      target_.emplace(*scan);
+      scan_normals_ = mesh::vertex_normals(scan->positions, scan->triangles);
+      scan_samples_ = weighted_samples(vertex_areas(scan->positions, scan->triangles), o.scan_samples, o.seed + 1);
+    }
+  }
+
+  // One round: correspondences at p, then the solver from p.
+  void round(BodyParameters& p, const Round& r, const MarkerTargets& markers) {
+    if (o_.cancelled && o_.cancelled()) throw_usage("the fit was cancelled");
+    std::vector<TermGroup> groups;
+    if (scan_) {
+      ArticulatedBody::State s;
+      body_.set(p, s);
+      const mesh::Points posed = body_.positions(s);
+      groups.push_back(model_to_scan(posed, r.max_distance));
+      groups.push_back(scan_to_model(posed, r.max_distance));
+    }
+    if (!markers.vertices.empty()) groups.push_back(marker_group(markers));
+    SolveOptions so;
+    so.max_iterations = r.iterations;
+    so.pose_sigma_rad = r.pose_sigma;
+    so.free_components = r.components <= 0 ? -1 : r.components;
+    so.threads = parallel_workers(1 << 20, o_.threads);
+    so.cancelled = o_.cancelled;
+    solve_body(body_, p, groups, so);
+  }
+
+  // How well p fits the scan, in both directions (metres; distances capped, so that a missing
+  // limb costs the cap, not more): the hypotheses are compared by it.
+  double score(const BodyParameters& p, double cap = 0.05) const {
+    ArticulatedBody::State s;
+    body_.set(p, s);
+    const mesh::Points posed = body_.positions(s);
+    const mesh::Points normals = mesh::vertex_normals(posed, triangles_);
+    double sum = 0;
+    for (int v : model_samples_) {
+      const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), cap);
+      const bool ok = cp.found() && target_->face_normals().row(cp.triangle).dot(normals.row(v)) > kCompatibleNormals;
+      sum += ok ? cp.distance : cap;
+    }
+    const spatial::TriangleBvh model(posed, triangles_);
+    const mesh::Points faces = mesh::face_normals(posed, triangles_);
+    double back = 0;
+    for (int q : scan_samples_) {
+      const auto cp = model.closest_point(scan_->positions.row(q).transpose(), cap);
+      const bool ok = cp.found() && faces.row(cp.triangle).dot(scan_normals_.row(q)) > kCompatibleNormals;
+      back += ok ? cp.distance : cap;
+    }
+    return sum / static_cast<double>(std::max<size_t>(1, model_samples_.size())) +
+           back / static_cast<double>(std::max<size_t>(1, scan_samples_.size()));
+  }
+
+  double scan_distance(const mesh::Points& posed) const {
+    double sum = 0;
+    int n = 0;
+    for (int v = 0; v < posed.rows(); ++v) {
+      const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), 0.03);
+      if (cp.found() && !cp.on_boundary) sum += cp.distance, ++n;
+    }
+    return n ? sum / n : 0.03;
+  }
+
+ private:
+  TermGroup model_to_scan(const mesh::Points& posed, double max_distance) const {
+    const mesh::Points normals = mesh::vertex_normals(posed, triangles_);
+    std::vector<std::optional<PointTerm>> found(model_samples_.size());
+    parallel_for(static_cast<std::int64_t>(model_samples_.size()), o_.threads, [&](std::int64_t i, int) {
+      const int v = model_samples_[static_cast<size_t>(i)];
+      const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), max_distance);
+      if (!cp.found() || cp.on_boundary) return;  // nothing near, or a hole's rim: filled from the model
+      const Eigen::Vector3d n = target_->face_normals().row(cp.triangle).transpose();
+      if (n.dot(normals.row(v)) < kCompatibleNormals) return;
+      const double w = 1.0;
+      found[static_cast<size_t>(i)] = surface_term(&v, &w, 1, cp.point, n, o_.data_sigma_m / region_(v), kTangential);
+    }, 64);
+    TermGroup g;
+    g.loss = Loss::huber;
+    g.loss_scale = 1;
+    for (auto& t : found)
+      if (t) g.terms.push_back(*t);
+    return g;
+  }
+
+  TermGroup scan_to_model(const mesh::Points& posed, double max_distance) const {
+    const spatial::TriangleBvh model(posed, triangles_);
+    const mesh::Points faces = mesh::face_normals(posed, triangles_);
+    std::vector<std::optional<PointTerm>> found(scan_samples_.size());
+    parallel_for(static_cast<std::int64_t>(scan_samples_.size()), o_.threads, [&](std::int64_t i, int) {
+      const int q = scan_samples_[static_cast<size_t>(i)];
+      const Eigen::Vector3d point = scan_->positions.row(q).transpose();
+      const auto cp = model.closest_point(point, max_distance);
+      // A bridge (scan surface spanning two limbs) or the far side of a thin part: the normals disagree.
+      if (!cp.found() || faces.row(cp.triangle).dot(scan_normals_.row(q)) < kCompatibleNormals) return;
+      const int vs[3] = {triangles_(cp.triangle, 0), triangles_(cp.triangle, 1), triangles_(cp.triangle, 2)};
+      const double ws[3] = {cp.barycentric(0), cp.barycentric(1), cp.barycentric(2)};
+      const double region = (region_(vs[0]) + region_(vs[1]) + region_(vs[2])) / 3;
+      found[static_cast<size_t>(i)] = surface_term(vs, ws, 3, point, scan_normals_.row(q).transpose(), o_.data_sigma_m / region, kTangential);
+    }, 64);
+    TermGroup g;
+    g.loss = Loss::huber;
+    g.loss_scale = 1;
+    for (auto& t : found)
+      if (t) g.terms.push_back(*t);
+    return g;
+  }
+
+  TermGroup marker_group(const MarkerTargets& m) const {
+    TermGroup g;
+    g.loss = Loss::cauchy;
+    g.loss_scale = 3;  // a marker 3 sigma (15 mm) off starts to count less: a wrong marker cannot drag the body
+    for (size_t i = 0; i < m.vertices.size(); ++i) g.terms.push_back(marker_term(m.vertices[i], m.positions[i], o_.marker_sigma_m));
+    return g;
+  }
+
+  const ArticulatedBody& body_;
+  const mesh::Triangles& triangles_;
+  const MatchOptions& o_;
+  Eigen::VectorXd region_;
+  std::vector<int> model_samples_, scan_samples_;
+  const mesh::Mesh* scan_ = nullptr;
+  std::optional<fit::ScanTarget> target_;
+  mesh::Points scan_normals_;
+};
+
+// Rigid motion (Kabsch) taking rows of `from` onto rows of `to`.
+void rigid(const mesh::Points& from, const mesh::Points& to, Eigen::Matrix3d& R, Eigen::Vector3d& t) {
+  const Eigen::RowVector3d cf = from.colwise().mean(), ct = to.colwise().mean();
+  const Eigen::Matrix3d H = (from.rowwise() - cf).transpose() * (to.rowwise() - ct);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
+  R = svd.matrixV() * D * svd.matrixU().transpose();
+  t = ct.transpose() - R * cf.transpose();
+}
+
+BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, SteadyTime t0) {
+  BodyMatch m;
+  m.parameters = p;
+  ArticulatedBody::State s;
+  body.set(p, s);
+  m.positions = body.positions(s);
+  if (matcher) m.scan_distance_m = matcher->scan_distance(m.positions);
+  m.seconds = seconds_since(t0);
+  return m;
+}
+
+const std::vector<Round>& fine_rounds() {
+  static const std::vector<Round> r = {{15, 0.08, 8, 0.35}, {0, 0.05, 8, 0.35}, {0, 0.03, 10, 0.35}, {0, 0.02, 10, 0.35}};
+  return r;
+}
+}  // namespace
+
+BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& markers, const MatchOptions& o) {
+  const SteadyTime t0 = now();
+  if (markers.vertices.size() != markers.positions.size()) throw_internal("match_markers: sizes differ");
+  if (markers.vertices.size() < 3)
+    throw_usage("a marker-only fit needs at least 3 markers, got " + std::to_string(markers.vertices.size()));
+  for (int v : markers.vertices)
+    if (v < 0 || v >= body.vertex_count())
+      throw_usage("marker vertex " + std::to_string(v) + " lies outside the template's " + std::to_string(body.vertex_count()));
+  const auto n = static_cast<Eigen::Index>(markers.vertices.size());
+  const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
+  mesh::Points from(n, 3), to(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    from.row(i) = mean.row(markers.vertices[static_cast<size_t>(i)]);
+    to.row(i) = markers.positions[static_cast<size_t>(i)].transpose();
+  }
+  BodyParameters p = body.rest_parameters();
+  Eigen::Vector3d t;
+  rigid(from, to, p.base_rotation, t);
+  p.x.segment<3>(ParameterLayout::kTranslation) = t;
+  Matcher m(body, {}, nullptr, o);
+  m.round(p, {0, 0, 10, 0.1}, markers);   // placement and the gross shape, pose held near rest
+  m.round(p, {0, 0, 30, 0.35}, markers);  // then the pose
+  return finish(body, p, nullptr, t0);
+}
+
+BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan, const MarkerTargets& markers,
+                     const MatchOptions& o) {
+  const SteadyTime t0 = now();
+  const ScanFrame frame = scan_frame(scan);
+  Matcher m(body, triangles, &scan, o);
+  if (!markers.vertices.empty()) {
+    // With markers, they place the body; the scan then refines it.
+    BodyParameters p = match_markers(body, markers, o).parameters;
+    for (const Round& r : fine_rounds()) m.round(p, r, markers);
+    return finish(body, p, &m, t0);
+  }
+  // Hypotheses: the model's lateral axis (X) along the scan's, either way, and across it.
+  const double along = std::atan2(-frame.lateral.z(), frame.lateral.x());
+  std::vector<double> yaws = {along, along + M_PI, along + M_PI / 2, along - M_PI / 2};
+  yaws.resize(static_cast<size_t>(std::clamp(o.yaw_hypotheses, 1, 4)));
+  const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
+  const Eigen::Vector3d mean_centre = mean.colwise().mean().transpose();
+  static const std::vector<Round> coarse = {{4, 0.30, 6, 0.1}, {4, 0.15, 6, 0.2}, {8, 0.10, 6, 0.3}};
+  BodyMatch best;
+  double best_score = std::numeric_limits<double>::infinity();
+  BodyParameters chosen;
+  std::vector<double> scores;
+  for (double yaw : yaws) {
+    BodyParameters p = body.rest_parameters();
+    p.base_rotation = yaw_rotation(yaw);
+    const mesh::Points turned = mean * p.base_rotation.transpose();
+    Eigen::Vector3d t = frame.centre - p.base_rotation * mean_centre;
+    t.y() = frame.floor_y - turned.col(1).minCoeff();
+    p.x.segment<3>(ParameterLayout::kTranslation) = t;
+    for (const Round& r : coarse) m.round(p, r, markers);
+    const double score = m.score(p);
+    scores.push_back(score);
+    if (score < best_score) best_score = score, chosen = p, best.yaw_deg = yaw * 180 / M_PI;
+  }
+  for (const Round& r : fine_rounds()) m.round(chosen, r, markers);
+  BodyMatch out = finish(body, chosen, &m, t0);
+  out.yaw_deg = best.yaw_deg;
+  out.hypothesis_scores = scores;
+  return out;
+}
+
+}  // namespace bodyspace::match

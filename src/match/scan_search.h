@@ -1,0 +1,73 @@
+// Matching the articulated body to a scan with no markers (or with markers as well): a
+// search that does not depend on a lucky start.
+//
+// - The start comes from the scan itself: its largest connected piece must be body-sized;
+//   its floor, height and horizontal principal axes place the model, and the lateral axis
+//   gives four yaw hypotheses (either way along it, and across it), so that a person facing
+//   backwards or turned by any angle is found. Each hypothesis is fitted coarsely; the fit
+//   tells front from back (the one that fits the scan best in both directions wins).
+// - Correspondences run in both directions (model -> scan and scan -> model), coarse to fine
+//   (fewer components and a wide search radius first), trimmed by distance and normals, and
+//   under a robust loss; scan points on a hole's rim do not pull, nor do bridged points whose
+//   normals disagree with the body's.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "match/articulated_body.h"
+#include "match/body_solver.h"
+#include "mesh/mesh.h"
+
+namespace bodyspace::match {
+
+/// Where a standing person's scan stands: its largest connected piece's floor, height,
+/// horizontal centre and lateral (widest horizontal) axis.
+struct ScanFrame {
+  double floor_y = 0, height_m = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();   ///< area-weighted, of the piece
+  Eigen::Vector3d lateral = Eigen::Vector3d::UnitX();  ///< unit, horizontal
+  int piece_vertices = 0;
+};
+
+/// \throw Error(input) when the scan has no triangles, or no body-sized piece (0.8 to 2.5 m
+/// tall and at least 1,000 vertices; the message gives the largest piece's size).
+ScanFrame scan_frame(const mesh::Mesh& scan);
+
+struct MatchOptions {
+  int yaw_hypotheses = 4;       ///< 1, 2 or 4 (along the lateral axis, reversed, and across)
+  int model_samples = 1500;     ///< body points drawn to the scan per round (area-weighted)
+  int scan_samples = 1500;      ///< scan points drawn to the body per round
+  double data_sigma_m = 0.01;   ///< scale of a surface residual
+  double marker_sigma_m = 0.005;
+  std::vector<int> poor_region;  ///< template vertices that scan poorly: their pull is weakened
+  int threads = 0;
+  std::uint64_t seed = 1;       ///< for the samples (the same seed, the same fit)
+  std::function<bool()> cancelled;
+};
+
+struct BodyMatch {
+  BodyParameters parameters;     ///< with the components of the body it was fitted with
+  mesh::Points positions;        ///< the fitted body, template topology
+  double scan_distance_m = 0;    ///< mean distance of the body's points to the scan (those within 3 cm)
+  double yaw_deg = 0;            ///< the chosen hypothesis' start yaw
+  std::vector<double> hypothesis_scores;  ///< per hypothesis (lower is better)
+  double seconds = 0;
+};
+
+/// The body's markers, for a fit with markers (vertex, position); may be empty.
+struct MarkerTargets {
+  std::vector<int> vertices;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+/// Fits the body to the scan (markers, when given, join the scan terms and give the start).
+/// \throw Error(input) as scan_frame; Error(usage) when cancelled.
+BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan,
+                     const MarkerTargets& markers, const MatchOptions& options);
+
+/// Fits the body to markers alone: placement from the markers, then pose and shape under the
+/// prior, robust to markers put in the wrong place.
+/// \throw Error(usage) with fewer than 3 markers.
+BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& markers, const MatchOptions& options);
+
+}  // namespace bodyspace::match
