@@ -119,7 +119,7 @@ set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann
 set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
-set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres)
+set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model bodyspace_match PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco)
 set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_query PUBLIC bodyspace_app PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})

@@ -83,7 +83,8 @@ void ArticulatedBody::set(const BodyParameters& p, State& s) const {
   if (p.x.size() != layout_.size()) throw_internal("articulated body: parameter vector of the wrong size");
   const int J = layout_.joints, k = layout_.components;
   const Eigen::Vector3d rg = p.x.segment<3>(ParameterLayout::kRotation);
-  s.global = rotation_of(rg) * p.base_rotation;
+  s.scale = p.scale();
+  s.global = s.scale * rotation_of(rg) * p.base_rotation;
   s.global_jacobian = left_jacobian(rg);
   s.translation = p.translation();
   s.shape = p.x.segment(layout_.shape(), k);
@@ -153,6 +154,7 @@ Eigen::Vector3d ArticulatedBody::vertex(const State& s, int v, Eigen::Ref<Eigen:
   const Eigen::Vector3d world = s.global * y;
   jac.middleCols<3>(ParameterLayout::kRotation) = -hat(world) * s.global_jacobian;
   jac.middleCols<3>(ParameterLayout::kTranslation).setIdentity();
+  jac.col(ParameterLayout::kScale) = world;
   return world + s.translation;
 }
 

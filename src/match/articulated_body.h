@@ -3,14 +3,16 @@
 // rotation a major joint, about its centre, in the rest pose's world axes, after its parent's
 // motion) applied by linear blend skinning; then a global rotation and translation.
 //
-//   x_v = R_g * sum_b w_vb * G_b(mu_v + U_v p) + t,   G_b = G_parent(b) * T(h_b) R_b T(-h_b)
+//   x_v = s * R_g * sum_b w_vb * G_b(mu_v + U_v p) + t,   G_b = G_parent(b) * T(h_b) R_b T(-h_b)
 //
 // Evaluation gives each vertex and its analytic Jacobian with respect to every parameter
-// (global rotation, translation, joint rotations, shape weights): what a Gauss-Newton or
+// (global rotation, translation, scale, joint rotations, shape weights; the scale, a log, is
+// for bodies without a shape space, such as the template alone, and is held otherwise): what a Gauss-Newton or
 // Levenberg-Marquardt solver needs, with no numerical differences. Rotations are axis-angle;
 // the global rotation is a small one applied on top of a fixed base (the search's yaw
 // hypothesis), so that no hypothesis sits near the axis-angle singularity at 180 degrees.
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,7 +33,7 @@ struct ShapeSpace {
 struct ParameterLayout {
   int joints = 0;      ///< rig joints (joint 0, the root, has no rotation of its own)
   int components = 0;  ///< shape weights used
-  static constexpr int kRotation = 0, kTranslation = 3, kPose = 6;
+  static constexpr int kRotation = 0, kTranslation = 3, kScale = 6, kPose = 7;
   int pose(int joint) const { return kPose + 3 * (joint - 1); }  ///< joint >= 1
   int shape() const { return kPose + 3 * (joints - 1); }
   int size() const { return shape() + components; }
@@ -44,6 +46,7 @@ struct BodyParameters {
 
   Eigen::Matrix3d global_rotation() const;
   Eigen::Vector3d translation() const { return x.segment<3>(ParameterLayout::kTranslation); }
+  double scale() const { return std::exp(x(ParameterLayout::kScale)); }
   /// Joint j's rotation (identity for the root).
   Eigen::Matrix3d joint_rotation(int j) const;
 };
@@ -71,6 +74,7 @@ class ArticulatedBody {
   struct State {
     Eigen::Matrix3d global = Eigen::Matrix3d::Identity(), global_jacobian = Eigen::Matrix3d::Identity();
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    double scale = 1;
     Eigen::VectorXd shape;                 ///< k weights
     std::vector<Eigen::Matrix3d> linear;   ///< M_b, per joint (body frame)
     std::vector<Eigen::Vector3d> offset;   ///< c_b: G_b(x) = M_b x + c_b

@@ -154,6 +154,7 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   std::vector<int> held;
   if (!o.solve_rotation)
     for (int i = 0; i < 3; ++i) held.push_back(ParameterLayout::kRotation + i);
+  if (!o.solve_scale) held.push_back(ParameterLayout::kScale);
   if (!o.solve_pose)
     for (int i = ParameterLayout::kPose; i < L.shape(); ++i) held.push_back(i);
   const int free_shape = !o.solve_shape ? 0 : o.free_components < 0 ? L.components : std::min(o.free_components, L.components);

@@ -46,6 +46,7 @@ struct SolveOptions {
   bool solve_shape = true;       ///< false: shape weights held
   int free_components = -1;      ///< shape weights beyond this many are held (-1: none held)
   bool solve_rotation = true;    ///< false: the global rotation held
+  bool solve_scale = false;      ///< true: a global scale too (for a shape space without size, the template alone)
   int max_iterations = 25;
   int threads = 1;
   std::function<bool()> cancelled;  ///< polled each iteration; true stops with Error(usage)

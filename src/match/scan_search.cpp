@@ -9,9 +9,9 @@
 
 #include "common/errors.h"
 #include "common/parallel.h"
-#include "common/random.h"
 #include "common/stopwatch.h"
 #include "fit/correspondence.h"
+#include "match/sampling.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 #include "spatial/triangle_bvh.h"
@@ -23,36 +23,6 @@ constexpr double kMinBodyHeight = 0.8, kMaxBodyHeight = 2.5;
 constexpr int kMinBodyVertices = 1000;
 constexpr double kCompatibleNormals = 0.5;  // cos 60 degrees
 constexpr double kTangential = 0.1;         // a surface term's tangential pull against its normal one
-
-// Per-vertex area (a third of each adjacent triangle's): what area-weighted sampling draws by.
-Eigen::VectorXd vertex_areas(const mesh::Points& p, const mesh::Triangles& t) {
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(p.rows());
-  for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d x = p.row(t(f, 0)), y = p.row(t(f, 1)), z = p.row(t(f, 2));
-    const double area = 0.5 * (y - x).cross(z - x).norm() / 3;
-    for (int k = 0; k < 3; ++k) a(t(f, k)) += area;
-  }
-  return a;
-}
-
-// `count` distinct vertices drawn with probability proportional to `weight` (systematic
-// sampling over the cumulative weight: evenly spread, deterministic in the seed).
-std::vector<int> weighted_samples(const Eigen::VectorXd& weight, int count, std::uint64_t seed) {
-  std::vector<int> out;
-  const double total = weight.sum();
-  if (!(total > 0) || count <= 0) return out;
-  Random rng(seed);
-  const double step = total / count;
-  double next = rng.uniform() * step, acc = 0;
-  for (Eigen::Index v = 0; v < weight.size(); ++v) {
-    acc += weight(v);
-    if (acc > next) {
-      out.push_back(static_cast<int>(v));
-      while (next < acc) next += step;
-    }
-  }
-  return out;
-}
 
 Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 

@@ -9,7 +9,9 @@
 #include "helpers.h"
 #include "match/articulated_body.h"
 #include "match/body_rig.h"
+#include "match/body_pose.h"
 #include "match/body_solver.h"
+#include "body/population.h"
 #include "transfer/joint_regressor.h"
 
 using namespace bodyspace;
@@ -158,4 +160,41 @@ TEST_CASE("body solver: markers recover a posed body's pose and shape, and wrong
   const double mean_error = (body.positions(s) - target).rowwise().norm().mean();
   INFO("mean vertex error " << mean_error * 1000 << " mm");
   CHECK(mean_error < 0.01);
+}
+
+TEST_CASE("body pose: unposing takes the stance out of a body, and reposing returns it", "[match]") {
+  body::MakeHuman& mh = test::makehuman();
+  const auto& tmpl = mh.body_template();
+  body::PopulationOptions po;
+  po.seed = 31;
+  po.pose_deg = 15;
+  double worst_round_trip = 0;
+  std::vector<double> stance, left;
+  for (int i = 0; i < 3; ++i) {
+    body::Person person = body::draw_person(po, i);
+    const mesh::Points posed = body::realise_person(mh, person);
+    body::Person still = person;
+    still.pose.clear();
+    const mesh::Points rest_truth = body::realise_person(mh, still);
+    match::BodyPose pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, posed);
+    match::BodyPose rest_pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, rest_truth);
+    const mesh::Points unposed = match::unpose(rig(), posed, pose, tmpl.mesh.positions);
+    const mesh::Points unposed_rest = match::unpose(rig(), rest_truth, rest_pose, tmpl.mesh.positions);
+    stance.push_back((posed - rest_truth).rowwise().norm().mean());
+    left.push_back((unposed - unposed_rest).rowwise().norm().mean());
+    worst_round_trip = std::max(worst_round_trip, (match::repose(rig(), unposed, pose) - posed).rowwise().norm().maxCoeff());
+  }
+  for (size_t i = 0; i < stance.size(); ++i) {
+    INFO("body " << i << ": posed vs rest " << stance[i] * 1000 << " mm; unposed vs unposed rest " << left[i] * 1000 << " mm");
+    CHECK(left[i] < 0.1 * stance[i]);
+  }
+  INFO("worst round trip " << worst_round_trip * 1000 << " mm");
+  CHECK(worst_round_trip < 0.001);
+}
+
+TEST_CASE("body pose: bodies of another topology have no pose", "[match]") {
+  const mesh::Points small = mesh::Points::Zero(10, 3);
+  const auto& tmpl = test::makehuman().body_template();
+  CHECK_THROWS_WITH(match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, small),
+                    Catch::Contains("10 vertices") && Catch::Contains("template topology"));
 }

@@ -1,0 +1,155 @@
+#include "match/body_pose.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include "common/errors.h"
+#include "match/body_solver.h"
+#include "match/sampling.h"
+
+namespace bodyspace::match {
+
+double BodyPose::max_angle_deg() const {
+  double m = 0;
+  for (const Eigen::Vector3d& j : joints) m = std::max(m, j.norm());
+  return m * 180 / M_PI;
+}
+
+namespace {
+constexpr int kPoseSamples = 3000;
+constexpr int kFixedPointRounds = 8;
+
+mesh::Points joint_heads(const BodyRig& rig, const mesh::Points& body) {
+  mesh::Points h = mesh::Points::Zero(rig.joint_count(), 3);
+  for (int j = 0; j < rig.joint_count(); ++j)
+    for (int e = rig.head_offsets[static_cast<size_t>(j)]; e < rig.head_offsets[static_cast<size_t>(j) + 1]; ++e)
+      h.row(j) += rig.head_weight[static_cast<size_t>(e)] * body.row(rig.head_vertex[static_cast<size_t>(e)]);
+  return h;
+}
+
+// Each joint's motion G_b = G_parent * T(h_b) R_b T(-h_b) for these joint centres.
+std::vector<Eigen::Affine3d> joint_motions(const BodyRig& rig, const mesh::Points& heads, const std::vector<Eigen::Vector3d>& joints) {
+  std::vector<Eigen::Affine3d> g(static_cast<size_t>(rig.joint_count()), Eigen::Affine3d::Identity());
+  for (int b = 1; b < rig.joint_count(); ++b) {
+    const Eigen::Vector3d h = heads.row(b).transpose();
+    Eigen::Affine3d local = Eigen::Affine3d::Identity();
+    local.translate(h);
+    local.rotate(rotation_of(joints[static_cast<size_t>(b)]));
+    local.translate(-h);
+    g[static_cast<size_t>(b)] = g[static_cast<size_t>(rig.parent[static_cast<size_t>(b)])] * local;
+  }
+  return g;
+}
+
+void check_topology(const BodyRig& rig, const mesh::Points& body, const char* what) {
+  if (body.rows() != rig.vertex_count())
+    throw_usage(std::string(what) + " has " + std::to_string(body.rows()) + " vertices; the template has " +
+                std::to_string(rig.vertex_count()) + " (only bodies in template topology have a pose)");
+}
+}  // namespace
+
+BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
+                       const ShapeSpace* space) {
+  check_topology(rig, body, "the body");
+  check_topology(rig, reference, "the reference body");
+  // Without a shape space, the reference alone, scaled: its shape's mismatch stays in the residual.
+  Eigen::VectorXd mean, variances;
+  Eigen::MatrixXd none;
+  ShapeSpace own = space ? *space : ShapeSpace{};
+  if (!space) {
+    mean.resize(3 * reference.rows());
+    for (Eigen::Index v = 0; v < reference.rows(); ++v) mean.segment<3>(3 * v) = reference.row(v).transpose();
+    none.resize(mean.size(), 0);
+    own = {&mean, &none, &variances};
+  }
+  const ArticulatedBody model(own, rig);
+  const std::vector<int> samples = weighted_samples(vertex_areas(reference, triangles), kPoseSamples, 1);
+  // The start: the similarity that best carries the reference's samples onto the body's.
+  Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(samples.size())), to(3, static_cast<Eigen::Index>(samples.size()));
+  const mesh::Points start = space ? model.rest_body(Eigen::VectorXd::Zero(model.layout().components)) : reference;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    from.col(static_cast<Eigen::Index>(i)) = start.row(samples[i]).transpose();
+    to.col(static_cast<Eigen::Index>(i)) = body.row(samples[i]).transpose();
+  }
+  const Eigen::Matrix4d sim = Eigen::umeyama(from, to, true);
+  const double s = sim.topLeftCorner<3, 3>().col(0).norm();
+  BodyParameters p = model.rest_parameters();
+  p.base_rotation = sim.topLeftCorner<3, 3>() / s;
+  p.x.segment<3>(ParameterLayout::kTranslation) = sim.topRightCorner<3, 1>();
+  if (!space) p.x(ParameterLayout::kScale) = std::log(s);
+  TermGroup g;
+  g.loss = Loss::huber;
+  g.loss_scale = 2;
+  for (int v : samples) g.terms.push_back(marker_term(v, body.row(v).transpose(), 0.01));
+  SolveOptions o;
+  o.solve_scale = !space;
+  o.solve_pose = false;
+  o.max_iterations = 10;
+  solve_body(model, p, {g}, o);
+  o.solve_pose = true;
+  o.pose_sigma_rad = 0.6;
+  o.max_iterations = 40;
+  solve_body(model, p, {g}, o);
+
+  BodyPose out;
+  out.rotation = rotation_of(p.x.segment<3>(ParameterLayout::kRotation)) * p.base_rotation;
+  out.translation = p.translation();
+  out.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
+  for (int j = 1; j < rig.joint_count(); ++j) out.joints[static_cast<size_t>(j)] = p.x.segment<3>(model.layout().pose(j));
+  ArticulatedBody::State st;
+  model.set(p, st);
+  double ss = 0;
+  for (int v : samples) ss += (model.vertex(st, v) - body.row(v).transpose()).squaredNorm();
+  out.residual_m = std::sqrt(ss / static_cast<double>(std::max<size_t>(1, samples.size())));
+  return out;
+}
+
+mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose, const mesh::Points& reference) {
+  check_topology(rig, body, "the body");
+  if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("unpose: a pose of another rig");
+  // Into the body's own frame, then each vertex through the inverse of its blended motion; the
+  // joints come from the unposed body itself, so the two are solved together (a fixed point
+  // that small rotations reach in a few rounds).
+  const mesh::Points y = (body.rowwise() - pose.translation.transpose()) * pose.rotation;
+  mesh::Points rest = y;
+  const int n = rig.vertex_count();
+  for (int round = 0; round < kFixedPointRounds; ++round) {
+    const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_heads(rig, rest), pose.joints);
+    for (int v = 0; v < n; ++v) {
+      Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      for (int e = rig.skin_offsets[static_cast<size_t>(v)]; e < rig.skin_offsets[static_cast<size_t>(v) + 1]; ++e) {
+        const auto& m = g[static_cast<size_t>(rig.skin_joint[static_cast<size_t>(e)])];
+        const double w = rig.skin_weight[static_cast<size_t>(e)];
+        A += w * m.linear();
+        a += w * m.translation();
+      }
+      rest.row(v) = A.partialPivLu().solve(y.row(v).transpose() - a).transpose();
+    }
+  }
+  // Placed as the reference stands: root joint over the reference's, soles on its floor.
+  const Eigen::RowVector3d root = joint_heads(rig, rest).row(0), ref_root = joint_heads(rig, reference).row(0);
+  const Eigen::Vector3d d(ref_root.x() - root.x(), reference.col(1).minCoeff() - rest.col(1).minCoeff(), ref_root.z() - root.z());
+  rest.rowwise() += d.transpose();
+  pose.translation -= pose.rotation * d;
+  return rest;
+}
+
+mesh::Points repose(const BodyRig& rig, const mesh::Points& rest, const BodyPose& pose) {
+  check_topology(rig, rest, "the body");
+  if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("repose: a pose of another rig");
+  const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_heads(rig, rest), pose.joints);
+  mesh::Points out(rest.rows(), 3);
+  for (int v = 0; v < rig.vertex_count(); ++v) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int e = rig.skin_offsets[static_cast<size_t>(v)]; e < rig.skin_offsets[static_cast<size_t>(v) + 1]; ++e)
+      x += rig.skin_weight[static_cast<size_t>(e)] * (g[static_cast<size_t>(rig.skin_joint[static_cast<size_t>(e)])] * rest.row(v).transpose());
+    out.row(v) = (pose.rotation * x + pose.translation).transpose();
+  }
+  return out;
+}
+
+}  // namespace bodyspace::match

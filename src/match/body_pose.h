@@ -1,0 +1,46 @@
+// A fitted body's pose, and the body unposed to the template's rest pose.
+//
+// Allen et al. (2003) note that the pose differences their template fit copes with leak into
+// the PCA components. Here each fit's pose is estimated (the rig's joint rotations that carry
+// a reference body onto the fit, by the articulated solver on the fit's own vertices, which
+// are in correspondence with the template's), and the fit is unposed by inverting its linear
+// blend skinning, with its joints regressed from the unposed body itself (a fixed point, so
+// that reposing the unposed body returns the fit). A model built from unposed fits describes
+// identity rather than stance.
+#pragma once
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "match/articulated_body.h"
+#include "match/body_rig.h"
+#include "mesh/mesh.h"
+
+namespace bodyspace::match {
+
+struct BodyPose {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the body's global rotation
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> joints;  ///< per rig joint, axis-angle (radians, rest world axes); the root's is zero
+  double residual_m = 0;                ///< RMS distance of the posed reference to the body (its shape left over)
+
+  /// The largest joint rotation, in degrees.
+  double max_angle_deg() const;
+};
+
+/// Estimates the pose of `body` (template topology) against `reference` (a rest-pose body in
+/// the same topology: the template, or a model's mean; `space`, when given, lets the
+/// reference's shape follow the body's, which takes shape out of the estimate).
+/// \throw Error(usage) when the body is not in the rig's topology.
+BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
+                       const ShapeSpace* space = nullptr);
+
+/// The body in the rig's rest pose, placed as the template stands (its root joint over the
+/// reference's, its soles on the reference's floor); `pose.translation` is updated so that
+/// repose(rest, pose) returns the body.
+mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose, const mesh::Points& reference);
+
+/// A rest-pose body moved into a pose (joints regressed from the body itself).
+mesh::Points repose(const BodyRig& rig, const mesh::Points& rest, const BodyPose& pose);
+
+}  // namespace bodyspace::match
