@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -110,9 +111,21 @@ TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, doub
   return out;
 }
 
+// Mean distance of a fitted body's vertices to the scan, over those within 2 cm of it and not
+// over a hole's rim (what the fit could reach).
+double off_scan_mm(const spatial::TriangleBvh& bvh, const mesh::Points& fitted) {
+  double sum = 0;
+  int n = 0;
+  for (int v = 0; v < fitted.rows(); ++v) {
+    const auto cp = bvh.closest_point(fitted.row(v).transpose(), 0.02);
+    if (cp.found() && !cp.on_boundary) sum += cp.distance, ++n;
+  }
+  return n ? 1000 * sum / n : 20;
+}
+
 struct Row {
   Errors templ, search, markerless, prior, markers_only;
-  double scan_mm = 0, markerless_s = 0, prior_s = 0, template_s = 0, markers_s = 0;
+  double scan_mm = 0, template_scan_mm = 0, markerless_s = 0, prior_s = 0, template_s = 0, markers_s = 0;
   bool success = false;
 };
 }  // namespace
@@ -186,20 +199,14 @@ int main(int argc, char** argv) {
       ri.landmarks = &tmpl.landmarks;
       ri.poor_region = region;
       ri.scan = &s.mesh;
+      if (std::getenv("BENCH_NO_SOFT")) ri.use_soft_markers = false;
       const fit::FitSummary refined = match::refine(ri);
       r.markerless_s = seconds_since(t1);
       r.search = errors(found.positions, person.truth, area);
       r.markerless = errors(refined.positions, person.truth, area);
-      {
-        const spatial::TriangleBvh bvh(s.mesh.positions, s.mesh.triangles);
-        double sum = 0;
-        int n = 0;
-        for (int v = 0; v < refined.positions.rows(); ++v) {
-          const auto cp = bvh.closest_point(refined.positions.row(v).transpose(), 0.02);
-          if (cp.found() && !cp.on_boundary) sum += cp.distance, ++n;
-        }
-        r.scan_mm = n ? 1000 * sum / n : 20;
-      }
+      const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
+      r.scan_mm = off_scan_mm(scan_bvh, refined.positions);
+      r.template_scan_mm = off_scan_mm(scan_bvh, tf.positions);
       r.success = r.markerless.vertex_mm <= 10 && r.scan_mm <= 1.5;
       // Markers: marker-only, and the model as the prior of the registration.
       match::MarkerTargets mt;
@@ -218,10 +225,10 @@ int main(int argc, char** argv) {
       const fit::FitSummary prior = match::refine(ri);
       r.prior_s = seconds_since(t1);
       r.prior = errors(prior.positions, person.truth, area);
-      std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm %.1fs | markerless search %.1f, refined %.1f/%.1f mm, "
+      std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm (%.2f off) %.1fs | markerless search %.1f, refined %.1f/%.1f mm, "
                   "%.2f mm off the scan, yaw %+.0f, %.1fs %s | markers only %.1f mm %.2fs | prior %.1f/%.1f mm %.1fs\n",
                   group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.templ.vertex_mm, r.templ.area_mm,
-                  r.template_s, r.search.vertex_mm, r.markerless.vertex_mm, r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s,
+                  r.template_scan_mm, r.template_s, r.search.vertex_mm, r.markerless.vertex_mm, r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s,
                   r.success ? "ok" : "FAIL", r.markers_only.vertex_mm, r.markers_s, r.prior.vertex_mm, r.prior.area_mm, r.prior_s);
       std::fflush(stdout);
       rows.push_back(r);

@@ -18,7 +18,9 @@
 #include "body/population.h"
 #include "common/file_util.h"
 #include "common/image.h"
-#include "fit/pca_fit.h"
+#include "match/refine.h"
+#include "match/scan_search.h"
+#include "transfer/joint_regressor.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "mesh/geometry.h"
@@ -161,7 +163,9 @@ int main(int argc, char** argv) {
 
   // Marker-only fits of held-out bodies (new seeds), markers with 5 mm noise along the skin:
   // with all 116 landmarks, and with 70 of them spread over the list (the paper had ~70).
-  const fit::PcaModelView view{&m.mean, &m.components, &m.variances};
+  const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
+  const match::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  const match::ArticulatedBody articulated(space, rig);
   for (const size_t use : {tmpl.landmarks.size(), size_t{70}}) {
     std::vector<double> fit_mean, fit_p95, mean_mean;
     const mesh::Points mean_body = m.body(Eigen::VectorXd::Zero(0));
@@ -182,7 +186,7 @@ int main(int argc, char** argv) {
         ids.push_back(tmpl.landmarks[static_cast<size_t>(tmpl.landmark_index(mk.name))].vertex);
         pos.push_back(mk.position);
       }
-      const fit::PcaFitResult r = fit::fit_markers_pca(view, ids, pos);
+      const match::BodyMatch r = match::match_markers(articulated, {ids, pos}, {});
       fit_mean.push_back(mean_error_mm(r.positions, truth));
       fit_p95.push_back(p95_error_mm(r.positions, truth));
       mean_mean.push_back(mean_error_mm(mean_body, truth));
@@ -208,8 +212,16 @@ int main(int argc, char** argv) {
       so.set_seed(static_cast<std::uint64_t>(i) + 1);
       const scan::Scan s = scan::scan_body(truth, tmpl, scan::ScanTexture::checkerboard(), so);
       const auto t1 = std::chrono::steady_clock::now();
-      const fit::MarkerlessResult refined = fit::fit_markerless(view, tmpl.mesh.triangles, region, s.mesh);
-      const fit::PcaFitResult& r = refined.search;
+      match::MatchOptions mo;
+      mo.poor_region = region;
+      const match::BodyMatch r = match::match_scan(articulated, tmpl.mesh.triangles, s.mesh, {}, mo);
+      match::RefineInput ri;
+      ri.start = &r.positions;
+      ri.triangles = &tmpl.mesh.triangles;
+      ri.landmarks = &tmpl.landmarks;
+      ri.poor_region = region;
+      ri.scan = &s.mesh;
+      const fit::FitSummary refined = match::refine(ri);
       seconds += since(t1);
       fit::FitInput mk;
       mk.template_positions = &tmpl.mesh.positions;

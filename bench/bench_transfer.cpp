@@ -14,7 +14,8 @@
 
 #include "body/data_dir.h"
 #include "body/population.h"
-#include "fit/pca_fit.h"
+#include "match/refine.h"
+#include "match/scan_search.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "model/shape_model.h"
@@ -57,7 +58,9 @@ int main(int argc, char** argv) {
   model::PcaOptions pca;
   pca.components = 40;
   const model::ShapeModel shape = model::build_model_in_place(train, pca);
-  const fit::PcaModelView view{&shape.mean, &shape.components, &shape.variances};
+  const match::ShapeSpace space{&shape.mean, &shape.components, &shape.variances};
+  const match::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), t.vertex_count());
+  const match::ArticulatedBody articulated(space, rig);
   std::printf("model: 200 bodies (poses within 5 degrees), k = 40, made in %.1f s\n\n", since(t0));
   std::printf("%-6s %-4s | %-34s | %-34s\n", "case", "sex", "registration from the template", "registration with the model prior");
   std::printf("%-6s %-4s | %7s %7s %7s %6s %5s | %7s %7s %7s %6s %5s\n", "", "", "mean", "p95", "toscan", "chk%", "s", "mean", "p95", "toscan",
@@ -92,7 +95,19 @@ int main(int argc, char** argv) {
     fitted[0] = fit::fit_template(in, fit::FitOptions{}).positions;
     seconds[0] = since(t1);
     t1 = std::chrono::steady_clock::now();
-    fitted[1] = fit::fit_scan_from_markers(view, t.mesh.triangles, poor, s.mesh, ids, at).positions;
+    {
+      match::MatchOptions mo;
+      mo.poor_region = poor;
+      const match::BodyMatch start = match::match_scan(articulated, t.mesh.triangles, s.mesh, {ids, at}, mo);
+      match::RefineInput ri;
+      ri.start = &start.positions;
+      ri.triangles = &t.mesh.triangles;
+      ri.landmarks = &t.landmarks;
+      ri.poor_region = poor;
+      ri.scan = &s.mesh;
+      ri.markers = s.markers;
+      fitted[1] = match::refine(ri).positions;
+    }
     seconds[1] = since(t1);
     std::printf("%-6d %-4c |", c + 1, person.sex);
     for (int k = 0; k < 2; ++k) {

@@ -61,7 +61,7 @@ std::map<std::string, double> assignments(const std::string& s, const char* opti
 void attach_model(CLI::App& app, Context& /*ctx*/) {
   app.require_subcommand(1);
   static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with,
-                                        plot;
+                                        plot, pose_kind = "unposed", landmarks;
   static int components = 0, count = 10, max_k = 30, samples = 1000;
   static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
   static std::uint64_t seed = 1;
@@ -71,15 +71,19 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   build->add_option("DB", path)->required();
   build->add_option("NAME", name)->required();
   build->add_option("--where", where, "SQL condition over the bodies view (default: every body)");
-  build->add_option("--components,-k", components, "Components to keep (default: by --variance)");
-  build->add_option("--variance", variance, "Keep the fewest components that explain this share")
+  build->add_option("--components,-k", components,
+                    "Components to keep (default: the fewest whose leave-one-out generalisation error is within 5 % of the lowest)");
+  CLI::Option* variance_option = build->add_option("--variance", variance, "Keep the fewest components that explain this share instead");
+  build->add_option("--pose", pose_kind, "unposed: each body unposed to the template's rest pose first (its components describe "
+                                         "identity, not stance); as-fitted: the bodies as fitted")
+      ->check(CLI::IsMember({"unposed", "as-fitted"}))
       ->capture_default_str();
   build
       ->add_option("--features", features,
                    "Features for the feature map (height, weight, age, or subject columns; '' for none)")
       ->capture_default_str();
   build->add_flag("--replace", replace, "Replace a model of that name");
-  build->callback([] {
+  build->callback([variance_option] {
     const auto t0 = std::chrono::steady_clock::now();
     // The condition runs through the query engine (read-only, one statement); the fits it
     // chose are then read by id.
@@ -88,10 +92,10 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     app::ModelSpec spec;
     spec.name = name;
     spec.selection = where.empty() ? "all bodies" : where;
-    if (components > 0)
-      spec.components = components;
-    else
-      spec.variance = variance;
+    if (components > 0 && variance_option->count() > 0) throw_usage("give --components or --variance, not both");
+    if (components > 0) spec.components = components;
+    if (variance_option->count() > 0) spec.variance = variance;
+    spec.pose = pose_kind == "as-fitted" ? app::ModelSpec::Pose::as_fitted : app::ModelSpec::Pose::unposed;
     spec.features = split(features, ',');
     spec.if_exists = replace ? app::ModelSpec::IfExists::replace : app::ModelSpec::IfExists::fail;
     store::Selection sel = store::read_selection(db, ids, spec.features);
@@ -99,7 +103,10 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     const app::BuiltModel built = app::build_model(db, spec, std::move(members));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "model '" << name << "': " << built.components << " components of " << built.bodies << " bodies ("
-              << fixed(100 * built.variance_explained, 1) << " % of the variance) in " << fixed(s, 2) << " s\n";
+              << fixed(100 * built.variance_explained, 1) << " % of the variance), " << spec.pose_description() << ", in " << fixed(s, 2)
+              << " s\n";
+    if (built.chosen) std::cout << "  " << built.chosen->description() << "\n";
+    if (built.poses_estimated) std::cout << "  estimated and stored the poses of " << built.poses_estimated << " fits that had none\n";
     for (size_t j = 0; j < built.feature_r2.size(); ++j)
       std::cout << "  feature " << spec.features[j] << ": R^2 " << fixed(built.feature_r2[j], 3) << "\n";
   });
@@ -126,6 +133,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
                                 {"selection", m.selection},
                                 {"members", m.members.size()},
                                 {"components", m.model.component_count()},
+                                {"pose", app::model_pose_description(m.options_json)},
+                                {"options", nlohmann::json::parse(m.options_json)},
                                 {"created_at", m.created_at}};
     std::vector<double> sd, cumulative;
     double c = 0;
@@ -149,6 +158,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     }
     std::cout << "model " << m.name << ": " << m.model.component_count() << " components of " << m.members.size()
               << " bodies (" << m.selection << "), made " << m.created_at << "\n";
+    std::cout << "bodies " << app::model_pose_description(m.options_json) << "\n";
     TextTable table({"component", "sigma_vertex_rms_mm", "cumulative_variance"});
     for (size_t i = 0; i < sd.size() && i < 10; ++i)
       table.add_row({std::to_string(i + 1), fixed(sd[i], 2), fixed(cumulative[i], 4)});
@@ -231,42 +241,53 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   fm->add_option("NAME", name)->required();
   fm->add_option("--markers", markers, "name,x,y,z CSV in metres")->required()->check(CLI::ExistingFile);
   fm->add_option("--sigma-mm", sigma_mm, "Marker noise")->capture_default_str();
+  fm->add_option("--landmarks", landmarks, "name,vertex CSV naming the markers' template vertices (default: the template's landmarks)")
+      ->check(CLI::ExistingFile);
   fm->add_option("--out,-o", out)->required();
   fm->callback([] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
     const auto ms = scan::parse_markers(read_file(markers), markers);
-    double rms = 0;
-    mesh::write_mesh(app::fit_model_to_markers(db, m, ms, sigma_mm / 1000, &rms), out);
-    std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * rms, 2) << " mm RMS\n";
+    const app::LandmarkChoice names(db, m, landmarks);
+    const app::ModelFit r = app::fit_markers_result(db, m, ms, sigma_mm / 1000, names.names());
+    mesh::write_mesh(app::model_mesh(db, m, r.positions), out);
+    std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * r.marker_rms_m, 2) << " mm RMS, pose up to "
+              << fixed(r.match.pose_max_deg(), 1) << " degrees, " << fixed(r.match.seconds, 2) << " s\n";
   });
   CLI::App* fs =
-      app.add_subcommand("fit-scan", "Fit a scan with no markers: PCA search, then the non-rigid fit without markers");
+      app.add_subcommand("fit-scan", "Fit a scan with no markers: the model's search over yaw, pose and shape, then the non-rigid fit from it");
   fs->add_option("DB", path)->required();
   fs->add_option("NAME", name)->required();
   fs->add_option("--scan", scan)->required()->check(CLI::ExistingFile);
-  fs->add_flag("--no-refine", no_refine, "Stop after the PCA search");
-  fs->add_option("--markers", markers,
-                 "The scan's markers: start from the model's fit to them instead of a search (the model as the prior)")
+  fs->add_flag("--no-refine", no_refine, "Stop after the model's search");
+  fs->add_option("--markers", markers, "The scan's markers: fitted with the scan (the model as the registration's prior)")
+      ->check(CLI::ExistingFile);
+  CLI::Option* fs_sigma = fs->add_option("--sigma-mm", sigma_mm, "Marker noise (with --markers)")->capture_default_str();
+  fs->add_option("--landmarks", landmarks, "name,vertex CSV naming the markers' template vertices (with --markers)")
       ->check(CLI::ExistingFile);
   fs->add_option("--out,-o", out)->required();
-  fs->callback([] {
+  fs->callback([fs_sigma] {
+    if (markers.empty() && !landmarks.empty()) throw_usage("--landmarks names the markers of --markers; give --markers too");
+    if (markers.empty() && fs_sigma->count() > 0) throw_usage("--sigma-mm is the noise of --markers; give --markers too");
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
+    app::ModelFit r;
     if (!markers.empty()) {
       if (no_refine)
         throw_usage("--no-refine is for the markerless search; with --markers, model fit-markers gives the fit alone");
       const auto ms = scan::parse_markers(read_file(markers), markers);
-      fit::MarkerlessResult r = app::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000);
-      mesh::write_mesh(app::model_mesh(db, m, std::move(r.positions)), out);
-      std::cout << "wrote " << out << ": from the model's fit to " << ms.size() << " markers ("
-                << fixed(1000 * r.search.rms_m, 2) << " mm RMS), refined on the scan\n";
-      return;
+      const app::LandmarkChoice names(db, m, landmarks);
+      r = app::fit_scan_markers_result(db, m, mesh::read_mesh(scan), ms, sigma_mm / 1000, names.names());
+      std::cout << "fitted the model to " << ms.size() << " markers and the scan (" << fixed(1000 * r.marker_rms_m, 2)
+                << " mm RMS at the markers), refined on the scan\n";
+    } else {
+      r = app::fit_scan_result(db, m, mesh::read_mesh(scan), !no_refine);
+      std::cout << "found the person facing " << fixed(r.match.yaw_deg, 0) << " degrees about the vertical, pose up to "
+                << fixed(r.match.pose_max_deg(), 1) << " degrees, " << fixed(1000 * r.match.scan_distance_m, 2) << " mm from the scan"
+                << (no_refine ? "" : "; refined") << "\n";
     }
-    double rms = 0;
-    mesh::write_mesh(app::fit_model_to_scan(db, m, mesh::read_mesh(scan), !no_refine, &rms), out);
-    std::cout << "wrote " << out << ": PCA search residual " << fixed(1000 * rms, 2) << " mm RMS"
-              << (no_refine ? "" : ", refined") << "\n";
+    mesh::write_mesh(app::model_mesh(db, m, std::move(r.positions)), out);
+    std::cout << "wrote " << out << "\n";
   });
   CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");
   mo->add_option("DB", path)->required();

@@ -11,7 +11,9 @@
 #include "common/progress.h"
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
+#include "match/body_pose.h"
 #include "store/manifest.h"
+#include "store/poses.h"
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
@@ -25,7 +27,13 @@ struct Prepared {
   std::string method = "imported";
   std::string metrics = "{}";
   std::optional<ScanRecord> scan;
+  std::optional<match::BodyPose> pose;  ///< the fit's estimated pose (with the template's rig)
 };
+
+// Every stored fit carries its pose (what pose-normalised models unpose it by).
+void estimate_pose(const TemplateRecord& tmpl, Prepared& out) {
+  if (tmpl.rig) out.pose = match::estimate_pose(*tmpl.rig, tmpl.rest_positions, tmpl.triangles, out.positions);
+}
 
 // `registration`: the worker's own, built at its first scan (the template's edges, coarse
 // mesh and solver analysis are then reused for every row it fits).
@@ -41,6 +49,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
       if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
         throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
       out.positions = body.positions;
+      estimate_pose(tmpl, out);
       return out;
     }
     const std::string bytes = read_file(*row.scan);
@@ -57,6 +66,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
       throw Error(e.kind(), row.scan->string() + ": " + e.what());
     }
     out.positions = r.positions;
+    estimate_pose(tmpl, out);
     out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
     out.metrics = r.to_json().dump();
     ScanRecord s;
@@ -163,7 +173,8 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
           p.scan->subject_id = *subject;
           f.scan_id = insert_scan(db, *p.scan);
         }
-        insert_fit(db, f, codec, p.positions, o.codec);
+        const std::int64_t fit_id = insert_fit(db, f, codec, p.positions, o.codec);
+        if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
         tx.commit();
         ++summary.imported;
       } catch (const Error& e) {

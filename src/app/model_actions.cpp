@@ -1,22 +1,43 @@
 #include "app/model_actions.h"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include "app/export.h"
 #include "common/errors.h"
-#include "fit/pca_fit.h"
+#include "common/file_util.h"
+#include "match/body_pose.h"
+#include "match/refine.h"
+
+#include <nlohmann/json.hpp>
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
 using namespace store;
 namespace {
-fit::PcaModelView view(const model::ShapeModel& m) { return {&m.mean, &m.components, &m.variances}; }
-
 const model::FeatureMap& feature_map(const StoredModel& m) {
   if (!m.features) throw_usage("model '" + m.name + "' has no feature map (build it with --features)");
   return *m.features;
 }
 }  // namespace
+
+bool model_is_unposed(const StoredModel& m) {
+  try {
+    return nlohmann::json::parse(m.options_json).value("pose", std::string()) == "unposed";
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+Eigen::VectorXd model_weights(const TemplateRecord& t, const StoredModel& m, const mesh::Points& body) {
+  if (body.rows() != m.model.vertex_count() || t.id != m.template_id)
+    throw_usage("the body is not of model '" + m.name + "''s template");
+  if (!model_is_unposed(m)) return m.model.project(body);
+  const match::BodyRig& rig = t.require_rig();
+  match::BodyPose pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
+  return m.model.project(match::unpose(rig, body, pose, t.rest_positions));
+}
 
 mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points positions) {
   return template_mesh(load_template(db, m.template_id), std::move(positions));
@@ -62,67 +83,107 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
   return out;
 }
 
-mesh::Mesh fit_model_to_markers(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers,
-                                double marker_sigma_m, double* rms_m) {
-  fit::PcaFitResult r = fit_markers_result(db, m, markers, marker_sigma_m);
-  if (rms_m) *rms_m = r.rms_m;
-  return model_mesh(db, m, std::move(r.positions));
+LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const std::string& file) {
+  if (file.empty()) return;
+  const TemplateRecord t = load_template(db, m.template_id);
+  landmarks_ = body::parse_landmarks(read_file(file), file, static_cast<int>(t.rest_positions.rows()));
 }
 
 namespace {
-// Markers as the PCA fits take them: template vertices (by landmark name) and positions.
-struct MarkerTargets {
-  std::vector<int> ids;
-  std::vector<Eigen::Vector3d> positions;
-  fit::PcaFitOptions options;
+// The model's articulated body: the model's shape space on its template's rig.
+struct ModelBody {
+  TemplateRecord tmpl;
+  match::ShapeSpace space;
+  std::optional<match::ArticulatedBody> body;
+  ModelBody(const Connection& db, const StoredModel& m) : tmpl(load_template(db, m.template_id)) {
+    space = {&m.model.mean, &m.model.components, &m.model.variances};
+    body.emplace(space, tmpl.require_rig());
+  }
 };
-/// \throw Error(input) listing the markers the template's landmarks do not know.
-MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<scan::Marker>& markers, double marker_sigma_m) {
-  MarkerTargets out;
-  out.options.marker_sigma_m = marker_sigma_m;
+
+/// \throw Error(input) listing the markers the landmarks do not know.
+match::MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<scan::Marker>& markers, const MarkerNames& names) {
+  match::MarkerTargets out;
+  const auto& landmarks = names.landmarks ? *names.landmarks : t.landmarks;
   std::map<std::string, int> vertex;
-  for (const auto& l : t.landmarks) vertex[l.name] = l.vertex;
+  for (const auto& l : landmarks) vertex[l.name] = l.vertex;
   std::string unknown;
   for (const auto& mk : markers) {
     const auto it = vertex.find(mk.name);
     if (it == vertex.end())
       unknown += (unknown.empty() ? "" : ", ") + mk.name;
     else
-      out.ids.push_back(it->second), out.positions.push_back(mk.position);
+      out.vertices.push_back(it->second), out.positions.push_back(mk.position);
   }
-  if (!unknown.empty()) throw_input("markers the template '" + t.name + "' does not know: " + unknown);
+  if (!unknown.empty())
+    throw_input("markers " + (names.landmarks ? std::string("the landmark set") : "the template '" + t.name + "'") + " does not know: " + unknown);
   return out;
+}
+
+double marker_rms(const mesh::Points& body, const match::MarkerTargets& mt) {
+  double ss = 0;
+  for (size_t i = 0; i < mt.vertices.size(); ++i) ss += (body.row(mt.vertices[i]).transpose() - mt.positions[i]).squaredNorm();
+  return mt.vertices.empty() ? 0 : std::sqrt(ss / static_cast<double>(mt.vertices.size()));
+}
+
+ModelFit result_of(const match::ArticulatedBody& body, const StoredModel& m, match::BodyMatch found) {
+  ModelFit out;
+  out.weights = Eigen::VectorXd::Zero(m.model.component_count());
+  out.weights.head(body.layout().components) = found.parameters.x.tail(body.layout().components);
+  out.positions = found.positions;
+  out.match = std::move(found);
+  return out;
+}
+
+// The refinement's markers: the scan's (named by `names`), or the model body's own landmarks.
+void refine_fit(const ModelBody& mb, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers, const MarkerNames& names,
+                const std::function<bool()>& cancelled, ModelFit& fit) {
+  match::RefineInput ri;
+  ri.start = &fit.match.positions;
+  ri.triangles = &mb.tmpl.triangles;
+  ri.landmarks = names.landmarks ? names.landmarks : &mb.tmpl.landmarks;
+  ri.poor_region = mb.tmpl.poor_region;
+  ri.scan = &scan;
+  ri.markers = markers;
+  ri.cancelled = cancelled;
+  fit.positions = match::refine(ri).positions;
+  fit.refined = true;
+}
+
+match::MatchOptions match_options(const TemplateRecord& t, double marker_sigma_m, const std::function<bool()>& cancelled) {
+  match::MatchOptions o;
+  o.poor_region = t.poor_region;
+  o.marker_sigma_m = marker_sigma_m;
+  o.cancelled = cancelled;
+  return o;
 }
 }  // namespace
 
-fit::PcaFitResult fit_markers_result(const Connection& db, const StoredModel& m,
-                                     const std::vector<scan::Marker>& markers, double marker_sigma_m) {
-  const MarkerTargets mt = marker_targets(load_template(db, m.template_id), markers, marker_sigma_m);
-  return fit::fit_markers_pca(view(m.model), mt.ids, mt.positions, mt.options);
+ModelFit fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers, double marker_sigma_m,
+                            const MarkerNames& names, const std::function<bool()>& cancelled) {
+  const ModelBody mb(db, m);
+  const match::MarkerTargets mt = marker_targets(mb.tmpl, markers, names);
+  ModelFit out = result_of(*mb.body, m, match::match_markers(*mb.body, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
+  out.marker_rms_m = marker_rms(out.positions, mt);
+  return out;
 }
 
-fit::MarkerlessResult fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan,
-                                              const std::vector<scan::Marker>& markers, double marker_sigma_m,
-                                              const std::function<bool()>& cancelled) {
-  const TemplateRecord t = load_template(db, m.template_id);
-  MarkerTargets mt = marker_targets(t, markers, marker_sigma_m);
-  mt.options.cancelled = cancelled;
-  return fit::fit_scan_from_markers(view(m.model), t.triangles, t.poor_region, scan, mt.ids, mt.positions, mt.options);
+ModelFit fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
+                         const std::function<bool()>& cancelled) {
+  const ModelBody mb(db, m);
+  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, {}, match_options(mb.tmpl, 0.005, cancelled)));
+  if (refine) refine_fit(mb, scan, {}, {}, cancelled, out);
+  return out;
 }
 
-mesh::Mesh fit_model_to_scan(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
-                             double* search_rms_m) {
-  fit::MarkerlessResult r = fit_scan_result(db, m, scan, refine);
-  if (search_rms_m) *search_rms_m = r.search.rms_m;
-  return model_mesh(db, m, std::move(r.positions));
-}
-
-fit::MarkerlessResult fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
-                                      const std::function<bool()>& cancelled) {
-  const TemplateRecord t = load_template(db, m.template_id);
-  fit::PcaFitOptions options;
-  options.cancelled = cancelled;
-  return fit::fit_markerless(view(m.model), t.triangles, t.poor_region, scan, refine, options);
+ModelFit fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
+                                 double marker_sigma_m, const MarkerNames& names, const std::function<bool()>& cancelled) {
+  const ModelBody mb(db, m);
+  const match::MarkerTargets mt = marker_targets(mb.tmpl, markers, names);
+  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
+  out.marker_rms_m = marker_rms(out.match.positions, mt);
+  refine_fit(mb, scan, markers, names, cancelled, out);
+  return out;
 }
 
 }  // namespace bodyspace::app

@@ -4,10 +4,12 @@
 #pragma once
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "fit/pca_fit.h"
+#include "body/landmarks.h"
+#include "match/scan_search.h"
 #include "mesh/mesh.h"
 #include "scan/markers.h"
 #include "store/models.h"
@@ -16,6 +18,15 @@ namespace bodyspace::app {
 
 /// The model's template as a mesh around these positions (triangles, UVs).
 mesh::Mesh model_mesh(const store::Connection& db, const store::StoredModel& m, mesh::Points positions);
+
+/// Whether the model's components describe unposed bodies (models.options "pose").
+bool model_is_unposed(const store::StoredModel& m);
+
+/// A body's weights in the model (all its components, in units of the model, not sigmas). For
+/// an unposed model the body is unposed first, by its pose estimated against the template
+/// (as the model's members were), so that a stance does not pass for a shape.
+/// \throw Error(usage) for a body of another template.
+Eigen::VectorXd model_weights(const store::TemplateRecord& t, const store::StoredModel& m, const mesh::Points& body);
 
 /// The average person with these features (every feature of the model's map must be given;
 /// "weight" in kilograms, "height" in metres, "age" in years, others as stored).
@@ -31,27 +42,52 @@ struct EditedBody {
 EditedBody edit_subject(const store::Connection& db, const store::StoredModel& m, const std::string& subject,
                         const std::map<std::string, double>& changes);
 
-/// Markers by landmark name onto the model (pose + weights under the prior).
-/// \throw Error(input) listing the markers the template's landmarks do not know.
-mesh::Mesh fit_model_to_markers(const store::Connection& db, const store::StoredModel& m,
-                                const std::vector<scan::Marker>& markers, double marker_sigma_m,
-                                double* rms_m = nullptr);
+/// How markers name the template's vertices: the template's own landmarks, or a user's set
+/// (a scanning lab's names: `name,vertex[,description]` CSV, or a set stored in the database).
+struct MarkerNames {
+  const std::vector<body::Landmark>* landmarks = nullptr;  ///< null: the template's
+};
 
-/// The same, with the fit's weights and pose.
-fit::PcaFitResult fit_markers_result(const store::Connection& db, const store::StoredModel& m,
-                                     const std::vector<scan::Marker>& markers, double marker_sigma_m);
+/// The landmarks a command's markers are named by: a user's file (`name,vertex[,description]`
+/// CSV, vertices of the model's template) when given, else the template's own.
+class LandmarkChoice {
+ public:
+  /// \throw Error(input) naming the file and line of a malformed landmark file.
+  LandmarkChoice(const store::Connection& db, const store::StoredModel& m, const std::string& file);
+  MarkerNames names() const { return {landmarks_ ? &*landmarks_ : nullptr}; }
 
-/// A scan with no markers: the PCA search, then (with `refine`) the non-rigid fit from it.
-mesh::Mesh fit_model_to_scan(const store::Connection& db, const store::StoredModel& m, const mesh::Mesh& scan,
-                             bool refine, double* search_rms_m = nullptr);
-/// The same, with the search's weights and pose.
+ private:
+  std::optional<std::vector<body::Landmark>> landmarks_;
+};
+
+/// What a fit with the model gives: the articulated fit (pose, shape weights, placement) and,
+/// after the non-rigid refinement, the final body.
+struct ModelFit {
+  match::BodyMatch match;
+  mesh::Points positions;     ///< the refined body (or the articulated fit's, without refinement)
+  bool refined = false;
+  double marker_rms_m = 0;    ///< the articulated fit's residual at the markers (0 without markers)
+  Eigen::VectorXd weights;    ///< the model's shape weights (all of its components)
+};
+
+/// Markers onto the model: pose, shape and placement under the prior, robust to markers on
+/// the wrong place. \throw Error(input) listing the markers the landmarks do not know;
+/// Error(usage) for a model whose template has no rig.
+ModelFit fit_markers_result(const store::Connection& db, const store::StoredModel& m, const std::vector<scan::Marker>& markers,
+                            double marker_sigma_m, const MarkerNames& names = {}, const std::function<bool()>& cancelled = {});
+
+/// A scan with no markers: the search (any yaw, any standing pose), then (with `refine`) the
+/// non-rigid fit from the posed model body with its landmarks as soft markers.
 /// `cancelled` (may be empty) is polled while it runs: true stops it with Error(usage).
-fit::MarkerlessResult fit_scan_result(const store::Connection& db, const store::StoredModel& m, const mesh::Mesh& scan,
-                                      bool refine, const std::function<bool()>& cancelled = {});
-/// A scan with markers, the model as the prior (fit::fit_scan_from_markers): `search` is the
-/// marker-only fit. \throw Error(input) listing markers the template's landmarks do not know.
-fit::MarkerlessResult fit_scan_markers_result(const store::Connection& db, const store::StoredModel& m,
-                                              const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
-                                              double marker_sigma_m, const std::function<bool()>& cancelled = {});
+/// \throw Error(input) for a scan with no body-sized piece.
+ModelFit fit_scan_result(const store::Connection& db, const store::StoredModel& m, const mesh::Mesh& scan, bool refine,
+                         const std::function<bool()>& cancelled = {});
+
+/// A scan with markers, the model as the prior: the articulated fit to the markers and the scan
+/// together, then the non-rigid fit from it with the scan's markers.
+/// \throw Error(input) listing markers the landmarks do not know.
+ModelFit fit_scan_markers_result(const store::Connection& db, const store::StoredModel& m, const mesh::Mesh& scan,
+                                 const std::vector<scan::Marker>& markers, double marker_sigma_m, const MarkerNames& names = {},
+                                 const std::function<bool()>& cancelled = {});
 
 }  // namespace bodyspace::app

@@ -20,13 +20,22 @@ struct ModelSpec {
   std::optional<int> components;      ///< how many to keep; else the fewest that keep `variance`
   std::optional<double> variance;     ///< share of the variance to keep (default 0.95)
   std::vector<std::string> features;  ///< the feature map's names, in the order of ModelMembers::features' columns
+  /// unposed: each member is unposed to the template's rest pose by its estimated pose
+  /// first, so that the components describe identity rather than stance (the default);
+  /// as_fitted: the bodies as they were fitted (the paper's model).
+  enum class Pose { unposed, as_fitted };
+  Pose pose = Pose::unposed;
   enum class IfExists { fail, replace, keep };
   IfExists if_exists = IfExists::fail;
 
-  /// {"components": k | "variance": f, "features": [...]}: what models.options records.
+  /// {"components": k | "variance": f, "features": [...], "pose": "unposed" | "as fitted"}: what
+  /// models.options records (with "components_chosen_by" when the count came from the rule below).
   std::string options_json() const;
-  /// "12 components" or "the fewest components that keep 95.0 % of the variance".
+  /// "12 components", "the fewest components that keep 95.0 % of the variance", or the
+  /// generalisation rule's description.
   std::string pca_description() const;
+  /// "unposed to the template's rest pose" or "as fitted".
+  std::string pose_description() const;
 };
 
 /// The members: bodies of one template, rows of `bodies`, and their feature values (one
@@ -38,12 +47,27 @@ struct ModelMembers {
   Eigen::MatrixXd features;
 };
 
+/// The default component count when neither a count nor a variance share is asked for: the
+/// smallest k whose leave-one-out generalisation error (model::evaluate_model, on up to 200 of
+/// the bodies, k up to min(m - 2, 60)) is within 5 % of the lowest error reached. Stature in
+/// metres dominates the variance, so a variance share keeps too few components (2 of 145
+/// people at 95 %); generalisation error measures what a new person's fit needs.
+struct ComponentChoice {
+  int components = 0;
+  double error_mm = 0, best_error_mm = 0;
+  int best_at = 0;
+  std::string description() const;
+};
+ComponentChoice choose_components(const model::BodyMatrix& bodies);
+
 struct BuiltModel {
   bool stored = false;  ///< false: a model of that name existed and IfExists::keep kept it
   Eigen::Index bodies = 0;
   int components = 0;
   double variance_explained = 0;   ///< share of the total variance the components keep
   std::vector<double> feature_r2;  ///< per feature
+  std::optional<ComponentChoice> chosen;  ///< when the component count came from the rule
+  int poses_estimated = 0;         ///< members whose pose was estimated now (none was stored)
   double seconds = 0;
 };
 
@@ -52,6 +76,10 @@ struct BuiltModel {
 /// too few bodies, too many components, features that explain nothing; Error(database) when
 /// the database refuses.
 BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMembers members);
+
+/// How a stored model's bodies were posed, from its recorded options (models built before
+/// pose-normalised models are "as fitted").
+std::string model_pose_description(const std::string& options_json);
 
 /// Whether a model of that name is stored.
 bool model_exists(const store::Connection& db, const std::string& name);

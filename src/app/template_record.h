@@ -1,5 +1,6 @@
 // The MakeHuman template as the database stores it: rest shape, triangles, UVs, the
-// project's landmarks and the regions that scan poorly.
+// project's landmarks, the regions that scan poorly, and the articulated rig (skeleton's major
+// joints, the joint regressor's centres, the skin weights).
 #pragma once
 #include "body/makehuman.h"
 #include "store/catalogue.h"

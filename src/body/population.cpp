@@ -143,6 +143,42 @@ mesh::Points realise_person(MakeHuman& model, Person& person, ComposedBody* rest
   return positions;
 }
 
+Eigen::MatrixXd shape_directions(MakeHuman& model) {
+  const int n = model.body_template().vertex_count();
+  std::vector<Eigen::VectorXd> cols;
+  auto body = [&](const MacroParameters& m, const std::vector<LocalTarget>& locals) {
+    const mesh::Points p = model.body_positions(model.compose(m, locals).full);
+    Eigen::VectorXd v(3 * static_cast<Eigen::Index>(n));
+    for (int i = 0; i < n; ++i) v.segment<3>(3 * i) = p.row(i).transpose();
+    return v;
+  };
+  for (double gender : {0.0, 1.0}) {
+    MacroParameters base;
+    base.gender = gender;
+    const Eigen::VectorXd at = body(base, {});
+    if (gender == 1.0) {
+      MacroParameters f = base;
+      f.gender = 0;
+      cols.push_back(at - body(f, {}));
+    }
+    for (double MacroParameters::*p : {&MacroParameters::weight, &MacroParameters::muscle, &MacroParameters::height,
+                                       &MacroParameters::proportions, &MacroParameters::age})
+      for (double end : {0.0, 1.0}) {
+        MacroParameters m = base;
+        m.*p = end;
+        cols.push_back(body(m, {}) - at);
+      }
+    for (const std::string& name : population_modifiers()) {
+      const Modifier* mod = model.find_modifier(name);
+      if (!mod) throw_data("the MakeHuman data has no modifier '" + name + "'");
+      for (double end : {-1.0, 1.0}) cols.push_back(body(base, mod->targets_for(end)) - at);
+    }
+  }
+  Eigen::MatrixXd out(3 * static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(cols.size()));
+  for (size_t c = 0; c < cols.size(); ++c) out.col(static_cast<Eigen::Index>(c)) = cols[c];
+  return out;
+}
+
 std::vector<SexSummary> summarise(const std::vector<Person>& people) {
   std::vector<SexSummary> out;
   for (char sex : {'F', 'M'}) {

@@ -69,6 +69,12 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
                                         const std::filesystem::path& out_dir,
                                         const std::function<void()>& on_body = {});
 
+/// MakeHuman's own shape directions in template topology (3n x b, one column a change of the
+/// rest body): each macro parameter (gender, weight, muscle, height, proportions, age) from
+/// the neutral body, per sex, and each of population_modifiers() to either end. What pose
+/// estimation lets a reference body's shape follow (match::set_shape_basis).
+Eigen::MatrixXd shape_directions(MakeHuman& model);
+
 /// Min, median and max of measured stature and weight, per sex.
 struct SexSummary {
   char sex = 'F';

@@ -55,15 +55,13 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
                        const ShapeSpace* space) {
   check_topology(rig, body, "the body");
   check_topology(rig, reference, "the reference body");
-  // Without a shape space, the reference alone, scaled: its shape's mismatch stays in the residual.
-  Eigen::VectorXd mean, variances;
-  Eigen::MatrixXd none;
+  // Without a shape space, the reference with the rig's generic shape basis (and a global scale).
+  Eigen::VectorXd mean;
   ShapeSpace own = space ? *space : ShapeSpace{};
   if (!space) {
     mean.resize(3 * reference.rows());
     for (Eigen::Index v = 0; v < reference.rows(); ++v) mean.segment<3>(3 * v) = reference.row(v).transpose();
-    none.resize(mean.size(), 0);
-    own = {&mean, &none, &variances};
+    own = {&mean, &rig.shape_basis, &rig.shape_variances};
   }
   const ArticulatedBody model(own, rig);
   const std::vector<int> samples = weighted_samples(vertex_areas(reference, triangles), kPoseSamples, 1);
@@ -81,7 +79,7 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   p.x.segment<3>(ParameterLayout::kTranslation) = sim.topRightCorner<3, 1>();
   if (!space) p.x(ParameterLayout::kScale) = std::log(s);
   TermGroup g;
-  g.loss = Loss::huber;
+  g.loss = Loss::cauchy;
   g.loss_scale = 2;
   for (int v : samples) g.terms.push_back(marker_term(v, body.row(v).transpose(), 0.01));
   SolveOptions o;
@@ -90,7 +88,10 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   o.max_iterations = 10;
   solve_body(model, p, {g}, o);
   o.solve_pose = true;
-  o.pose_sigma_rad = 0.6;
+  // Without a shape space the reference's shape differs from the body's by centimetres, and a
+  // weak prior lets the joints trade that for rotations no one stands in (the spine turned by
+  // 90 degrees, measured); real stances stay within 20-30 degrees of rest.
+  o.pose_sigma_rad = rig.shape_basis.cols() > 0 || space ? 0.35 : 0.15;
   o.max_iterations = 40;
   solve_body(model, p, {g}, o);
 
@@ -104,6 +105,7 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   double ss = 0;
   for (int v : samples) ss += (model.vertex(st, v) - body.row(v).transpose()).squaredNorm();
   out.residual_m = std::sqrt(ss / static_cast<double>(std::max<size_t>(1, samples.size())));
+  unpose(rig, body, out, reference);  // the placement that reposes the unposed body onto this one
   return out;
 }
 

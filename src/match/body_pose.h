@@ -31,6 +31,7 @@ struct BodyPose {
 /// Estimates the pose of `body` (template topology) against `reference` (a rest-pose body in
 /// the same topology: the template, or a model's mean; `space`, when given, lets the
 /// reference's shape follow the body's, which takes shape out of the estimate).
+/// The placement returned is the one that reposes unpose(body) onto the body.
 /// \throw Error(usage) when the body is not in the rig's topology.
 BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
                        const ShapeSpace* space = nullptr);

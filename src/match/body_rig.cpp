@@ -55,6 +55,33 @@ void BodyRig::validate(const std::string& what) const {
     if (!std::isfinite(w)) bad("a skin weight is not finite");
   for (double w : head_weight)
     if (!std::isfinite(w)) bad("a joint centre weight is not finite");
+  if (shape_basis.cols() != shape_variances.size() || (shape_basis.cols() > 0 && shape_basis.rows() != 3 * static_cast<Eigen::Index>(n)))
+    bad("a shape basis of the wrong size");
+  if (!shape_basis.allFinite() || !shape_variances.allFinite() || (shape_variances.size() > 0 && shape_variances.minCoeff() <= 0))
+    bad("a shape basis that is not finite and positive");
+}
+
+void set_shape_basis(BodyRig& rig, const Eigen::MatrixXd& directions) {
+  if (directions.rows() != 3 * static_cast<Eigen::Index>(rig.vertex_count())) throw_internal("set_shape_basis: directions of another template");
+  // Gram-Schmidt twice (numerically as good as QR here, and it keeps each direction's own
+  // length as its variance); directions that add nothing new are dropped.
+  std::vector<Eigen::VectorXd> kept;
+  std::vector<double> variance;
+  for (Eigen::Index c = 0; c < directions.cols(); ++c) {
+    Eigen::VectorXd d = directions.col(c);
+    for (int pass = 0; pass < 2; ++pass)
+      for (const auto& q : kept) d -= q.dot(d) * q;
+    const double len = d.norm();
+    if (!(len > 1e-6 * std::max(1.0, directions.col(c).norm()))) continue;
+    kept.push_back(d / len);
+    variance.push_back(len * len);
+  }
+  rig.shape_basis.resize(directions.rows(), static_cast<Eigen::Index>(kept.size()));
+  rig.shape_variances.resize(static_cast<Eigen::Index>(kept.size()));
+  for (size_t i = 0; i < kept.size(); ++i) {
+    rig.shape_basis.col(static_cast<Eigen::Index>(i)) = kept[i];
+    rig.shape_variances(static_cast<Eigen::Index>(i)) = variance[i];
+  }
 }
 
 BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weights, const transfer::JointRegressor& regressor,
@@ -128,7 +155,7 @@ BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weight
 
 namespace {
 constexpr std::uint32_t kRigMagic = 0x47495242;  // "BRIG"
-constexpr std::uint32_t kRigVersion = 1;
+constexpr std::uint32_t kRigVersion = 2;
 
 void append_ints(std::string& out, const std::vector<int>& v) {
   append_le<std::uint32_t>(out, static_cast<std::uint32_t>(v.size()));
@@ -181,6 +208,12 @@ std::string encode_rig(const BodyRig& rig) {
   append_ints(out, rig.skin_offsets);
   append_ints(out, rig.skin_joint);
   append_doubles(out, rig.skin_weight);
+  // The shape basis as float32 (unit columns: 7 significant digits are plenty, and it halves the bytes).
+  append_le<std::uint32_t>(out, static_cast<std::uint32_t>(rig.shape_basis.cols()));
+  for (Eigen::Index c = 0; c < rig.shape_basis.cols(); ++c) {
+    append_le<double>(out, rig.shape_variances(c));
+    for (Eigen::Index r = 0; r < rig.shape_basis.rows(); ++r) append_le<float>(out, static_cast<float>(rig.shape_basis(r, c)));
+  }
   return out;
 }
 
@@ -206,6 +239,16 @@ BodyRig decode_rig(std::string_view bytes, const std::string& what) {
   rig.skin_offsets = r.ints();
   rig.skin_joint = r.ints();
   rig.skin_weight = r.doubles();
+  r.need(4);
+  const auto basis = read_le<std::uint32_t>(bytes, r.at);
+  const auto rows = 3 * static_cast<std::size_t>(std::max(0, static_cast<int>(rig.skin_offsets.size()) - 1));
+  r.need(static_cast<std::size_t>(basis) * (8 + 4 * rows));
+  rig.shape_basis.resize(static_cast<Eigen::Index>(rows), basis);
+  rig.shape_variances.resize(basis);
+  for (std::uint32_t c = 0; c < basis; ++c) {
+    rig.shape_variances(c) = read_le<double>(bytes, r.at);
+    for (std::size_t i = 0; i < rows; ++i) rig.shape_basis(static_cast<Eigen::Index>(i), c) = read_le<float>(bytes, r.at);
+  }
   if (r.at != bytes.size()) throw_data(what + ": " + std::to_string(bytes.size() - r.at) + " bytes after the rig");
   rig.validate(what);
   return rig;

@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "body/skeleton.h"
 #include "transfer/joint_regressor.h"
 
@@ -28,6 +30,13 @@ struct BodyRig {
   std::vector<int> skin_offsets;
   std::vector<int> skin_joint;
   std::vector<double> skin_weight;
+  /// A generic shape space of the template: the template maker's own shape directions
+  /// (MakeHuman's macro and measure modifiers), orthonormal columns (3n x b) with the variance
+  /// along each. Pose estimation lets the reference's shape follow the body's along them, so
+  /// that a body's shape is not taken for its pose (without them a man's torso against the
+  /// neutral template turned the spine by 60-90 degrees, measured). May be empty.
+  Eigen::MatrixXd shape_basis;
+  Eigen::VectorXd shape_variances;
 
   int vertex_count() const { return static_cast<int>(skin_offsets.size()) - 1; }
   int joint_count() const { return static_cast<int>(joints.size()); }
@@ -46,6 +55,10 @@ const std::vector<std::string>& major_joints();
 /// \throw Error(data) when the skeleton lacks a major joint or the regressor a joint centre it needs.
 BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weights, const transfer::JointRegressor& regressor,
                  int vertex_count);
+
+/// Sets the rig's shape basis from raw displacement directions (3n x b, one body's change
+/// each): orthonormalised in order (thin QR), each keeping the variance of its own part.
+void set_shape_basis(BodyRig& rig, const Eigen::MatrixXd& directions);
 
 /// A compact binary form for the database (little-endian). decode_rig checks it.
 /// \throw Error(data) naming `what` for a truncated or inconsistent blob.

@@ -25,6 +25,7 @@ fit::FitSummary refine(const RefineInput& in) {
   fi.poor_region = in.poor_region;
   fit::FitOptions fo;
   fo.threads = in.threads;
+  fo.use_markers = !in.markers.empty() || in.use_soft_markers;
   fit::FitControl control;
   control.cancelled = in.cancelled;
   fit::FitSummary r = fit::fit_template(fi, fo, control);

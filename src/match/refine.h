@@ -22,6 +22,7 @@ struct RefineInput {
   const mesh::Mesh* scan = nullptr;
   /// The scan's markers (names of `landmarks`); empty: the start body's landmark vertices are used.
   std::vector<scan::Marker> markers;
+  bool use_soft_markers = true;  ///< false: without markers, the registration's data and smoothness alone
   int threads = 0;
   std::function<bool()> cancelled;
 };

@@ -34,6 +34,15 @@ struct Round {
 };
 }  // namespace
 
+double BodyMatch::pose_max_deg() const {
+  double m = 0;
+  for (Eigen::Index i = ParameterLayout::kPose; i + 2 < parameters.x.size(); i += 3) {
+    if (i >= parameters.x.size() - shape_components) break;
+    m = std::max(m, parameters.x.segment<3>(i).norm());
+  }
+  return m * 180 / M_PI;
+}
+
 ScanFrame scan_frame(const mesh::Mesh& scan) {
   if (scan.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
   scan.validate("the scan");
@@ -231,6 +240,7 @@ void rigid(const mesh::Points& from, const mesh::Points& to, Eigen::Matrix3d& R,
 BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, SteadyTime t0) {
   BodyMatch m;
   m.parameters = p;
+  m.shape_components = body.layout().components;
   ArticulatedBody::State s;
   body.set(p, s);
   m.positions = body.positions(s);

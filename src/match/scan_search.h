@@ -47,11 +47,15 @@ struct MatchOptions {
 
 struct BodyMatch {
   BodyParameters parameters;     ///< with the components of the body it was fitted with
+  int shape_components = 0;      ///< the last this many parameters are shape weights
   mesh::Points positions;        ///< the fitted body, template topology
   double scan_distance_m = 0;    ///< mean distance of the body's points to the scan (those within 3 cm)
   double yaw_deg = 0;            ///< the chosen hypothesis' start yaw
   std::vector<double> hypothesis_scores;  ///< per hypothesis (lower is better)
   double seconds = 0;
+
+  /// The largest joint rotation of the fit, in degrees.
+  double pose_max_deg() const;
 };
 
 /// The body's markers, for a fit with markers (vertex, position); may be empty.

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "app/model_actions.h"
 #include "common/errors.h"
 #include "mesh/topology.h"
 
@@ -40,6 +41,15 @@ const std::vector<std::vector<int>>& BodyContext::boundary_loops(std::int64_t te
     it = loops_.emplace(template_id, mesh::boundary_loops(t.triangles, static_cast<int>(t.rest_positions.rows()))).first;
   }
   return it->second;
+}
+
+const Eigen::VectorXd& BodyContext::model_weights(const std::string& name, std::int64_t template_id, const mesh::Points& body) {
+  const std::string hash = store::fnv1a64_hex(
+      std::string_view(reinterpret_cast<const char*>(body.data()), static_cast<std::size_t>(body.size()) * sizeof(double)));
+  const auto key = std::make_pair(name, hash);
+  if (auto it = weights_.find(key); it != weights_.end()) return it->second;
+  if (weights_.size() >= 256) weights_.clear();  // a bound, not a policy: queries repeat the last few bodies
+  return weights_[key] = app::model_weights(template_record(template_id), model(name), body);
 }
 
 const store::StoredModel& BodyContext::model(const std::string& name) {

@@ -51,13 +51,17 @@ class BodyContext {
   /// \throw Error(usage) naming the model (and those there are) when there is none.
   const store::StoredModel& model(const std::string& name);
   /// Forgets loaded models (after CREATE or DROP MODEL).
-  void forget_models() { models_.clear(); }
+  void forget_models() { models_.clear(), weights_.clear(); }
+  /// A body's weights in the model (app::model_weights: an unposed model unposes it first),
+  /// kept for the last bodies asked, since pca_weight(mesh, m, 1), (mesh, m, 2), ... ask again.
+  const Eigen::VectorXd& model_weights(const std::string& model, std::int64_t template_id, const mesh::Points& body);
 
  private:
   const store::Connection& db_;
   store::CodecCache codecs_;
   std::map<std::string, std::unique_ptr<store::StoredModel>> models_;
   std::map<std::int64_t, std::vector<std::vector<int>>> loops_;
+  std::map<std::pair<std::string, std::string>, Eigen::VectorXd> weights_;  // (model, body hash) -> weights
   // The last stored fits decoded, keyed by their codec header (which holds a checksum).
   struct Decoded {
     std::string key;

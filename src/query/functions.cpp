@@ -143,10 +143,9 @@ const std::vector<Registration>& registrations() {
          if (index != std::floor(index) || index < 1 || index > k)
            throw_usage("pca_weight(): component " + std::to_string(index) + " is outside 1.." + std::to_string(k) + " of model '" + name + "'");
          if (c.template_id(0) != m.template_id) throw_usage("pca_weight(): the mesh is not of model '" + name + "''s template");
-         const auto& p = c.positions(0);
          const auto i = static_cast<Eigen::Index>(index) - 1;
-         const Eigen::Map<const Eigen::VectorXd> x(p.data(), p.size());
-         c.result(m.model.components.col(i).dot(x - m.model.mean) / std::sqrt(m.model.variances(i)));
+         const Eigen::VectorXd& w = c.context().model_weights(name, c.template_id(0), c.positions(0));
+         c.result(w(i) / std::sqrt(m.model.variances(i)));
        }},
       {"vertex_count", 1, true,
        [](const Call& c) { c.result_integer(read_mesh_header(c.mesh(0), c.arg_name(0)).vertex_count); }},

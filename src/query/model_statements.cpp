@@ -19,6 +19,7 @@ app::ModelSpec spec_of(const CreateModel& c) {
   spec.selection = c.select_text;
   spec.components = c.components;
   spec.variance = c.variance;
+  spec.pose = c.unposed ? app::ModelSpec::Pose::unposed : app::ModelSpec::Pose::as_fitted;
   for (const auto& f : c.features) spec.features.push_back(f.text);
   spec.if_exists = c.or_replace      ? app::ModelSpec::IfExists::replace
                    : c.if_not_exists ? app::ModelSpec::IfExists::keep
@@ -64,8 +65,12 @@ class CreateModelPlan : public SessionPlan {
   std::vector<std::string> describe() const override {
     std::vector<std::string> rows = {"read the members: " + c_.select_text};
     for (auto& r : s_.query_plan(members_, src_, at_)) rows.push_back(std::move(r));
-    rows.push_back("PCA of their bodies: " + spec_of(c_).pca_description() +
-                   " (Gram matrix by BLAS, eigenpairs by Spectra)");
+    const app::ModelSpec spec = spec_of(c_);
+    if (spec.pose == app::ModelSpec::Pose::unposed)
+      rows.push_back("unpose each body to the template's rest pose (its stored pose, or one estimated now by the articulated solver)");
+    else
+      rows.push_back("bodies as fitted (poses left in)");
+    rows.push_back("PCA of their bodies: " + spec.pca_description() + " (Gram matrix by BLAS, eigenpairs by Spectra)");
     if (!c_.features.empty()) {
       std::string list;
       for (const auto& f : c_.features) list += (list.empty() ? "" : ", ") + f.text;

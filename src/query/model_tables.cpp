@@ -189,12 +189,12 @@ class FitMarkersTable : public ModelTable {
     const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
     if (!(sigma_mm > 0)) throw_usage("fit_markers(): sigma_mm must be > 0");
     const auto markers = scan::parse_markers(read_file(path), path.string());
-    const fit::PcaFitResult r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000);
+    const app::ModelFit r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000, {}, c_.cancelled);
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
     row->positions = r.positions;
     row->weights = z_scores(m, r.weights);
-    row->rms_mm = 1000 * r.rms_m;
+    row->rms_mm = 1000 * r.marker_rms_m;
     row->count = static_cast<std::int64_t>(markers.size());
     return row;
   }
@@ -204,7 +204,7 @@ class FitScanTable : public ModelTable {
  public:
   using ModelTable::ModelTable;
   std::string name() const override { return "fit_scan"; }
-  std::vector<std::string> columns() const override { return {"mesh BLOB", "weights TEXT", "search_rms_mm REAL", "refined INTEGER"}; }
+  std::vector<std::string> columns() const override { return {"mesh BLOB", "weights TEXT", "search_distance_mm REAL", "refined INTEGER"}; }
   std::vector<std::string> parameters() const override { return {"model", "scan"}; }
   std::size_t required() const override { return 2; }
   std::unique_ptr<RowSource> open(const Arguments& a) override {
@@ -212,7 +212,7 @@ class FitScanTable : public ModelTable {
     const store::StoredModel& m = model(a);
     const auto path = c_.resolve(text_argument(name(), a, 1));
     const bool refine = named_number(name(), a, "refine", 1) != 0;
-    fit::MarkerlessResult r;
+    app::ModelFit r;
     if (const auto mk = a.named.find("markers"); mk != a.named.end()) {
       // With the scan's markers, the model's fit to them is the start (no search).
       if (mk->second.type != SqlValue::text) throw_usage("fit_scan(): markers must be a file name, not " + mk->second.type_name());
@@ -221,15 +221,15 @@ class FitScanTable : public ModelTable {
       const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
       if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
       r = app::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
-                                          c_.cancelled);
+                                          {}, c_.cancelled);
     } else {
       r = app::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine, c_.cancelled);
     }
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
     row->positions = r.positions;
-    row->weights = z_scores(m, r.search.weights);
-    row->rms_mm = 1000 * r.search.rms_m;
+    row->weights = z_scores(m, r.weights);
+    row->rms_mm = 1000 * r.match.scan_distance_m;
     row->count = refine ? 1 : 0;
     return row;
   }

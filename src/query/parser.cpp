@@ -250,8 +250,13 @@ class Parser {
           c.variance = v;
         } else if (option == "features") {
           features(c);
+        } else if (option == "pose") {
+          const std::size_t value_at = here();
+          const std::string v = name("'unposed' or 'as fitted'");
+          if (v != "unposed" && v != "as fitted") throw_at(src_, value_at, "pose is 'unposed' or 'as fitted', not '" + v + "'");
+          c.unposed = v == "unposed";
         } else {
-          throw_at(src_, at, "unknown option '" + option + "' (CREATE MODEL takes components, variance, features)");
+          throw_at(src_, at, "unknown option '" + option + "' (CREATE MODEL takes components, variance, features, pose)");
         }
         if (!at_symbol(",")) break;
         ++i_;

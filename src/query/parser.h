@@ -39,6 +39,7 @@ struct CreateModel {
   bool or_replace = false, if_not_exists = false;
   std::optional<int> components;
   std::optional<double> variance;
+  bool unposed = true;  ///< OPTIONS (pose = 'as fitted') keeps the bodies as fitted
   struct Feature {
     std::string text;  ///< as written (the feature's name in the model)
     SqlText sql;

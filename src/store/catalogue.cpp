@@ -53,6 +53,7 @@ std::string fnv1a64_hex(std::string_view bytes) {
 
 std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
   t.connectivity_hash = triangles_hash(t.triangles);
+  bool stored = false;
   {
     Statement st = db.prepare("SELECT id, connectivity_hash FROM templates WHERE name = ?");
     st.bind(1, t.name);
@@ -61,15 +62,23 @@ std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
         throw Error(ErrorKind::database, db.path().string() + ": template '" + t.name +
                                              "' is stored with other triangles (a different mesh under the same name)");
       t.id = st.int64(0);
-      return t.id;
+      stored = true;
     }
+  }
+  if (stored) {
+    if (t.rig) {
+      Statement up = db.prepare("UPDATE templates SET rig = ? WHERE id = ? AND rig IS NULL");
+      up.bind_blob(1, match::encode_rig(*t.rig)).bind(2, t.id);
+      up.run("storing the rig of template '" + t.name + "'");
+    }
+    return t.id;
   }
   nlohmann::json landmarks = nlohmann::json::array();
   for (const auto& l : t.landmarks) landmarks.push_back({{"name", l.name}, {"vertex", l.vertex}, {"description", l.description}});
   const nlohmann::json regions = {{"poor", t.poor_region}};
   Statement st = db.prepare(
-      "INSERT INTO templates (name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, landmarks, regions) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO templates (name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, landmarks, regions, rig) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   st.bind(1, t.name).bind(2, static_cast<std::int64_t>(t.rest_positions.rows())).bind(3, static_cast<std::int64_t>(t.triangles.rows()));
   st.bind(4, t.connectivity_hash);
   st.bind_blob(5, pack<mesh::Triangles, std::int32_t>(t.triangles));
@@ -77,6 +86,8 @@ std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
   if (t.uvs.rows() == t.rest_positions.rows()) st.bind_blob(7, pack<mesh::Uvs, float>(t.uvs));
   else st.bind_null(7);
   st.bind(8, landmarks.dump()).bind(9, regions.dump());
+  if (t.rig) st.bind_blob(10, match::encode_rig(*t.rig));
+  else st.bind_null(10);
   st.run("storing template '" + t.name + "'");
   t.id = db.last_insert_id();
   return t.id;
@@ -84,7 +95,7 @@ std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
 
 TemplateRecord load_template(const Connection& db, std::int64_t id) {
   Statement st = db.prepare(
-      "SELECT name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, landmarks, regions "
+      "SELECT name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, landmarks, regions, rig "
       "FROM templates WHERE id = ?");
   st.bind(1, id);
   const std::string what = db.path().string() + ": template " + std::to_string(id);
@@ -106,7 +117,22 @@ TemplateRecord load_template(const Connection& db, std::int64_t id) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorKind::database, what + ": malformed landmarks or regions: " + e.what());
   }
+  if (!st.is_null(9)) {
+    try {
+      t.rig = match::decode_rig(st.blob(9), what + "'s rig");
+    } catch (const Error& e) {
+      throw Error(ErrorKind::database, e.message());
+    }
+    if (t.rig->vertex_count() != t.rest_positions.rows()) throw Error(ErrorKind::database, what + ": its rig is for another vertex count");
+  }
   return t;
+}
+
+const match::BodyRig& TemplateRecord::require_rig() const {
+  if (!rig)
+    throw_usage("template '" + name + "' has no rig (the database was made before rigs were stored; an import with the MakeHuman data stores it: "
+                "bodyspace import DB MANIFEST)");
+  return *rig;
 }
 
 std::vector<std::int64_t> template_ids(const Connection& db) {

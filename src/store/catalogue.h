@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "body/landmarks.h"
+#include "match/body_rig.h"
 #include "mesh/mesh.h"
 #include "store/body_codec.h"
 #include "store/sqlite.h"
@@ -24,6 +25,11 @@ struct TemplateRecord {
   std::vector<body::Landmark> landmarks;
   std::vector<int> poor_region;
   std::string connectivity_hash;  ///< filled by the store
+  std::optional<match::BodyRig> rig;  ///< the articulated rig (absent for templates stored before migration 0003)
+
+  /// \throw Error(usage) naming the template when it has no rig (a database made before
+  /// rigs: an import with the MakeHuman data stores it).
+  const match::BodyRig& require_rig() const;
 };
 
 struct SubjectRecord {
@@ -54,7 +60,8 @@ struct FitRecord {
 /// FNV-1a 64 of bytes, as 16 hex digits (identity, not security).
 std::string fnv1a64_hex(std::string_view bytes);
 
-/// The id of the template of that name, inserting it when absent.
+/// The id of the template of that name, inserting it when absent (and storing its rig when the
+/// stored one has none).
 /// \throw Error(database) when a template of that name exists with other triangles.
 std::int64_t ensure_template(Connection& db, TemplateRecord& t);
 /// \throw Error(database) naming the id when there is none.

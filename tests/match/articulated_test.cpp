@@ -44,9 +44,12 @@ TestSpace test_space(const mesh::Points& rest) {
 }
 
 const match::BodyRig& rig() {
-  static const match::BodyRig r = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(),
-                                                  transfer::default_joint_regressor(),
-                                                  static_cast<int>(test::makehuman().body_template().mesh.positions.rows()));
+  static const match::BodyRig r = [] {
+    match::BodyRig out = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(), transfer::default_joint_regressor(),
+                                         static_cast<int>(test::makehuman().body_template().mesh.positions.rows()));
+    match::set_shape_basis(out, body::shape_directions(test::makehuman()));
+    return out;
+  }();
   return r;
 }
 
@@ -120,7 +123,7 @@ TEST_CASE("articulated body: skinning on the major joints equals the full skelet
   CHECK((body.positions(s) - skinned).cwiseAbs().maxCoeff() < 1e-9);
 }
 
-TEST_CASE("body rig: stored and read back unchanged; a damaged blob names what is wrong", "[match]") {
+TEST_CASE("body rig: stored and read back unchanged, and a damaged blob names what is wrong", "[match]") {
   const std::string bytes = match::encode_rig(rig());
   const match::BodyRig back = match::decode_rig(bytes, "template 1's rig");
   CHECK(back.joints == rig().joints);
@@ -180,6 +183,10 @@ TEST_CASE("body pose: unposing takes the stance out of a body, and reposing retu
     match::BodyPose rest_pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, rest_truth);
     const mesh::Points unposed = match::unpose(rig(), posed, pose, tmpl.mesh.positions);
     const mesh::Points unposed_rest = match::unpose(rig(), rest_truth, rest_pose, tmpl.mesh.positions);
+    // A body at rest keeps its stature when unposed: its shape is not taken for a pose.
+    auto stature = [](const mesh::Points& b) { return b.col(1).maxCoeff() - b.col(1).minCoeff(); };
+    CHECK(std::abs(stature(unposed_rest) - stature(rest_truth)) < 0.005);
+    CHECK(rest_pose.max_angle_deg() < 15);
     stance.push_back((posed - rest_truth).rowwise().norm().mean());
     left.push_back((unposed - unposed_rest).rowwise().norm().mean());
     worst_round_trip = std::max(worst_round_trip, (match::repose(rig(), unposed, pose) - posed).rowwise().norm().maxCoeff());

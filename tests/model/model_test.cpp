@@ -5,7 +5,8 @@
 #include "body/measurements.h"
 #include "body/population.h"
 #include "common/errors.h"
-#include "fit/pca_fit.h"
+#include "match/scan_search.h"
+#include "transfer/joint_regressor.h"
 #include "helpers.h"
 #include "model/evaluation.h"
 #include "model/features.h"
@@ -160,13 +161,16 @@ TEST_CASE("the Gram-matrix evaluation agrees with explicit leave-one-out models"
   CHECK_THROWS_AS(model::evaluate_model(few.topRows(2), o), Error);
 }
 
-TEST_CASE("a marker-only fit in PCA space beats the mean body by far", "[model][fit][data]") {
+TEST_CASE("a marker-only fit of the articulated model beats the mean body by far", "[model][fit][data]") {
   const Population& p = shared_population();
   model::PcaOptions o;
   o.components = 30;
   const model::ShapeModel m = model::build_model(p.bodies.topRows(50), o);
   const auto& t = test::makehuman().body_template();
-  const fit::PcaModelView view{&m.mean, &m.components, &m.variances};
+  const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
+  const match::BodyRig rig = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(),
+                                             transfer::default_joint_regressor(), t.vertex_count());
+  const match::ArticulatedBody body(space, rig);
   double fit_err = 0, mean_err = 0;
   const mesh::Points mean_body = m.body(Eigen::VectorXd::Zero(0));
   for (int i = 50; i < 60; ++i) {
@@ -177,10 +181,11 @@ TEST_CASE("a marker-only fit in PCA space beats the mean body by far", "[model][
       ids.push_back(l.vertex);
       pos.push_back(truth.row(l.vertex).transpose());
     }
-    const fit::PcaFitResult r = fit::fit_markers_pca(view, ids, pos);
+    const match::BodyMatch r = match::match_markers(body, {ids, pos}, {});
     fit_err += (r.positions - truth).rowwise().norm().mean();
     mean_err += (mean_body - truth).rowwise().norm().mean();
   }
   CHECK(fit_err < 0.5 * mean_err);
-  CHECK_THROWS_AS(fit::fit_markers_pca(view, {1, 2}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}), Error);
+  CHECK_THROWS_WITH(match::match_markers(body, {{1, 2}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}, {}),
+                    Catch::Contains("at least 3 markers"));
 }

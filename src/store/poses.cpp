@@ -1,0 +1,67 @@
+#include "store/poses.h"
+
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "common/errors.h"
+
+namespace bodyspace::store {
+
+void save_fit_pose(Connection& db, std::int64_t fit_id, const match::BodyRig& rig, const match::BodyPose& pose) {
+  if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("save_fit_pose: a pose of another rig");
+  const Eigen::Vector3d r = match::axis_angle_of(pose.rotation);
+  Statement st = db.prepare(
+      "INSERT OR REPLACE INTO fit_poses (fit_id, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
+      "max_angle_deg, residual_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  st.bind(1, fit_id).bind(2, r.x()).bind(3, r.y()).bind(4, r.z());
+  st.bind(5, pose.translation.x()).bind(6, pose.translation.y()).bind(7, pose.translation.z());
+  st.bind(8, pose.max_angle_deg()).bind(9, pose.residual_m);
+  st.run("storing the pose of fit " + std::to_string(fit_id));
+  Statement clear = db.prepare("DELETE FROM fit_joint_rotations WHERE fit_id = ?");
+  clear.bind(1, fit_id);
+  clear.run("storing the pose of fit " + std::to_string(fit_id));
+  Statement joint = db.prepare("INSERT INTO fit_joint_rotations (fit_id, joint, x, y, z) VALUES (?, ?, ?, ?, ?)");
+  for (int j = 1; j < rig.joint_count(); ++j) {
+    const Eigen::Vector3d& a = pose.joints[static_cast<size_t>(j)];
+    joint.reset();
+    joint.bind(1, fit_id).bind(2, rig.joints[static_cast<size_t>(j)]).bind(3, a.x()).bind(4, a.y()).bind(5, a.z());
+    joint.run("storing the pose of fit " + std::to_string(fit_id));
+  }
+}
+
+std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig) {
+  Statement st = db.prepare(
+      "SELECT rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, residual_m FROM fit_poses WHERE fit_id = ?");
+  st.bind(1, fit_id);
+  if (!st.step()) return std::nullopt;
+  match::BodyPose p;
+  p.rotation = match::rotation_of(Eigen::Vector3d(st.real(0), st.real(1), st.real(2)));
+  p.translation = Eigen::Vector3d(st.real(3), st.real(4), st.real(5));
+  p.residual_m = st.real(6);
+  p.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
+  Statement js = db.prepare("SELECT joint, x, y, z FROM fit_joint_rotations WHERE fit_id = ?");
+  js.bind(1, fit_id);
+  while (js.step()) {
+    const std::string name = js.text(0);
+    const int j = rig.joint_index(name);
+    if (j <= 0)
+      throw Error(ErrorKind::database, db.path().string() + ": fit " + std::to_string(fit_id) + "'s pose turns joint '" + name +
+                                           "', which the template's rig does not have");
+    p.joints[static_cast<size_t>(j)] = Eigen::Vector3d(js.real(1), js.real(2), js.real(3));
+  }
+  return p;
+}
+
+std::vector<std::int64_t> fits_without_pose(const Connection& db, const std::vector<std::int64_t>& fit_ids) {
+  std::vector<std::int64_t> out;
+  Statement st = db.prepare("SELECT 1 FROM fit_poses WHERE fit_id = ?");
+  for (std::int64_t id : fit_ids) {
+    st.reset();
+    st.bind(1, id);
+    if (!st.step()) out.push_back(id);
+  }
+  return out;
+}
+
+}  // namespace bodyspace::store

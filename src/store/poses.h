@@ -1,0 +1,22 @@
+// Fits' estimated poses (migration 0003): placement and joint rotations, as rows.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "match/body_pose.h"
+#include "store/sqlite.h"
+
+namespace bodyspace::store {
+
+/// Stores (replaces) the pose of a fit. \throw Error(database) when the fit is not there.
+void save_fit_pose(Connection& db, std::int64_t fit_id, const match::BodyRig& rig, const match::BodyPose& pose);
+
+/// The fit's pose, or nothing when none is stored.
+/// \throw Error(database) naming the fit when a stored joint is not the rig's.
+std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig);
+
+/// Of these fits, those with no stored pose (in the order given).
+std::vector<std::int64_t> fits_without_pose(const Connection& db, const std::vector<std::int64_t>& fit_ids);
+
+}  // namespace bodyspace::store
