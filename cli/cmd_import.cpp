@@ -1,4 +1,4 @@
-// bodyspace import DB --manifest FILE.csv [--jobs N]
+// bodyspace import DB --manifest FILE.csv [--jobs N] [--model NAME [--sigma-mm S]]
 #include <iostream>
 
 #include "common/errors.h"
@@ -11,21 +11,28 @@
 namespace bodyspace::cli {
 
 void attach_import(CLI::App& sub, Context& ctx) {
-  static std::string path, manifest;
+  static std::string path, manifest, model;
+  static double sigma_mm = 5;
   static int jobs = 1;
   static bool create = false;
   sub.add_option("DB", path, "The database (created when missing, with --create)")->required();
-  sub.add_option("--manifest", manifest, "CSV: subject,sex,age_years,height_m,weight_kg[,ethnicity], fitted or scan+markers, more columns = attributes")
+  sub.add_option("--manifest", manifest, "CSV: subject,sex,age_years,height_m,weight_kg[,ethnicity], fitted or scan[+markers][,model], more columns = attributes")
       ->required()
       ->check(CLI::ExistingFile);
   sub.add_option("--jobs,-j", jobs, "Rows read and fitted in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   sub.add_flag("--create", create, "Create the database if it does not exist");
-  sub.callback([&ctx] {
+  sub.add_option("--model", model,
+                 "Fit the scans with this stored model: the registration's prior with markers, the markerless search without");
+  CLI::Option* sigma = sub.add_option("--sigma-mm", sigma_mm, "The markers' noise, for fits with a model")->capture_default_str();
+  sub.callback([&ctx, sigma] {
+    if (model.empty() && sigma->count() > 0) throw_usage("--sigma-mm is for fits with a model; give --model too");
     if (create && !store::is_bodyspace_database(path)) store::create_database(path);
     store::Connection db = store::open_database(path, true);
     app::ImportOptions o;
     o.jobs = jobs;
     o.progress = !ctx.quiet;
+    o.model = model;
+    o.marker_sigma_m = sigma_mm / 1000;
     const app::ImportSummary s = app::import_manifest(db, manifest, app::makehuman_template_record(ctx.model()), o);
     for (const auto& f : s.failures)
       std::cerr << manifest << ":" << f.line << ": " << (f.subject.empty() ? "" : "subject '" + f.subject + "': ") << f.reason << "\n";

@@ -1,5 +1,5 @@
 // bodyspace scan-sim BODY.ply|POPULATION_DIR --out DIR [--seed S] [--noise-mm] [--marker-noise-mm]
-//                  [--drop-markers K] [--bridge] [--texture PNG] [--voxel-mm]
+//                  [--drop-markers K] [--bridge] [--texture PNG] [--voxel-mm] [--turn-deg D] [--shift X,Z]
 #include <filesystem>
 #include <iostream>
 
@@ -15,7 +15,8 @@ namespace bodyspace::cli {
 void attach_scan_sim(CLI::App& sub, Context& ctx) {
   static std::string input, out, texture_path;
   static std::uint64_t seed = 1;
-  static double noise_mm = 1.0, marker_noise_mm = 5.0, voxel_mm = 4.0;
+  static double noise_mm = 1.0, marker_noise_mm = 5.0, voxel_mm = 4.0, turn_deg = 0;
+  static std::vector<double> shift;
   static int drop = 0;
   static bool bridge = false;
   sub.add_option("BODY", input, "A body in template topology (.ply/.obj), or a population folder (with bodies/*.ply)")->required();
@@ -27,6 +28,10 @@ void attach_scan_sim(CLI::App& sub, Context& ctx) {
   sub.add_flag("--bridge", bridge, "Add a spurious bridge of triangles between the inner thighs");
   sub.add_option("--texture", texture_path, "PNG texture in the template's UV space (default: 8x8 checkerboard)");
   sub.add_option("--voxel-mm", voxel_mm, "Fusion voxel size, mm")->capture_default_str();
+  sub.add_option("--turn-deg", turn_deg, "The person stands turned by this many degrees about the vertical (the scan and its markers "
+                                         "follow; the placed body is written as placed_body.ply)")
+      ->check(CLI::Range(-360.0, 360.0));
+  sub.add_option("--shift", shift, "... and stands shifted by X,Z metres on the floor")->expected(2)->delimiter(',');
   sub.callback([&ctx] {
     scan::ScanOptions o;
     o.set_seed(seed);
@@ -63,8 +68,17 @@ void attach_scan_sim(CLI::App& sub, Context& ctx) {
         throw_input(body_path.string() + ": not in template topology (" + std::to_string(body.vertex_count()) + " vertices, " +
                     std::to_string(body.triangle_count()) + " triangles; the template has " + std::to_string(tmpl.vertex_count()) +
                     " and " + std::to_string(tmpl.mesh.triangle_count()) + ")");
-      const scan::Scan s = scan::scan_body(body.positions, tmpl, texture, o);
+      const bool placed = turn_deg != 0 || !shift.empty();
+      const mesh::Points at = placed ? scan::place_body(body.positions, turn_deg, shift.empty() ? 0 : shift[0], shift.empty() ? 0 : shift[1])
+                                     : body.positions;
+      const scan::Scan s = scan::scan_body(at, tmpl, texture, o);
       scan::write_scan(s, o, dir, body_path.string(), texture_name);
+      if (placed) {
+        mesh::Mesh m = body;
+        m.positions = at;
+        m.normals.resize(0, 3);
+        mesh::write_mesh(m, fs::path(dir) / "placed_body.ply");
+      }
       std::vector<std::string> row = {body_path.stem().string(), std::to_string(s.stats.vertices), std::to_string(s.stats.triangles),
                                       std::to_string(s.stats.boundary_loops), std::to_string(s.markers.size())};
       for (const auto& r : s.stats.regions) row.push_back(fixed(100 * r.unobserved, 0) + "%");

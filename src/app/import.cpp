@@ -11,8 +11,10 @@
 #include "common/progress.h"
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
+#include "app/model_actions.h"
 #include "match/body_pose.h"
 #include "store/manifest.h"
+#include "store/models.h"
 #include "store/poses.h"
 
 namespace bodyspace::app {
@@ -37,8 +39,12 @@ void estimate_pose(const TemplateRecord& tmpl, Prepared& out) {
 
 // `registration`: the worker's own, built at its first scan (the template's edges, coarse
 // mesh and solver analysis are then reused for every row it fits).
-Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options,
-                     std::optional<fit::Registration>& registration) {
+// The models the rows are fitted with, loaded once before the workers start (a worker cannot
+// read the database).
+using Models = std::map<std::string, StoredModel>;
+
+Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options, const ImportOptions& o,
+                     const Models& models, std::optional<fit::Registration>& registration) {
   Prepared out;
   try {
     if (row.fitted) {
@@ -54,21 +60,44 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
     }
     const std::string bytes = read_file(*row.scan);
     const mesh::Mesh scan = mesh::read_mesh(*row.scan);
-    const std::vector<scan::Marker> markers = scan::parse_markers(read_file(*row.markers), row.markers->string());
-    if (!registration)
-      registration.emplace(
-          fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
-          fit_options);
-    fit::FitSummary r;
-    try {
-      r = registration->fit(scan, markers);
-    } catch (const Error& e) {
-      throw Error(e.kind(), row.scan->string() + ": " + e.what());
+    const std::vector<scan::Marker> markers =
+        row.markers ? scan::parse_markers(read_file(*row.markers), row.markers->string()) : std::vector<scan::Marker>{};
+    const std::string& model_name = row.model.empty() ? o.model : row.model;
+    if (!model_name.empty()) {
+      // With a model: the prior (markers) or the markerless search, then the non-rigid fit.
+      const StoredModel& m = models.at(model_name);
+      ModelFit r;
+      try {
+        r = fit_scan_with_model(tmpl, m, scan, markers, o.marker_sigma_m, {}, true);
+      } catch (const Error& e) {
+        throw Error(e.kind(), row.scan->string() + ": " + e.what());
+      }
+      out.positions = std::move(r.positions);
+      out.method = std::string(markers.empty() ? "fit:markerless:" : "fit:model-prior:") + model_name;
+      nlohmann::json metrics = {{"model", model_name},
+                                {"yaw_deg", r.match.yaw_deg},
+                                {"pose_max_deg", r.match.pose_max_deg()},
+                                {"search_scan_distance_m", r.match.scan_distance_m},
+                                {"search_seconds", r.match.seconds}};
+      if (!markers.empty()) metrics["marker_rms_m"] = r.marker_rms_m;
+      out.metrics = metrics.dump();
+    } else {
+      if (markers.empty()) throw_input(row.scan->string() + ": a scan without markers needs a model (import --model NAME, or a 'model' column)");
+      if (!registration)
+        registration.emplace(
+            fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
+            fit_options);
+      fit::FitSummary r;
+      try {
+        r = registration->fit(scan, markers);
+      } catch (const Error& e) {
+        throw Error(e.kind(), row.scan->string() + ": " + e.what());
+      }
+      out.positions = r.positions;
+      out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
+      out.metrics = r.to_json().dump();
     }
-    out.positions = r.positions;
     estimate_pose(tmpl, out);
-    out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
-    out.metrics = r.to_json().dump();
     ScanRecord s;
     s.source_path = row.scan->string();
     s.source_hash = fnv1a64_hex(bytes);
@@ -114,6 +143,18 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     if (id && subject_has_fit(db, *id)) continue;
     todo[i] = 1;
   }
+  // The models the rows name, each loaded once (an unknown one fails the import before any row).
+  Models models;
+  auto need_model = [&](const std::string& name) {
+    if (name.empty() || models.count(name)) return;
+    StoredModel m = load_model(db, name);
+    if (m.template_id != tmpl.id)
+      throw_usage("model '" + name + "' is of another template than the import's ('" + tmpl.name + "')");
+    models.emplace(name, std::move(m));
+  };
+  need_model(o.model);
+  for (size_t i = 0; i < n; ++i)
+    if (todo[i] && manifest.rows[i].scan) need_model(manifest.rows[i].model);
   fit::FitOptions fit_options = o.fit;
   fit_options.validate();  // before any row: bad options are the command's error, not each row's
   const int jobs = std::max(1, o.jobs);
@@ -135,7 +176,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     parallel_for(static_cast<std::int64_t>(end - begin), jobs, [&](std::int64_t k, int worker) {
       const size_t i = begin + static_cast<size_t>(k);
       prepared[static_cast<size_t>(k)] =
-          todo[i] ? prepare_row(manifest.rows[i], tmpl, fit_options, registrations[static_cast<size_t>(worker)])
+          todo[i] ? prepare_row(manifest.rows[i], tmpl, fit_options, o, models, registrations[static_cast<size_t>(worker)])
                   : Prepared{};
     });
     for (size_t i = begin; i < end; ++i) {

@@ -17,7 +17,12 @@ namespace bodyspace::app {
 
 struct ImportOptions {
   int jobs = 1;         ///< rows read and fitted at once
-  fit::FitOptions fit;  ///< for rows with a scan and markers
+  fit::FitOptions fit;  ///< for rows with a scan and markers, fitted from the template
+  /// A model to fit every scan row with (rows may name their own in a `model` column): with
+  /// markers, the model is the registration's prior; without, the markerless search. Empty:
+  /// scans are fitted from the template, and need markers.
+  std::string model;
+  double marker_sigma_m = 0.005;  ///< the markers' noise, for fits with a model
   store::CodecOptions codec;
   bool progress = true;  ///< on a terminal
 };

@@ -92,10 +92,10 @@ LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const
 namespace {
 // The model's articulated body: the model's shape space on its template's rig.
 struct ModelBody {
-  TemplateRecord tmpl;
+  const TemplateRecord& tmpl;
   match::ShapeSpace space;
   std::optional<match::ArticulatedBody> body;
-  ModelBody(const Connection& db, const StoredModel& m) : tmpl(load_template(db, m.template_id)) {
+  ModelBody(const TemplateRecord& t, const StoredModel& m) : tmpl(t) {
     space = {&m.model.mean, &m.model.components, &m.model.variances};
     body.emplace(space, tmpl.require_rig());
   }
@@ -161,29 +161,34 @@ match::MatchOptions match_options(const TemplateRecord& t, double marker_sigma_m
 
 ModelFit fit_markers_result(const Connection& db, const StoredModel& m, const std::vector<scan::Marker>& markers, double marker_sigma_m,
                             const MarkerNames& names, const std::function<bool()>& cancelled) {
-  const ModelBody mb(db, m);
+  const TemplateRecord t = load_template(db, m.template_id);
+  const ModelBody mb(t, m);
   const match::MarkerTargets mt = marker_targets(mb.tmpl, markers, names);
   ModelFit out = result_of(*mb.body, m, match::match_markers(*mb.body, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
   out.marker_rms_m = marker_rms(out.positions, mt);
   return out;
 }
 
+ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
+                             double marker_sigma_m, const MarkerNames& names, bool refine, const std::function<bool()>& cancelled) {
+  if (t.id != m.template_id)
+    throw_usage("model '" + m.name + "' is of another template (template " + std::to_string(m.template_id) + ", not '" + t.name + "')");
+  const ModelBody mb(t, m);
+  const match::MarkerTargets mt = markers.empty() ? match::MarkerTargets{} : marker_targets(mb.tmpl, markers, names);
+  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
+  out.marker_rms_m = marker_rms(out.match.positions, mt);
+  if (refine) refine_fit(mb, scan, markers, names, cancelled, out);
+  return out;
+}
+
 ModelFit fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
                          const std::function<bool()>& cancelled) {
-  const ModelBody mb(db, m);
-  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, {}, match_options(mb.tmpl, 0.005, cancelled)));
-  if (refine) refine_fit(mb, scan, {}, {}, cancelled, out);
-  return out;
+  return fit_scan_with_model(load_template(db, m.template_id), m, scan, {}, 0.005, {}, refine, cancelled);
 }
 
 ModelFit fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
                                  double marker_sigma_m, const MarkerNames& names, const std::function<bool()>& cancelled) {
-  const ModelBody mb(db, m);
-  const match::MarkerTargets mt = marker_targets(mb.tmpl, markers, names);
-  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
-  out.marker_rms_m = marker_rms(out.match.positions, mt);
-  refine_fit(mb, scan, markers, names, cancelled, out);
-  return out;
+  return fit_scan_with_model(load_template(db, m.template_id), m, scan, markers, marker_sigma_m, names, true, cancelled);
 }
 
 }  // namespace bodyspace::app

@@ -76,6 +76,14 @@ struct ModelFit {
 ModelFit fit_markers_result(const store::Connection& db, const store::StoredModel& m, const std::vector<scan::Marker>& markers,
                             double marker_sigma_m, const MarkerNames& names = {}, const std::function<bool()>& cancelled = {});
 
+/// A scan fitted with the model, with or without markers (empty: the markerless search; else
+/// the model as the prior), on the model's template record `t` (no database needed: what the
+/// import's workers call). `refine`: go on to the non-rigid fit.
+/// \throw Error(usage) for a model of another template; as the two below otherwise.
+ModelFit fit_scan_with_model(const store::TemplateRecord& t, const store::StoredModel& m, const mesh::Mesh& scan,
+                             const std::vector<scan::Marker>& markers, double marker_sigma_m, const MarkerNames& names, bool refine,
+                             const std::function<bool()>& cancelled = {});
+
 /// A scan with no markers: the search (any yaw, any standing pose), then (with `refine`) the
 /// non-rigid fit from the posed model body with its landmarks as soft markers.
 /// `cancelled` (may be empty) is polled while it runs: true stops it with Error(usage).

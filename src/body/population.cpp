@@ -168,10 +168,11 @@ Eigen::MatrixXd shape_directions(MakeHuman& model) {
         m.*p = end;
         cols.push_back(body(m, {}) - at);
       }
+    // One end of each measure modifier: the other is nearly its opposite, the same direction.
     for (const std::string& name : population_modifiers()) {
       const Modifier* mod = model.find_modifier(name);
       if (!mod) throw_data("the MakeHuman data has no modifier '" + name + "'");
-      for (double end : {-1.0, 1.0}) cols.push_back(body(base, mod->targets_for(end)) - at);
+      cols.push_back(body(base, mod->targets_for(1.0)) - at);
     }
   }
   Eigen::MatrixXd out(3 * static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(cols.size()));

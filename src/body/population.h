@@ -70,8 +70,9 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
                                         const std::function<void()>& on_body = {});
 
 /// MakeHuman's own shape directions in template topology (3n x b, one column a change of the
-/// rest body): each macro parameter (gender, weight, muscle, height, proportions, age) from
-/// the neutral body, per sex, and each of population_modifiers() to either end. What pose
+/// rest body): each macro parameter (gender, weight, muscle, height, proportions, age) to
+/// either end from the neutral body, per sex, and one end of each of population_modifiers()
+/// (without them a rest body's upper arms were estimated 17 degrees off, measured). What pose
 /// estimation lets a reference body's shape follow (match::set_shape_basis).
 Eigen::MatrixXd shape_directions(MakeHuman& model);
 

@@ -1,5 +1,7 @@
 #include "scan/virtual_scanner.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -104,6 +106,11 @@ void ScanOptions::validate() const {
   check_range(fusion.voxel_m * 1000, 1, 20, "--voxel-mm");
   if (heads.angles_deg.empty()) throw_usage("the scanner needs at least one head");
   if (markers.drop < 0) throw_usage("--drop-markers must not be negative");
+}
+
+mesh::Points place_body(const mesh::Points& body, double turn_deg, double x, double z) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(turn_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return (body * R.transpose()).rowwise() + Eigen::RowVector3d(x, 0, z);
 }
 
 Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanTexture& texture, const ScanOptions& o) {

@@ -55,6 +55,10 @@ struct Scan {
   std::vector<bool> observed;     ///< per body vertex: seen by the scan (for scoring)
 };
 
+/// The body as a person stands on the scanner's floor: turned by `turn_deg` about the vertical
+/// axis (+Y) through the origin, then shifted by (x, z) metres.
+mesh::Points place_body(const mesh::Points& body, double turn_deg, double x, double z);
+
 /// Scans `body` (positions in the template's topology).
 /// \throw Error(input) when `body` does not have the template's vertex count;
 ///        Error(usage) for options out of range.

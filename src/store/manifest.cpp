@@ -88,8 +88,9 @@ Manifest parse_manifest(std::string_view text, const std::filesystem::path& path
       }
       for (const char* c : {"subject", "sex", "age_years", "height_m", "weight_kg"})
         if (!column.count(c)) throw_input(where + ": the header lacks the required column '" + std::string(c) + "'");
-      const bool fitted = column.count("fitted"), scan = column.count("scan") && column.count("markers");
-      if (!fitted && !scan) throw_input(where + ": the header needs a 'fitted' column, or 'scan' and 'markers' columns");
+      const bool fitted = column.count("fitted"), scan = column.count("scan");
+      if (!fitted && !scan) throw_input(where + ": the header needs a 'fitted' column, or a 'scan' column (with 'markers', or a model)");
+      if (column.count("markers") && !scan) throw_input(where + ": a 'markers' column needs a 'scan' column");
       return;
     }
     ManifestRow row;
@@ -143,10 +144,13 @@ Manifest parse_manifest(std::string_view text, const std::filesystem::path& path
     row.fitted = file("fitted");
     row.scan = file("scan");
     row.markers = file("markers");
-    if (!row.fitted && !(row.scan && row.markers)) bad("neither a fitted body nor a scan with markers");
+    row.model = get("model");
+    if (!row.fitted && !row.scan) bad("neither a fitted body nor a scan");
+    if (row.fitted && row.scan) bad("both a fitted body and a scan: give one");
+    if (row.markers && !row.scan) bad("markers without a scan");
     nlohmann::json attributes = nlohmann::json::object();
     static const std::set<std::string> known = {"subject", "sex", "age_years", "height_m", "weight_kg", "ethnicity",
-                                                "fitted", "scan", "markers"};
+                                                "fitted", "scan", "markers", "model"};
     for (size_t i = 0; i < header.size() && i < f.size(); ++i)
       if (!known.count(header[i]) && !f[i].empty()) attributes[header[i]] = attribute_value(f[i]);
     try {

@@ -1,6 +1,7 @@
 // Import manifests: CSV with a header. Required columns subject, sex, age_years, height_m,
 // weight_kg; optional ethnicity; then either `fitted` (a body in template topology) or
-// `scan` and `markers` (fitted on import); any other column becomes a free attribute of
+// `scan` (fitted on import: from the template with its `markers`, or with a model, named by a
+// `model` column or the import's option, with or without markers); any other column becomes a free attribute of
 // the subject. Fields may be double-quoted ("a, b" and "" for a quote). Relative paths are
 // relative to the manifest's folder.
 #pragma once
@@ -19,6 +20,7 @@ struct ManifestRow {
   std::string error;            ///< why the row cannot be imported; empty when it can
   SubjectRecord record;
   std::optional<std::filesystem::path> fitted, scan, markers;
+  std::string model;            ///< the model to fit the scan with (empty: the import's, or none)
 };
 
 struct Manifest {
@@ -30,7 +32,7 @@ struct Manifest {
 std::vector<std::string> split_csv_line(std::string_view line, const std::string& where);
 
 /// Reads and checks a manifest. Problems with the file as a whole (unreadable, no header,
-/// a required column missing, neither `fitted` nor `scan`+`markers` columns) throw
+/// a required column missing, neither a `fitted` nor a `scan` column) throw
 /// Error(input) naming the file; problems with one row are kept in that row's `error`.
 Manifest read_manifest(const std::filesystem::path& path);
 /// The same from the file's text (`path` names it in errors; relative paths are under its folder).

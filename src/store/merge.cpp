@@ -49,12 +49,15 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
         if (mine.text(1) != st.text(2) || mine.int64(2) != 1)
           refuse("template '" + st.text(1) + "' differs from the one of that name in an earlier input (other triangles or rest shape)");
         templates[st.int64(0)] = mine.int64(0);
+        // A rig the earlier input's template lacked (made before rigs were stored) comes from this one.
+        Statement rig = db.prepare("UPDATE main.templates SET rig = (SELECT rig FROM src.templates WHERE id = ?) WHERE id = ? AND rig IS NULL");
+        rig.bind(1, st.int64(0)).bind(2, mine.int64(0)).run("copying the rig of template '" + st.text(1) + "'");
         continue;
       }
       Statement ins = db.prepare(
           "INSERT INTO main.templates (name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, "
-          "landmarks, regions, created_at) SELECT name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, "
-          "uvs, landmarks, regions, created_at FROM src.templates WHERE id = ?");
+          "landmarks, regions, rig, created_at) SELECT name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, "
+          "uvs, landmarks, regions, rig, created_at FROM src.templates WHERE id = ?");
       ins.bind(1, st.int64(0)).run("copying template '" + st.text(1) + "'");
       templates[st.int64(0)] = db.last_insert_id();
     }
@@ -101,6 +104,16 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
       else ins.bind(3, scans.at(st.int64(3)));
       ins.bind(4, st.int64(0)).run("copying fit " + std::to_string(st.int64(0)));
       fits[st.int64(0)] = db.last_insert_id();
+      // Its pose, with it.
+      Statement pose = db.prepare(
+          "INSERT INTO main.fit_poses (fit_id, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
+          "max_angle_deg, residual_m) SELECT ?, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
+          "max_angle_deg, residual_m FROM src.fit_poses WHERE fit_id = ?");
+      pose.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the pose of fit " + std::to_string(st.int64(0)));
+      Statement joints = db.prepare(
+          "INSERT INTO main.fit_joint_rotations (fit_id, joint, x, y, z) SELECT ?, joint, x, y, z FROM src.fit_joint_rotations "
+          "WHERE fit_id = ?");
+      joints.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the pose of fit " + std::to_string(st.int64(0)));
     }
   }
   {

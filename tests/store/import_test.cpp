@@ -148,6 +148,14 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   const auto info = test::run_cli("db info " + all);
   CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  " + std::to_string(store::schema_version())));
   CHECK(test::run_cli("db check " + all).code == 0);
+  // Every fit carries its pose through the import and the merge, and the template its rig.
+  {
+    const store::Connection merged_db = store::open_database(all, false);
+    CHECK(merged_db.scalar("SELECT count(*) FROM fit_poses") == 4);
+    CHECK(merged_db.scalar("SELECT count(*) FROM fit_joint_rotations") == 4 * 19);
+    CHECK(merged_db.scalar("SELECT count(*) FROM fits f JOIN fit_poses p ON p.fit_id = f.id") == 4);
+    CHECK(merged_db.scalar("SELECT count(*) FROM templates WHERE rig IS NOT NULL") == 1);
+  }
   // OUT exists: refused, and it is left as it was.
   const auto exists = test::run_cli("db merge " + all + " " + one);
   CHECK(exists.code != 0);

@@ -1,0 +1,149 @@
+// Pose in the shape space from the command line: pose-normalised models, scans of people who
+// stand turned and posed imported with a model (with and without markers), users' own marker
+// names, and the bad input each path refuses.
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/model_actions.h"
+#include "app/template_record.h"
+#include "match/articulated_body.h"
+#include "common/file_util.h"
+#include "helpers.h"
+#include "mesh/mesh_file.h"
+#include "store/catalogue.h"
+#include "store/database.h"
+#include "store/models.h"
+
+using namespace bodyspace;
+using Catch::Matchers::Contains;
+
+namespace {
+double compactness_at(const std::string& db, const std::string& model, size_t k) {
+  const auto r = test::run_cli("model show " + db + " " + model + " --json");
+  REQUIRE(r.code == 0);
+  return nlohmann::json::parse(r.output).at("compactness").at(k - 1).get<double>();
+}
+}  // namespace
+
+TEST_CASE("pose-normalised models, scans imported with a model, users' marker names, bad input named", "[match][cli][data]") {
+  test::TempDir dir;
+  const std::string pop = (dir / "pop").string(), db = (dir / "b.bodydb").string();
+  REQUIRE(test::run_cli("-q makehuman -n 30 --seed 3 --sex M --pose-deg 10 --no-table -o " + pop).code == 0);
+  REQUIRE(test::run_cli("-q import " + db + " --create --manifest " + pop + "/manifest.csv").code == 0);
+  const store::Connection c = store::open_database(db, false);
+  CHECK(c.scalar("SELECT count(*) FROM fit_poses WHERE max_angle_deg BETWEEN 1 AND 40") == 30);
+
+  // Unposed (the default) against as fitted, from the same fits: stance leaves the components.
+  const auto built = test::run_cli("model build " + db + " unposed --components 12");
+  REQUIRE(built.code == 0);
+  CHECK_THAT(built.output, Contains("unposed to the template's rest pose"));
+  REQUIRE(test::run_cli("model build " + db + " posed --components 12 --pose as-fitted").code == 0);
+  CHECK_THAT(test::run_cli("model show " + db + " posed").output, Contains("as fitted"));
+  const double unposed10 = compactness_at(db, "unposed", 10), posed10 = compactness_at(db, "posed", 10);
+  INFO("compactness at 10: unposed " << unposed10 << ", as fitted " << posed10);
+  CHECK(unposed10 > posed10);
+  // The default component count comes from generalisation error, and says so.
+  const auto chosen = test::run_cli("model build " + db + " auto");
+  REQUIRE(chosen.code == 0);
+  CHECK_THAT(chosen.output, Contains("leave-one-out generalisation") && Contains("within 5 %"));
+
+  // A newcomer who stands turned by 150 degrees, off centre and posed: imported without markers
+  // (the markerless search), and with markers (the model as the prior).
+  const std::string newcomer = (dir / "new").string();
+  REQUIRE(test::run_cli("-q makehuman -n 1 --seed 77 --sex M --pose-deg 12 --no-table -o " + newcomer).code == 0);
+  REQUIRE(test::run_cli("-q scan-sim " + newcomer + "/bodies/mh77_0001.ply --seed 4 --turn-deg 150 --shift 0.2,-0.1 -o " + newcomer + "/scan").code == 0);
+  test::write_text(dir / "scans.csv",
+                   "subject,sex,age_years,height_m,weight_kg,scan,markers\n"
+                   "bare,M,40,1.8,80,new/scan/scan.ply,\n"
+                   "marked,M,40,1.8,80,new/scan/scan.ply,new/scan/markers.csv\n");
+  const auto no_model = test::run_cli("-q import " + db + " --manifest " + (dir / "scans.csv").string());
+  CHECK(no_model.code != 0);
+  CHECK_THAT(no_model.output, Contains("scans.csv:2") && Contains("a scan without markers needs a model"));
+  const auto unknown_model = test::run_cli("-q import " + db + " --model nosuch --manifest " + (dir / "scans.csv").string());
+  CHECK(unknown_model.code != 0);
+  CHECK_THAT(unknown_model.output, Contains("no model named 'nosuch'"));
+  const auto imported = test::run_cli("-q import " + db + " --model unposed --manifest " + (dir / "scans.csv").string());
+  REQUIRE(imported.code == 0);
+  CHECK_THAT(imported.output, Contains("imported 1"));  // 'marked' was imported by the run above (it has markers)
+  {
+    const store::Connection after = store::open_database(db, false);
+    CHECK(after.scalar("SELECT count(*) FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare' AND "
+                       "f.method = 'fit:markerless:unposed' AND abs(json_extract(f.metrics, '$.yaw_deg')) > 0") == 1);
+    store::CodecCache codecs(after);
+    const mesh::Mesh truth = mesh::read_mesh(dir / "new" / "scan" / "placed_body.ply");
+    const mesh::Points bare = store::load_fit_positions(after, codecs, after.scalar(
+        "SELECT f.id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare'"));
+    const double error = (bare - truth.positions).rowwise().norm().mean();
+    INFO("markerless import: mean vertex error " << error * 1000 << " mm");
+    CHECK(error < 0.015);
+  }
+  // The prior path from the command line, with the scan's markers.
+  const auto prior = test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --markers " + newcomer +
+                                   "/scan/markers.csv -o " + (dir / "prior.ply").string());
+  REQUIRE(prior.code == 0);
+  CHECK((mesh::read_mesh(dir / "prior.ply").positions - mesh::read_mesh(dir / "new" / "scan" / "placed_body.ply").positions)
+            .rowwise().norm().mean() < 0.012);
+
+  // A lab's own marker names: a landmark file maps them to template vertices.
+  std::string lab = "name,vertex\n", renamed = "name,x,y,z\n";
+  {
+    const auto markers = read_file(newcomer + "/scan/markers.csv");
+    const auto& landmarks = test::makehuman().body_template().landmarks;
+    std::map<std::string, int> vertex;
+    for (const auto& l : landmarks) vertex[l.name] = l.vertex;
+    std::istringstream in(markers);
+    std::string line;
+    std::getline(in, line);
+    int i = 0;
+    while (std::getline(in, line)) {
+      const auto comma = line.find(',');
+      const std::string name = line.substr(0, comma);
+      lab += "LAB" + std::to_string(i) + "," + std::to_string(vertex.at(name)) + "\n";
+      renamed += "LAB" + std::to_string(i++) + line.substr(comma) + "\n";
+    }
+  }
+  test::write_text(dir / "lab_landmarks.csv", lab);
+  test::write_text(dir / "lab_markers.csv", renamed);
+  const auto own = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks " +
+                                 (dir / "lab_landmarks.csv").string() + " -o " + (dir / "lab.ply").string());
+  CHECK(own.code == 0);
+  CHECK_THAT(own.output, Contains("116 markers"));
+  const auto without = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " -o " +
+                                     (dir / "x.ply").string());
+  CHECK(without.code != 0);
+  CHECK_THAT(without.output, Contains("does not know: LAB0"));
+  // Options without effect are errors.
+  const auto idle = test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --landmarks " +
+                                  (dir / "lab_landmarks.csv").string() + " -o " + (dir / "x.ply").string());
+  CHECK(idle.code != 0);
+  CHECK_THAT(idle.output, Contains("--landmarks names the markers of --markers"));
+
+  // A scan with no body-sized piece.
+  mesh::Mesh cube = test::unit_cube();
+  cube.positions *= 0.3;
+  mesh::write_mesh(cube, dir / "cube.ply");
+  const auto small = test::run_cli("model fit-scan " + db + " unposed --scan " + (dir / "cube.ply").string() + " -o " + (dir / "x.ply").string());
+  CHECK(small.code != 0);
+  CHECK_THAT(small.output, Contains("no body-sized piece") && Contains("0.30 m tall"));
+
+  // A stored pose that turns a joint the rig does not have: the model build names it.
+  {
+    store::Connection w = store::open_database(db, true);
+    w.exec("INSERT INTO fit_joint_rotations (fit_id, joint, x, y, z) VALUES (1, 'elbow.L', 0, 0, 0)");
+  }
+  const auto bad_joint = test::run_cli("model build " + db + " broken --components 4");
+  CHECK(bad_joint.code != 0);
+  CHECK_THAT(bad_joint.output, Contains("fit 1") && Contains("'elbow.L'"));
+}
+
+TEST_CASE("a model of another template is refused by name", "[match]") {
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(30), variances = Eigen::VectorXd::Ones(2);
+  Eigen::MatrixXd components = Eigen::MatrixXd::Zero(30, 2);
+  const store::TemplateRecord t = app::makehuman_template_record(test::makehuman());
+  CHECK_THROWS_WITH(match::ArticulatedBody(match::ShapeSpace{&mean, &components, &variances}, *t.rig),
+                    Contains("10 vertices") && Contains("another template"));
+}
