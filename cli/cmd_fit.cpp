@@ -1,4 +1,4 @@
-// bodyspace fit --scan S.ply --markers M.csv [--template T --landmarks L] [--solver fast|lbfgsb]
+// bodyspace fit --scan S.ply --markers M.csv [--template T] [--landmarks L] [--solver fast|lbfgsb]
 //               [--schedule FILE] [--regions FILE] [--no-markers] [--fold-radius-mm R] [--no-flip-guard]
 //               --out FITTED.ply [--report R.json]
 #include <iostream>
@@ -28,7 +28,7 @@ void attach_fit(CLI::App& sub, Context& ctx) {
   sub.add_option("--scan", scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
   sub.add_option("--markers", markers_path, "Markers, name,x,y,z in metres");
   sub.add_option("--template", template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
-  sub.add_option("--landmarks", landmarks_path, "Landmarks of --template, name,vertex[,description] (default: the project's set)");
+  sub.add_option("--landmarks", landmarks_path, "The markers' template vertices, name,vertex[,description] (default: the project's set)");
   sub.add_option("--solver", solver, "fast (sparse solves) or lbfgsb (the paper's optimiser)")->check(CLI::IsMember({"fast", "lbfgsb"}))->capture_default_str();
   sub.add_option("--schedule", schedule_path, "JSON schedule of (alpha, beta, gamma) stages (default: the paper's)");
   sub.add_option("--regions", regions_path, "Template vertex ids that scan poorly (default: fingers and ears)");
@@ -67,7 +67,9 @@ void attach_fit(CLI::App& sub, Context& ctx) {
       body::MakeHuman& model = ctx.model();
       positions = model.body_template().mesh.positions;
       triangles = model.body_template().mesh.triangles;
-      landmarks = model.body_template().landmarks;
+      // A lab's own marker names apply to the MakeHuman template too (they were ignored here).
+      landmarks = landmarks_path.empty() ? model.body_template().landmarks
+                                         : body::parse_landmarks(read_file(landmarks_path), landmarks_path, static_cast<int>(positions.rows()));
       region = regions_path.empty() ? fit::default_poor_regions(model) : fit::read_region_file(regions_path, static_cast<int>(positions.rows()));
     } else {
       const mesh::Mesh t = mesh::read_mesh(template_path);

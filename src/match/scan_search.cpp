@@ -298,9 +298,7 @@ BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangl
   const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
   const Eigen::Vector3d mean_centre = mean.colwise().mean().transpose();
   static const std::vector<Round> coarse = {{4, 0.30, 6, 0.1}, {4, 0.15, 6, 0.2}, {8, 0.10, 6, 0.3}};
-  BodyMatch best;
-  double best_score = std::numeric_limits<double>::infinity();
-  BodyParameters chosen;
+  std::vector<BodyParameters> starts;
   std::vector<double> scores;
   for (double yaw : yaws) {
     BodyParameters p = body.rest_parameters();
@@ -310,13 +308,25 @@ BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangl
     t.y() = frame.floor_y - turned.col(1).minCoeff();
     p.x.segment<3>(ParameterLayout::kTranslation) = t;
     for (const Round& r : coarse) m.round(p, r, markers);
-    const double score = m.score(p);
-    scores.push_back(score);
-    if (score < best_score) best_score = score, chosen = p, best.yaw_deg = yaw * 180 / M_PI;
+    scores.push_back(m.score(p));
+    starts.push_back(std::move(p));
   }
-  for (const Round& r : fine_rounds()) m.round(chosen, r, markers);
+  // The two best hypotheses go on to the fine rounds (a coarse fit can rank a good start
+  // second when an arm has not found its place yet); the better fit at the end wins.
+  std::vector<size_t> order(starts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return scores[a] < scores[b]; });
+  BodyParameters chosen;
+  double chosen_score = std::numeric_limits<double>::infinity();
+  double chosen_yaw = 0;
+  for (size_t r = 0; r < std::min<size_t>(2, order.size()); ++r) {
+    BodyParameters p = starts[order[r]];
+    for (const Round& fine : fine_rounds()) m.round(p, fine, markers);
+    const double score = m.score(p, 0.02);
+    if (score < chosen_score) chosen_score = score, chosen = std::move(p), chosen_yaw = yaws[order[r]] * 180 / M_PI;
+  }
   BodyMatch out = finish(body, chosen, &m, t0);
-  out.yaw_deg = best.yaw_deg;
+  out.yaw_deg = chosen_yaw;
   out.hypothesis_scores = scores;
   return out;
 }

@@ -4,8 +4,9 @@
 // - The start comes from the scan itself: its largest connected piece must be body-sized;
 //   its floor, height and horizontal principal axes place the model, and the lateral axis
 //   gives four yaw hypotheses (either way along it, and across it), so that a person facing
-//   backwards or turned by any angle is found. Each hypothesis is fitted coarsely; the fit
-//   tells front from back (the one that fits the scan best in both directions wins).
+//   backwards or turned by any angle is found. Each hypothesis is fitted coarsely; the two
+//   that fit the scan best in both directions are fitted finely, and the better wins (the fit
+//   tells front from back).
 // - Correspondences run in both directions (model -> scan and scan -> model), coarse to fine
 //   (fewer components and a wide search radius first), trimmed by distance and normals, and
 //   under a robust loss; scan points on a hole's rim do not pull, nor do bridged points whose

@@ -42,6 +42,14 @@ class ModelTable : public TableFunction {
 
  protected:
   const store::StoredModel& model(const Arguments& a) { return c_.model(text_argument(name(), a, 0)); }
+  // The landmarks => argument: a name,vertex CSV naming the markers' template vertices
+  // (resolved like the other files), or "" for the template's own landmarks.
+  std::string landmark_file(const Arguments& a) const {
+    const auto it = a.named.find("landmarks");
+    if (it == a.named.end()) return "";
+    if (it->second.type != SqlValue::text) throw_usage(name() + "(): landmarks must be a file name, not " + it->second.type_name());
+    return c_.resolve(it->second.s).string();
+  }
   BodyContext& c_;
 };
 
@@ -183,13 +191,14 @@ class FitMarkersTable : public ModelTable {
   std::vector<std::string> parameters() const override { return {"model", "markers_csv"}; }
   std::size_t required() const override { return 2; }
   std::unique_ptr<RowSource> open(const Arguments& a) override {
-    check_named(name(), a, {"sigma_mm"});
+    check_named(name(), a, {"sigma_mm", "landmarks"});
     const store::StoredModel& m = model(a);
     const auto path = c_.resolve(text_argument(name(), a, 1));
     const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
     if (!(sigma_mm > 0)) throw_usage("fit_markers(): sigma_mm must be > 0");
     const auto markers = scan::parse_markers(read_file(path), path.string());
-    const app::ModelFit r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000, {}, c_.cancelled);
+    const app::LandmarkChoice names(c_.db(), m, landmark_file(a));
+    const app::ModelFit r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000, names.names(), c_.cancelled);
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
     row->positions = r.positions;
@@ -208,7 +217,7 @@ class FitScanTable : public ModelTable {
   std::vector<std::string> parameters() const override { return {"model", "scan"}; }
   std::size_t required() const override { return 2; }
   std::unique_ptr<RowSource> open(const Arguments& a) override {
-    check_named(name(), a, {"refine", "markers", "sigma_mm"});
+    check_named(name(), a, {"refine", "markers", "sigma_mm", "landmarks"});
     const store::StoredModel& m = model(a);
     const auto path = c_.resolve(text_argument(name(), a, 1));
     const bool refine = named_number(name(), a, "refine", 1) != 0;
@@ -220,9 +229,12 @@ class FitScanTable : public ModelTable {
       const auto mpath = c_.resolve(mk->second.s);
       const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
       if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
+      const app::LandmarkChoice names(c_.db(), m, landmark_file(a));
       r = app::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
-                                          {}, c_.cancelled);
+                                          names.names(), c_.cancelled);
     } else {
+      if (a.named.count("landmarks")) throw_usage("fit_scan(): landmarks => names the markers of markers => (give both)");
+      if (a.named.count("sigma_mm")) throw_usage("fit_scan(): sigma_mm => is the noise of markers => (give both)");
       r = app::fit_scan_result(c_.db(), m, mesh::read_mesh(path), refine, c_.cancelled);
     }
     auto row = std::make_unique<FitRow>();
