@@ -10,6 +10,10 @@
 #include <algorithm>
 #include "context.h"
 #include "store/database.h"
+#include "store/landmark_sets.h"
+#include "store/catalogue.h"
+#include "body/landmarks.h"
+#include "common/file_util.h"
 #include "store/inspect.h"
 #include "store/merge.h"
 
@@ -89,6 +93,29 @@ void attach_db(CLI::App& db, Context& /*ctx*/) {
     std::cout << "merged " << s.inputs << " database(s) into " << out << ": " << s.subjects << " subjects ("
               << s.shared_subjects << " in several inputs), " << s.fits << " fits, " << s.scans << " scans, " << s.templates
               << " template(s), " << s.models << " model(s)\n";
+  });
+
+  CLI::App* lms = db.add_subcommand("landmarks", "Landmark sets stored in the database (a lab's own marker names)");
+  lms->require_subcommand(1);
+  CLI::App* lm_add = lms->add_subcommand("add", "Store a name,vertex[,description] CSV as a named set (replacing one of that name)");
+  static std::string set_name, set_file;
+  lm_add->add_option("DB", path, "The database")->required();
+  lm_add->add_option("NAME", set_name, "The set's name (what --landmarks and landmarks => take)")->required();
+  lm_add->add_option("FILE", set_file, "name,vertex[,description] CSV")->required()->check(CLI::ExistingFile);
+  lm_add->callback([] {
+    store::Connection c = store::open_database(path, true);
+    const std::vector<std::int64_t> templates = store::template_ids(c);
+    if (templates.size() != 1) throw_usage(path + ": landmark sets need a database with one template, it has " + std::to_string(templates.size()));
+    const store::TemplateRecord t = store::load_template(c, templates[0]);
+    const auto set = body::parse_landmarks(read_file(set_file), set_file, static_cast<int>(t.rest_positions.rows()));
+    store::save_landmark_set(c, set_name, t.id, set);
+    std::cout << path << ": landmark set '" << set_name << "' (" << set.size() << " landmarks of template '" << t.name << "')\n";
+  });
+  CLI::App* lm_list = lms->add_subcommand("list", "The stored landmark sets");
+  lm_list->add_option("DB", path, "The database")->required();
+  lm_list->callback([] {
+    const store::Connection c = store::open_database(path, false);
+    for (const auto& [name, size] : store::list_landmark_sets(c)) std::cout << name << "\t" << size << " landmarks\n";
   });
 
   CLI::App* schema = db.add_subcommand("schema", "Print the schema the migrations produce (what schema/schema.sql holds)");

@@ -241,8 +241,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   fm->add_option("NAME", name)->required();
   fm->add_option("--markers", markers, "name,x,y,z CSV in metres")->required()->check(CLI::ExistingFile);
   fm->add_option("--sigma-mm", sigma_mm, "Marker noise")->capture_default_str();
-  fm->add_option("--landmarks", landmarks, "name,vertex CSV naming the markers' template vertices (default: the template's landmarks)")
-      ->check(CLI::ExistingFile);
+  fm->add_option("--landmarks", landmarks, "A name,vertex CSV, or a set stored with db landmarks add, naming the markers' template vertices (default: the template's landmarks)");
   fm->add_option("--out,-o", out)->required();
   fm->callback([] {
     const store::Connection db = store::open_database(path, false);
@@ -263,8 +262,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   fs->add_option("--markers", markers, "The scan's markers: fitted with the scan (the model as the registration's prior)")
       ->check(CLI::ExistingFile);
   CLI::Option* fs_sigma = fs->add_option("--sigma-mm", sigma_mm, "Marker noise (with --markers)")->capture_default_str();
-  fs->add_option("--landmarks", landmarks, "name,vertex CSV naming the markers' template vertices (with --markers)")
-      ->check(CLI::ExistingFile);
+  fs->add_option("--landmarks", landmarks, "A name,vertex CSV or a stored set naming the markers' template vertices (with --markers)");
   fs->add_option("--out,-o", out)->required();
   fs->callback([fs_sigma] {
     if (markers.empty() && !landmarks.empty()) throw_usage("--landmarks names the markers of --markers; give --markers too");

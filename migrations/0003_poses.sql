@@ -26,3 +26,11 @@ CREATE TABLE fit_joint_rotations (
   z      REAL NOT NULL,
   PRIMARY KEY (fit_id, joint)
 ) WITHOUT ROWID;
+-- Named landmark sets (a scanning lab's own marker names: name -> template vertex), so that
+-- markers named the lab's way fit without a file beside every command.
+CREATE TABLE landmark_sets (
+  name        TEXT PRIMARY KEY CHECK (length(name) > 0),
+  template_id INTEGER NOT NULL REFERENCES templates (id),
+  landmarks   TEXT NOT NULL CHECK (json_valid(landmarks)),  -- [{"name":..,"vertex":..,"description":..}]
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);

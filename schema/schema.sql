@@ -33,6 +33,13 @@ CREATE TABLE fits (
   created_at        TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
 );
 
+CREATE TABLE landmark_sets (
+  name        TEXT PRIMARY KEY CHECK (length(name) > 0),
+  template_id INTEGER NOT NULL REFERENCES templates (id),
+  landmarks   TEXT NOT NULL CHECK (json_valid(landmarks)),  -- [{"name":..,"vertex":..,"description":..}]
+  created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+
 CREATE TABLE models (
   id          INTEGER PRIMARY KEY,
   name        TEXT NOT NULL UNIQUE CHECK (length(name) > 0),

@@ -7,7 +7,10 @@
 #include "app/export.h"
 #include "common/errors.h"
 #include "common/file_util.h"
+#include <filesystem>
+
 #include "match/body_pose.h"
+#include "store/landmark_sets.h"
 #include "match/refine.h"
 
 #include <nlohmann/json.hpp>
@@ -83,10 +86,20 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
   return out;
 }
 
-LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const std::string& file) {
-  if (file.empty()) return;
-  const TemplateRecord t = load_template(db, m.template_id);
-  landmarks_ = body::parse_landmarks(read_file(file), file, static_cast<int>(t.rest_positions.rows()));
+LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const std::string& file_or_set) {
+  if (file_or_set.empty()) return;
+  if (std::filesystem::exists(file_or_set)) {
+    const TemplateRecord t = load_template(db, m.template_id);
+    landmarks_ = body::parse_landmarks(read_file(file_or_set), file_or_set, static_cast<int>(t.rest_positions.rows()));
+    return;
+  }
+  landmarks_ = load_landmark_set(db, file_or_set);
+  if (!landmarks_) {
+    std::string sets;
+    for (const auto& [name, size] : list_landmark_sets(db)) sets += (sets.empty() ? "" : ", ") + name;
+    throw_input("'" + file_or_set + "' is neither a landmark file nor a landmark set of the database (" +
+                (sets.empty() ? "it has none: bodyspace db landmarks add DB NAME FILE" : "sets: " + sets) + ")");
+  }
 }
 
 namespace {

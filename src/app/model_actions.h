@@ -49,11 +49,13 @@ struct MarkerNames {
 };
 
 /// The landmarks a command's markers are named by: a user's file (`name,vertex[,description]`
-/// CSV, vertices of the model's template) when given, else the template's own.
+/// CSV, vertices of the model's template) or a set stored in the database by that name, when
+/// given; else the template's own.
 class LandmarkChoice {
  public:
-  /// \throw Error(input) naming the file and line of a malformed landmark file.
-  LandmarkChoice(const store::Connection& db, const store::StoredModel& m, const std::string& file);
+  /// \throw Error(input) naming the file and line of a malformed landmark file, or a name that
+  /// is neither a file nor a stored set (the sets are listed).
+  LandmarkChoice(const store::Connection& db, const store::StoredModel& m, const std::string& file_or_set);
   MarkerNames names() const { return {landmarks_ ? &*landmarks_ : nullptr}; }
 
  private:

@@ -117,6 +117,20 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
     }
   }
   {
+    // Landmark sets: one name, one set (a clash with other contents is refused).
+    Statement st = db.prepare("SELECT name, template_id, landmarks FROM src.landmark_sets ORDER BY name");
+    while (st.step()) {
+      Statement mine = db.prepare("SELECT landmarks = ? FROM main.landmark_sets WHERE name = ?");
+      mine.bind(1, st.text(2)).bind(2, st.text(0));
+      if (mine.step()) {
+        if (mine.int64(0) != 1) refuse("landmark set '" + st.text(0) + "' differs from the one of that name in an earlier input");
+        continue;
+      }
+      Statement ins = db.prepare("INSERT INTO main.landmark_sets (name, template_id, landmarks) VALUES (?, ?, ?)");
+      ins.bind(1, st.text(0)).bind(2, templates.at(st.int64(1))).bind(3, st.text(2)).run("copying landmark set '" + st.text(0) + "'");
+    }
+  }
+  {
     Statement st = db.prepare("SELECT id, name, template_id, members FROM src.models ORDER BY id");
     while (st.step()) {
       Statement clash = db.prepare("SELECT 1 FROM main.models WHERE name = ?");

@@ -112,6 +112,17 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
                                  (dir / "lab_landmarks.csv").string() + " -o " + (dir / "lab.ply").string());
   CHECK(own.code == 0);
   CHECK_THAT(own.output, Contains("116 markers"));
+  // ... or the same as a set stored in the database.
+  const auto added = test::run_cli("db landmarks add " + db + " lab " + (dir / "lab_landmarks.csv").string());
+  CHECK(added.code == 0);
+  CHECK_THAT(added.output, Contains("landmark set 'lab' (116 landmarks"));
+  const auto stored = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks lab -o " +
+                                    (dir / "lab2.ply").string());
+  CHECK(stored.code == 0);
+  const auto no_set = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks labs -o " +
+                                    (dir / "lab3.ply").string());
+  CHECK(no_set.code != 0);
+  CHECK_THAT(no_set.output, Contains("'labs' is neither a landmark file nor a landmark set") && Contains("sets: lab"));
   const auto without = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " -o " +
                                      (dir / "x.ply").string());
   CHECK(without.code != 0);
