@@ -242,6 +242,8 @@ BodyRig decode_rig(std::string_view bytes, const std::string& what) {
   r.need(4);
   const auto basis = read_le<std::uint32_t>(bytes, r.at);
   const auto rows = 3 * static_cast<std::size_t>(std::max(0, static_cast<int>(rig.skin_offsets.size()) - 1));
+  // Bounded before multiplying, so that a damaged count cannot wrap the size check around.
+  if (basis > 4096 || rows > bytes.size()) throw_data(what + ": a shape basis of " + std::to_string(basis) + " columns");
   r.need(static_cast<std::size_t>(basis) * (8 + 4 * rows));
   rig.shape_basis.resize(static_cast<Eigen::Index>(rows), basis);
   rig.shape_variances.resize(basis);

@@ -133,6 +133,20 @@ TEST_CASE("body rig: stored and read back unchanged, and a damaged blob names wh
   CHECK(rig().joint_count() == static_cast<int>(match::major_joints().size()));
   CHECK_THROWS_WITH(match::decode_rig(bytes.substr(0, bytes.size() / 2), "template 1's rig"),
                     Catch::Contains("template 1's rig") && Catch::Contains("truncated"));
+  // A damaged column count cannot wrap the size check (a two-vertex rig, its count set to 2^32 - 1).
+  match::BodyRig tiny;
+  tiny.joints = {"root"};
+  tiny.parent = {-1};
+  tiny.head_offsets = {0, 1};
+  tiny.head_vertex = {0};
+  tiny.head_weight = {1};
+  tiny.skin_offsets = {0, 1, 2};
+  tiny.skin_joint = {0, 0};
+  tiny.skin_weight = {1, 1};
+  std::string damaged = match::encode_rig(tiny);
+  CHECK_NOTHROW(match::decode_rig(damaged, "tiny"));
+  damaged.replace(damaged.size() - 4, 4, std::string(4, '\xff'));
+  CHECK_THROWS_WITH(match::decode_rig(damaged, "tiny"), Catch::Contains("tiny: a shape basis of 4294967295 columns"));
   CHECK_THROWS_WITH(rig().require_joint("elbow.L"), Catch::Contains("unknown joint 'elbow.L'") && Catch::Contains("lowerarm01.L"));
 }
 
