@@ -19,7 +19,7 @@ double BodyPose::max_angle_deg() const {
 }
 
 namespace {
-constexpr int kPoseSamples = 1500;
+constexpr int kPoseSamples = 700;
 constexpr int kFixedPointRounds = 8;
 
 mesh::Points joint_heads(const BodyRig& rig, const mesh::Points& body) {
@@ -92,7 +92,7 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   // weak prior lets the joints trade that for rotations no one stands in (the spine turned by
   // 90 degrees, measured); real stances stay within 20-30 degrees of rest.
   o.pose_sigma_rad = rig.shape_basis.cols() > 0 || space ? 0.35 : 0.15;
-  o.max_iterations = 20;
+  o.max_iterations = 15;
   solve_body(model, p, {g}, o);
 
   BodyPose out;
