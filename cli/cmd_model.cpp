@@ -72,7 +72,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   build->add_option("NAME", name)->required();
   build->add_option("--where", where, "SQL condition over the bodies view (default: every body)");
   build->add_option("--components,-k", components,
-                    "Components to keep (default: the fewest whose leave-one-out generalisation error is within 5 % of the lowest)");
+                    "Components to keep (default: the fewest whose leave-one-out generalisation error is within 1 mm or 5 % of the lowest)");
   CLI::Option* variance_option = build->add_option("--variance", variance, "Keep the fewest components that explain this share instead");
   build->add_option("--pose", pose_kind, "unposed: each body unposed to the template's rest pose first (its components describe "
                                          "identity, not stance); as-fitted: the bodies as fitted")

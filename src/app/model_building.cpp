@@ -41,7 +41,7 @@ std::string model_pose_description(const std::string& options_json) {
 }
 
 std::string ComponentChoice::description() const {
-  return std::to_string(components) + " components: leave-one-out generalisation " + fixed(error_mm, 2) + " mm, within 5 % of the lowest (" +
+  return std::to_string(components) + " components: leave-one-out generalisation " + fixed(error_mm, 2) + " mm, within 1 mm or 5 % of the lowest (" +
          fixed(best_error_mm, 2) + " mm at k = " + std::to_string(best_at) + ")";
 }
 
@@ -67,7 +67,7 @@ ComponentChoice choose_components(const model::BodyMatrix& bodies) {
     if (e.generalisation_mm[i] < c.best_error_mm) c.best_error_mm = e.generalisation_mm[i], c.best_at = e.k[i];
   if (c.best_at == 0) c.best_at = e.k.front();
   for (size_t i = 0; i < e.k.size(); ++i)
-    if (e.generalisation_mm[i] <= 1.05 * c.best_error_mm) {
+    if (e.generalisation_mm[i] <= c.best_error_mm + std::max(0.05 * c.best_error_mm, 1.0)) {
       c.components = e.k[i];
       c.error_mm = e.generalisation_mm[i];
       break;
@@ -116,7 +116,7 @@ int unpose_members(store::Connection& writer, ModelMembers& members) {
 
 std::string ModelSpec::pca_description() const {
   if (components) return std::to_string(*components) + " components";
-  if (!variance) return "the component count of the lowest leave-one-out generalisation error (within 5 %)";
+  if (!variance) return "the fewest components whose leave-one-out generalisation error is within 1 mm or 5 % of the lowest";
   return "the fewest components that keep " + fixed(100 * variance.value_or(0.95), 1) + " % of the variance";
 }
 

@@ -49,7 +49,8 @@ struct ModelMembers {
 
 /// The default component count when neither a count nor a variance share is asked for: the
 /// smallest k whose leave-one-out generalisation error (model::evaluate_model, on up to 200 of
-/// the bodies, k up to min(m - 2, 60)) is within 5 % of the lowest error reached. Stature in
+/// the bodies, k up to min(m - 2, 60)) is within 1 mm or 5 % (the larger) of the lowest error
+/// reached: beyond it a component gains less than a millimetre of fit to a new person. Stature in
 /// metres dominates the variance, so a variance share keeps too few components (2 of 145
 /// people at 95 %); generalisation error measures what a new person's fit needs.
 struct ComponentChoice {

@@ -49,7 +49,7 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
   // The default component count comes from generalisation error, and says so.
   const auto chosen = test::run_cli("model build " + db + " auto");
   REQUIRE(chosen.code == 0);
-  CHECK_THAT(chosen.output, Contains("leave-one-out generalisation") && Contains("within 5 %"));
+  CHECK_THAT(chosen.output, Contains("leave-one-out generalisation") && Contains("within 1 mm or 5 %"));
 
   // A newcomer who stands turned by 150 degrees, off centre and posed: imported without markers
   // (the markerless search), and with markers (the model as the prior).
