@@ -92,7 +92,12 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   // weak prior lets the joints trade that for rotations no one stands in (the spine turned by
   // 90 degrees, measured); real stances stay within 20-30 degrees of rest.
   o.pose_sigma_rad = rig.shape_basis.cols() > 0 || space ? 0.35 : 0.15;
-  o.max_iterations = 15;
+  // Converged tightly: a stored pose, and the models built from it, must not depend on
+  // where a looser stop happened to fall (two compilers' rounding then gave 4th-decimal
+  // differences in a model's variance, measured).
+  o.max_iterations = 50;
+  o.function_tolerance = 1e-13;
+  o.parameter_tolerance = 1e-12;
   solve_body(model, p, {g}, o);
 
   BodyPose out;

@@ -1,5 +1,7 @@
 #include "match/body_solver.h"
 
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include <ceres/ceres.h>
@@ -167,8 +169,8 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   so.num_threads = std::max(1, o.threads);
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
-  so.function_tolerance = 1e-7;
-  so.parameter_tolerance = 1e-8;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
   CancelCallback cancel(o.cancelled);
   if (o.cancelled) so.callbacks.push_back(&cancel);
   ceres::Solver::Summary summary;
@@ -178,6 +180,7 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
+  if (std::getenv("BODYSPACE_DEBUG_SOLVER")) std::fprintf(stderr, "solve: %d iterations, %s\n", out.iterations, summary.message.c_str());
   return out;
 }
 

@@ -48,6 +48,8 @@ struct SolveOptions {
   bool solve_rotation = true;    ///< false: the global rotation held
   bool solve_scale = false;      ///< true: a global scale too (for a shape space without size, the template alone)
   int max_iterations = 25;
+  /// Ceres' stopping tolerances: a relative change of the cost, and of the parameters.
+  double function_tolerance = 1e-7, parameter_tolerance = 1e-8;
   int threads = 1;
   std::function<bool()> cancelled;  ///< polled each iteration; true stops with Error(usage)
 };
