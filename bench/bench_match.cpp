@@ -31,6 +31,7 @@
 #include "match/body_pose.h"
 #include "match/body_rig.h"
 #include "match/refine.h"
+#include "match/sampling.h"
 #include "match/scan_search.h"
 #include "mesh/geometry.h"
 #include "model/shape_model.h"
@@ -46,14 +47,6 @@ struct Errors {
 Errors errors(const mesh::Points& a, const mesh::Points& truth, const Eigen::VectorXd& area) {
   const Eigen::VectorXd d = (a - truth).rowwise().norm();
   return {1000 * d.mean(), 1000 * d.dot(area) / area.sum()};
-}
-Eigen::VectorXd vertex_areas(const mesh::Points& p, const mesh::Triangles& t) {
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(p.rows());
-  for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d x = p.row(t(f, 0)), y = p.row(t(f, 1)), z = p.row(t(f, 2));
-    for (int k = 0; k < 3; ++k) a(t(f, k)) += (y - x).cross(z - x).norm() / 6;
-  }
-  return a;
 }
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -151,6 +144,19 @@ int main(int argc, char** argv) {
   const mesh::Triangles& tri = tmpl.mesh.triangles;
   const std::vector<int> region = fit::default_poor_regions(mh);
   const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  // The registration from the template with the scan's markers (threads 0: one a core).
+  auto template_fit = [&](const scan::Scan& s, int threads) {
+    fit::FitInput fi;
+    fi.template_positions = &tmpl.mesh.positions;
+    fi.template_triangles = &tri;
+    fi.landmarks = &tmpl.landmarks;
+    fi.scan = &s.mesh;
+    fi.markers = &s.markers;
+    fi.poor_region = region;
+    fit::FitOptions fo;
+    fo.threads = threads;
+    return fit::fit_template(fi, fo);
+  };
 
   // Models per sex: from the generator's rest-pose bodies (truth), or from the registration's
   // fits of scans of posed people, unposed by their estimated poses (fits).
@@ -176,16 +182,7 @@ int main(int argc, char** argv) {
       so.set_seed(static_cast<std::uint64_t>(i) + 500);
       so.threads = 1;
       const scan::Scan s = scan::scan_body(truth, tmpl, scan::ScanTexture::checkerboard(), so);
-      fit::FitInput fi;
-      fi.template_positions = &tmpl.mesh.positions;
-      fi.template_triangles = &tri;
-      fi.landmarks = &tmpl.landmarks;
-      fi.scan = &s.mesh;
-      fi.markers = &s.markers;
-      fi.poor_region = region;
-      fit::FitOptions fo;
-      fo.threads = 1;
-      const mesh::Points fitted = fit::fit_template(fi, fo).positions;
+      const mesh::Points fitted = template_fit(s, 1).positions;
       fit_errors[static_cast<size_t>(i)] = 1000 * (fitted - truth).rowwise().norm().mean();
       match::BodyPose pose = match::estimate_pose(estimation_rig, tmpl.mesh.positions, tri, fitted);
       X.row(i) = model::as_row(match::unpose(estimation_rig, fitted, pose, tmpl.mesh.positions));
@@ -209,18 +206,11 @@ int main(int argc, char** argv) {
       scan::ScanOptions so;
       so.set_seed(seed + static_cast<std::uint64_t>(group * 1000 + i));
       const scan::Scan s = scan::scan_body(person.truth, tmpl, scan::ScanTexture::checkerboard(), so);
-      const Eigen::VectorXd area = vertex_areas(person.truth, tri);
+      const Eigen::VectorXd area = match::vertex_areas(person.truth, tri);
       Row r;
       // The template fit with markers (the registration alone).
       SteadyTime t1 = now();
-      fit::FitInput fi;
-      fi.template_positions = &tmpl.mesh.positions;
-      fi.template_triangles = &tri;
-      fi.landmarks = &tmpl.landmarks;
-      fi.scan = &s.mesh;
-      fi.markers = &s.markers;
-      fi.poor_region = region;
-      const fit::FitSummary tf = fit::fit_template(fi, fit::FitOptions{});
+      const fit::FitSummary tf = template_fit(s, 0);
       r.template_s = seconds_since(t1);
       r.templ = errors(tf.positions, person.truth, area);
       // Markerless: the search, then the registration from it with the model's landmarks as soft markers.

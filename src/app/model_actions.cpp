@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "app/export.h"
+#include "app/model_building.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include <filesystem>
@@ -12,8 +13,6 @@
 #include "match/body_pose.h"
 #include "store/landmark_sets.h"
 #include "match/refine.h"
-
-#include <nlohmann/json.hpp>
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
@@ -25,13 +24,7 @@ const model::FeatureMap& feature_map(const StoredModel& m) {
 }
 }  // namespace
 
-bool model_is_unposed(const StoredModel& m) {
-  try {
-    return nlohmann::json::parse(m.options_json).value("pose", std::string()) == "unposed";
-  } catch (const nlohmann::json::exception&) {
-    return false;
-  }
-}
+bool model_is_unposed(const StoredModel& m) { return options_unposed(m.options_json); }
 
 Eigen::VectorXd model_weights(const TemplateRecord& t, const StoredModel& m, const mesh::Points& body) {
   if (body.rows() != m.model.vertex_count() || t.id != m.template_id)

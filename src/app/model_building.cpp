@@ -29,14 +29,17 @@ std::string ModelSpec::pose_description() const {
   return pose == Pose::unposed ? "unposed to the template's rest pose" : "as fitted (poses left in)";
 }
 
+bool options_unposed(const std::string& options_json) {
+  try {
+    return nlohmann::json::parse(options_json).value("pose", std::string()) == "unposed";
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 std::string model_pose_description(const std::string& options_json) {
   ModelSpec spec;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(options_json);
-    spec.pose = j.value("pose", std::string("as fitted")) == "unposed" ? ModelSpec::Pose::unposed : ModelSpec::Pose::as_fitted;
-  } catch (const nlohmann::json::exception&) {
-    spec.pose = ModelSpec::Pose::as_fitted;
-  }
+  spec.pose = options_unposed(options_json) ? ModelSpec::Pose::unposed : ModelSpec::Pose::as_fitted;
   return spec.pose_description();
 }
 

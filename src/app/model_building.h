@@ -78,8 +78,10 @@ struct BuiltModel {
 /// the database refuses.
 BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMembers members);
 
-/// How a stored model's bodies were posed, from its recorded options (models built before
-/// pose-normalised models are "as fitted").
+/// Whether a model's recorded options say its bodies were unposed (models built before
+/// pose-normalised models, and unreadable options, are "as fitted").
+bool options_unposed(const std::string& options_json);
+/// The same in words (ModelSpec::pose_description).
 std::string model_pose_description(const std::string& options_json);
 
 /// Whether a model of that name is stored.

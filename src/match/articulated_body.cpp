@@ -169,12 +169,5 @@ mesh::Points ArticulatedBody::rest_body(const Eigen::VectorXd& shape) const {
   return Eigen::Map<const mesh::Points>(x.data(), x.size() / 3, 3);
 }
 
-mesh::Points ArticulatedBody::joint_centres(const mesh::Points& rest) const {
-  mesh::Points out = mesh::Points::Zero(rig_->joint_count(), 3);
-  for (int j = 0; j < rig_->joint_count(); ++j)
-    for (int e = rig_->head_offsets[static_cast<size_t>(j)]; e < rig_->head_offsets[static_cast<size_t>(j) + 1]; ++e)
-      out.row(j) += rig_->head_weight[static_cast<size_t>(e)] * rest.row(rig_->head_vertex[static_cast<size_t>(e)]);
-  return out;
-}
 
 }  // namespace bodyspace::match

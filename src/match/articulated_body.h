@@ -66,6 +66,7 @@ class ArticulatedBody {
   const ParameterLayout& layout() const { return layout_; }
   const BodyRig& rig() const { return *rig_; }
   int vertex_count() const { return rig_->vertex_count(); }
+  const Eigen::VectorXd& variances() const { return variances_; }  ///< the leading k
   /// Parameters at the mean shape, rest pose, identity placement.
   BodyParameters rest_parameters() const;
 
@@ -92,8 +93,6 @@ class ArticulatedBody {
   mesh::Points positions(const State& s) const;
   /// The body at rest (shape only, no pose, no placement) for these weights.
   mesh::Points rest_body(const Eigen::VectorXd& shape) const;
-  /// Joint centres of a rest body (rows: rig joints).
-  mesh::Points joint_centres(const mesh::Points& rest) const;
 
  private:
   const Eigen::VectorXd* mean_;
@@ -104,8 +103,6 @@ class ArticulatedBody {
   Eigen::MatrixXd centre_mean_;       ///< 3 x joints: h_b at the mean
   std::vector<Eigen::MatrixXd> centre_shape_;  ///< d h_b / d p (3 x k)
   std::vector<std::vector<int>> ancestors_;    ///< per joint: itself and its ancestors with a rotation
- public:
-  const Eigen::VectorXd& variances() const { return variances_; }
 };
 
 }  // namespace bodyspace::match

@@ -22,14 +22,6 @@ namespace {
 constexpr int kPoseSamples = 700;
 constexpr int kFixedPointRounds = 8;
 
-mesh::Points joint_heads(const BodyRig& rig, const mesh::Points& body) {
-  mesh::Points h = mesh::Points::Zero(rig.joint_count(), 3);
-  for (int j = 0; j < rig.joint_count(); ++j)
-    for (int e = rig.head_offsets[static_cast<size_t>(j)]; e < rig.head_offsets[static_cast<size_t>(j) + 1]; ++e)
-      h.row(j) += rig.head_weight[static_cast<size_t>(e)] * body.row(rig.head_vertex[static_cast<size_t>(e)]);
-  return h;
-}
-
 // Each joint's motion G_b = G_parent * T(h_b) R_b T(-h_b) for these joint centres.
 std::vector<Eigen::Affine3d> joint_motions(const BodyRig& rig, const mesh::Points& heads, const std::vector<Eigen::Vector3d>& joints) {
   std::vector<Eigen::Affine3d> g(static_cast<size_t>(rig.joint_count()), Eigen::Affine3d::Identity());
@@ -124,7 +116,7 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
   mesh::Points rest = y;
   const int n = rig.vertex_count();
   for (int round = 0; round < kFixedPointRounds; ++round) {
-    const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_heads(rig, rest), pose.joints);
+    const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_centres(rig, rest), pose.joints);
     for (int v = 0; v < n; ++v) {
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d a = Eigen::Vector3d::Zero();
@@ -138,7 +130,7 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
     }
   }
   // Placed as the reference stands: root joint over the reference's, soles on its floor.
-  const Eigen::RowVector3d root = joint_heads(rig, rest).row(0), ref_root = joint_heads(rig, reference).row(0);
+  const Eigen::RowVector3d root = joint_centres(rig, rest).row(0), ref_root = joint_centres(rig, reference).row(0);
   const Eigen::Vector3d d(ref_root.x() - root.x(), reference.col(1).minCoeff() - rest.col(1).minCoeff(), ref_root.z() - root.z());
   rest.rowwise() += d.transpose();
   pose.translation -= pose.rotation * d;
@@ -148,7 +140,7 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
 mesh::Points repose(const BodyRig& rig, const mesh::Points& rest, const BodyPose& pose) {
   check_topology(rig, rest, "the body");
   if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("repose: a pose of another rig");
-  const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_heads(rig, rest), pose.joints);
+  const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_centres(rig, rest), pose.joints);
   mesh::Points out(rest.rows(), 3);
   for (int v = 0; v < rig.vertex_count(); ++v) {
     Eigen::Vector3d x = Eigen::Vector3d::Zero();

@@ -84,6 +84,14 @@ void set_shape_basis(BodyRig& rig, const Eigen::MatrixXd& directions) {
   }
 }
 
+mesh::Points joint_centres(const BodyRig& rig, const mesh::Points& body) {
+  mesh::Points h = mesh::Points::Zero(rig.joint_count(), 3);
+  for (int j = 0; j < rig.joint_count(); ++j)
+    for (int e = rig.head_offsets[static_cast<size_t>(j)]; e < rig.head_offsets[static_cast<size_t>(j) + 1]; ++e)
+      h.row(j) += rig.head_weight[static_cast<size_t>(e)] * body.row(rig.head_vertex[static_cast<size_t>(e)]);
+  return h;
+}
+
 BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weights, const transfer::JointRegressor& regressor,
                  int vertex_count) {
   if (weights.vertex_count() < vertex_count)

@@ -48,6 +48,9 @@ struct BodyRig {
   void validate(const std::string& what) const;
 };
 
+/// The joint centres of a body in the rig's topology (rows: rig joints).
+mesh::Points joint_centres(const BodyRig& rig, const mesh::Points& body);
+
 /// The major joints the rig keeps, parents first ("root" first).
 const std::vector<std::string>& major_joints();
 

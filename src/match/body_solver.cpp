@@ -1,7 +1,5 @@
 #include "match/body_solver.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 
 #include <ceres/ceres.h>
@@ -180,7 +178,6 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
-  if (std::getenv("BODYSPACE_DEBUG_SOLVER")) std::fprintf(stderr, "solve: %d iterations, %s\n", out.iterations, summary.message.c_str());
   return out;
 }
 

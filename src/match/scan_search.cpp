@@ -5,7 +5,7 @@
 #include <optional>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
+#include <Eigen/Geometry>
 
 #include "common/errors.h"
 #include "common/parallel.h"
@@ -36,10 +36,8 @@ struct Round {
 
 double BodyMatch::pose_max_deg() const {
   double m = 0;
-  for (Eigen::Index i = ParameterLayout::kPose; i + 2 < parameters.x.size(); i += 3) {
-    if (i >= parameters.x.size() - shape_components) break;
+  for (Eigen::Index i = ParameterLayout::kPose; i + 3 <= parameters.x.size() - shape_components; i += 3)
     m = std::max(m, parameters.x.segment<3>(i).norm());
-  }
   return m * 180 / M_PI;
 }
 
@@ -177,10 +175,15 @@ class Matcher {
       const double w = 1.0;
       found[static_cast<size_t>(i)] = surface_term(&v, &w, 1, cp.point, n, o_.data_sigma_m / region_(v), kTangential);
     }, 64);
+    return surface_group(found);
+  }
+
+  // The terms found, under the scan's robust loss (Huber at one sigma).
+  static TermGroup surface_group(const std::vector<std::optional<PointTerm>>& found) {
     TermGroup g;
     g.loss = Loss::huber;
     g.loss_scale = 1;
-    for (auto& t : found)
+    for (const auto& t : found)
       if (t) g.terms.push_back(*t);
     return g;
   }
@@ -200,12 +203,7 @@ class Matcher {
       const double region = (region_(vs[0]) + region_(vs[1]) + region_(vs[2])) / 3;
       found[static_cast<size_t>(i)] = surface_term(vs, ws, 3, point, scan_normals_.row(q).transpose(), o_.data_sigma_m / region, kTangential);
     }, 64);
-    TermGroup g;
-    g.loss = Loss::huber;
-    g.loss_scale = 1;
-    for (auto& t : found)
-      if (t) g.terms.push_back(*t);
-    return g;
+    return surface_group(found);
   }
 
   TermGroup marker_group(const MarkerTargets& m) const {
@@ -225,17 +223,6 @@ class Matcher {
   std::optional<fit::ScanTarget> target_;
   mesh::Points scan_normals_;
 };
-
-// Rigid motion (Kabsch) taking rows of `from` onto rows of `to`.
-void rigid(const mesh::Points& from, const mesh::Points& to, Eigen::Matrix3d& R, Eigen::Vector3d& t) {
-  const Eigen::RowVector3d cf = from.colwise().mean(), ct = to.colwise().mean();
-  const Eigen::Matrix3d H = (from.rowwise() - cf).transpose() * (to.rowwise() - ct);
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
-  if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
-  R = svd.matrixV() * D * svd.matrixU().transpose();
-  t = ct.transpose() - R * cf.transpose();
-}
 
 BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, SteadyTime t0) {
   BodyMatch m;
@@ -271,9 +258,9 @@ BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& marker
     to.row(i) = markers.positions[static_cast<size_t>(i)].transpose();
   }
   BodyParameters p = body.rest_parameters();
-  Eigen::Vector3d t;
-  rigid(from, to, p.base_rotation, t);
-  p.x.segment<3>(ParameterLayout::kTranslation) = t;
+  const Eigen::Matrix4d motion = Eigen::umeyama(from.transpose(), to.transpose(), false);  // rigid, no scale
+  p.base_rotation = motion.topLeftCorner<3, 3>();
+  p.x.segment<3>(ParameterLayout::kTranslation) = motion.topRightCorner<3, 1>();
   Matcher m(body, {}, nullptr, o);
   m.round(p, {0, 0, 10, 0.1}, markers);   // placement and the gross shape, pose held near rest
   m.round(p, {0, 0, 30, 0.35}, markers);  // then the pose
