@@ -130,16 +130,22 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
   int kills = 0;
 
   // Import: the time a whole import takes sets the range of kill points. Every fifth
-  // attempt starts from no database, so creation is cut short too.
+  // attempt, and every one after an import that finished, starts from no database, so
+  // creation is cut short too and no attempt is a rerun with nothing left to do. The range
+  // follows the latest whole import: one measured while other tests loaded the cores would
+  // otherwise put most delays past the end once they stop, and every such attempt is a
+  // whole import that kills nothing (the loop then ran 200 of them, 25 min in CI).
   const std::vector<std::string> import_args{"-q", "import", db.string(), "--create", "--manifest", (dir / "m.csv").string()};
-  const double import_s = full_run_seconds({"-q", "import", other.string(), "--create", "--manifest", (dir / "other.csv").string()});
-  std::uniform_real_distribution<double> import_delay(0, 1.1 * import_s);
+  double import_s = full_run_seconds({"-q", "import", other.string(), "--create", "--manifest", (dir / "other.csv").string()});
   int import_kills = 0, creation_kills = 0;
+  bool finished = false;
   for (int attempt = 0; import_kills < 24 && attempt < 200; ++attempt) {
-    if (attempt % 5 == 0) remove_database(db);
+    if (attempt % 5 == 0 || finished) remove_database(db);
     const bool fresh = !fs::exists(db);
-    const Outcome o = run_and_kill(import_args, import_delay(rng));
+    const Outcome o = run_and_kill(import_args, std::uniform_real_distribution<double>(0, 1.1 * import_s)(rng));
+    finished = !o.killed;
     if (!o.killed) CHECK(o.exit_code == 0);
+    if (fresh && !o.killed) import_s = o.seconds;
     const std::int64_t stored = check_sound(db);
     CHECK(stored <= rows);
     if (o.killed) ++import_kills, creation_kills += fresh && stored == 0;
@@ -153,14 +159,16 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
 
   // Merge: OUT appears whole (by a rename) or not at all; the inputs are never touched.
   const std::vector<std::string> merge_args{"-q", "db", "merge", merged.string(), db.string(), other.string()};
-  const double merge_s = full_run_seconds(merge_args);
+  double merge_s = full_run_seconds(merge_args);
   CHECK(check_sound(merged) == 2 * rows);
-  std::uniform_real_distribution<double> merge_delay(0, 1.1 * merge_s);
   int merge_kills = 0;
   for (int attempt = 0; merge_kills < 14 && attempt < 200; ++attempt) {
     remove_database(merged);
-    const Outcome o = run_and_kill(merge_args, merge_delay(rng));
-    if (!o.killed) CHECK(o.exit_code == 0);
+    const Outcome o = run_and_kill(merge_args, std::uniform_real_distribution<double>(0, 1.1 * merge_s)(rng));
+    if (!o.killed) {
+      CHECK(o.exit_code == 0);
+      merge_s = o.seconds;  // the range follows the latest whole merge
+    }
     if (fs::exists(merged)) CHECK(check_sound(merged) == 2 * rows);
     merge_kills += o.killed;
   }
@@ -177,16 +185,17 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
   // CREATE MODEL: 'all' is replaced by alternating selections, so a kill inside the
   // replacing transaction must leave the old model whole; 'women' is created anew.
   auto query = [&](const std::string& sql) { return std::vector<std::string>{"query", db.string(), sql}; };
-  const double model_s = full_run_seconds(query("CREATE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies"));
-  std::uniform_real_distribution<double> model_delay(0, 1.1 * model_s);
+  double model_s = full_run_seconds(query("CREATE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies"));
   int model_kills = 0;
   for (int attempt = 0; model_kills < 14 && attempt < 200; ++attempt) {
     const std::string selection = attempt % 2 ? "WHERE sex = 'M'" : "";
+    const bool replaces = attempt % 3 != 2;  // a whole build each time ('women' is built once, then a no-op)
     const Outcome o = run_and_kill(
-        query(attempt % 3 == 2 ? "CREATE MODEL IF NOT EXISTS women OPTIONS (components = 3) AS SELECT * FROM bodies WHERE sex = 'F'"
-                               : "CREATE OR REPLACE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies " + selection),
-        model_delay(rng));
+        query(replaces ? "CREATE OR REPLACE MODEL all_bodies OPTIONS (components = 4) AS SELECT * FROM bodies " + selection
+                       : "CREATE MODEL IF NOT EXISTS women OPTIONS (components = 3) AS SELECT * FROM bodies WHERE sex = 'F'"),
+        std::uniform_real_distribution<double>(0, 1.1 * model_s)(rng));
     if (!o.killed) CHECK(o.exit_code == 0);
+    if (replaces && !o.killed) model_s = o.seconds;
     CHECK(check_sound(db) == rows);  // loads every model
     const store::Connection c = store::open_database(db, false);
     CHECK(c.scalar("SELECT count(*) FROM models WHERE name = 'all_bodies'") == 1);
