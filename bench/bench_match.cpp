@@ -8,17 +8,26 @@
 // included, which the model's 19 major joints do not have), turned uniformly in +-180 degrees and
 // shifted up to 0.3 m, then scanned with the scanner's defaults.
 //
-// Usage: bench_match [--train N] [--cases N] [--seed S] [--components K] [--model truth|fits]
+// Usage: bench_match [--train N] [--cases N] [--seed S] [--components K] [--model truth|fits] [--markerless-only 1]
+//                    [--parts 1] [--soft-markers 0] [--write DIR]
+//                    [--only rest10,posed9]
 //   --train: bodies per sex the model is built from (default 150)
 //   --model truth: built from the generator's rest-pose bodies (what no user has);
 //           fits: from the registration's fits of virtual scans of posed people (5 degrees), the
 //           fits unposed (the pose-normalised model a user builds from their own database)
 //   --cases: scans per group, near rest (<= 5 degrees) and posed (10-15 degrees) (default 8)
+//   --markerless-only 1: the markerless path alone (no template fit, no markers)
+//   --parts 1: for each markerless fit, the error and the distance off the scan by body part
+//   --soft-markers 0: the markerless refinement without the model's landmarks as soft markers
+//   --write DIR: each case's truth, scan, markerless search and refined fit as PLY files in DIR
+//   --only LIST: these cases alone (the same people and scans as in the whole run)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <map>
 #include <string>
 
 #include "body/data_dir.h"
@@ -34,6 +43,7 @@
 #include "match/sampling.h"
 #include "match/scan_search.h"
 #include "mesh/geometry.h"
+#include "mesh/mesh_file.h"
 #include "model/shape_model.h"
 #include "scan/virtual_scanner.h"
 #include "transfer/joint_regressor.h"
@@ -121,6 +131,42 @@ double off_scan_mm(const spatial::TriangleBvh& bvh, const mesh::Points& fitted) 
   return n ? 1000 * sum / n : 20;
 }
 
+// Body parts by the rig joint that carries most of a vertex's skin weight.
+std::vector<int> body_parts(const match::BodyRig& rig, std::vector<std::string>& names) {
+  names = {"torso", "head", "arms", "hands", "legs", "feet"};
+  auto part_of = [](const std::string& j) {
+    if (j.rfind("neck", 0) == 0 || j == "head") return 1;
+    if (j.rfind("upperarm", 0) == 0 || j.rfind("lowerarm", 0) == 0) return 2;
+    if (j.rfind("wrist", 0) == 0) return 3;
+    if (j.rfind("upperleg", 0) == 0 || j.rfind("lowerleg", 0) == 0) return 4;
+    if (j.rfind("foot", 0) == 0) return 5;
+    return 0;
+  };
+  std::vector<int> part = match::dominant_joints(rig);
+  for (int& p : part) p = part_of(rig.joints[static_cast<size_t>(p)]);
+  return part;
+}
+
+// "part err/off" for each part: mean vertex error (mm) and mean distance off the scan (mm).
+std::string part_report(const std::vector<int>& part, const std::vector<std::string>& names, const mesh::Points& fitted,
+                        const mesh::Points& truth, const spatial::TriangleBvh& bvh) {
+  std::vector<double> err(names.size(), 0), off(names.size(), 0);
+  std::vector<int> n(names.size(), 0), m(names.size(), 0);
+  for (int v = 0; v < fitted.rows(); ++v) {
+    const size_t p = static_cast<size_t>(part[static_cast<size_t>(v)]);
+    err[p] += (fitted.row(v) - truth.row(v)).norm(), ++n[p];
+    const auto cp = bvh.closest_point(fitted.row(v).transpose(), 0.02);
+    if (cp.found() && !cp.on_boundary) off[p] += cp.distance, ++m[p];
+  }
+  std::string out;
+  char buf[96];
+  for (size_t p = 0; p < names.size(); ++p) {
+    std::snprintf(buf, sizeof buf, " %s %.1f/%.2f", names[p].c_str(), 1000 * err[p] / std::max(1, n[p]), 1000 * off[p] / std::max(1, m[p]));
+    out += buf;
+  }
+  return out;
+}
+
 struct Row {
   Errors templ, search, markerless, prior, markers_only;
   double scan_mm = 0, template_scan_mm = 0, markerless_s = 0, prior_s = 0, template_s = 0, markers_s = 0;
@@ -132,18 +178,27 @@ int main(int argc, char** argv) {
   int train = 150, cases = 8, components = 30;
   std::string kind = "truth";
   std::uint64_t seed = 4242;
+  bool markerless_only = false, parts = false, soft_markers = true;
+  std::string write_dir, only;
   for (int a = 1; a + 1 < argc; a += 2) {
     if (!std::strcmp(argv[a], "--train")) train = std::atoi(argv[a + 1]);
     else if (!std::strcmp(argv[a], "--cases")) cases = std::atoi(argv[a + 1]);
     else if (!std::strcmp(argv[a], "--seed")) seed = std::strtoull(argv[a + 1], nullptr, 10);
     else if (!std::strcmp(argv[a], "--components")) components = std::atoi(argv[a + 1]);
     else if (!std::strcmp(argv[a], "--model")) kind = argv[a + 1];
+    else if (!std::strcmp(argv[a], "--markerless-only")) markerless_only = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--parts")) parts = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--soft-markers")) soft_markers = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--write")) write_dir = argv[a + 1];
+    else if (!std::strcmp(argv[a], "--only")) only = "," + std::string(argv[a + 1]) + ",";
   }
   body::MakeHuman mh(body::find_makehuman_data());
   const auto& tmpl = mh.body_template();
   const mesh::Triangles& tri = tmpl.mesh.triangles;
   const std::vector<int> region = fit::default_poor_regions(mh);
   const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  std::vector<std::string> part_names;
+  const std::vector<int> part = body_parts(rig, part_names);
   // The registration from the template with the scan's markers (threads 0: one a core).
   auto template_fit = [&](const scan::Scan& s, int threads) {
     fit::FitInput fi;
@@ -199,6 +254,7 @@ int main(int argc, char** argv) {
     const double lo = group == 0 ? 0 : 10, hi = group == 0 ? 5 : 15;
     std::vector<Row> rows;
     for (int i = 0; i < cases; ++i) {
+      if (!only.empty() && only.find("," + std::string(group == 0 ? "rest" : "posed") + std::to_string(i) + ",") == std::string::npos) continue;
       const TestPerson person = other_person(mh, seed, group * 1000 + i, lo, hi);
       const model::ShapeModel& m = models.at(person.sex);
       const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
@@ -210,9 +266,12 @@ int main(int argc, char** argv) {
       Row r;
       // The template fit with markers (the registration alone).
       SteadyTime t1 = now();
-      const fit::FitSummary tf = template_fit(s, 0);
-      r.template_s = seconds_since(t1);
-      r.templ = errors(tf.positions, person.truth, area);
+      fit::FitSummary tf;
+      if (!markerless_only) {
+        tf = template_fit(s, 0);
+        r.template_s = seconds_since(t1);
+        r.templ = errors(tf.positions, person.truth, area);
+      }
       // Markerless: the search, then the registration from it with the model's landmarks as soft markers.
       match::MatchOptions mo;
       mo.poor_region = region;
@@ -224,15 +283,38 @@ int main(int argc, char** argv) {
       ri.landmarks = &tmpl.landmarks;
       ri.poor_region = region;
       ri.scan = &s.mesh;
-      if (std::getenv("BENCH_NO_SOFT")) ri.use_soft_markers = false;
+      ri.use_soft_markers = soft_markers;
       const fit::FitSummary refined = match::refine(ri);
       r.markerless_s = seconds_since(t1);
       r.search = errors(found.positions, person.truth, area);
       r.markerless = errors(refined.positions, person.truth, area);
       const spatial::TriangleBvh scan_bvh(s.mesh.positions, s.mesh.triangles);
       r.scan_mm = off_scan_mm(scan_bvh, refined.positions);
-      r.template_scan_mm = off_scan_mm(scan_bvh, tf.positions);
+      if (!markerless_only) r.template_scan_mm = off_scan_mm(scan_bvh, tf.positions);
       r.success = r.markerless.vertex_mm <= 10 && r.scan_mm <= 1.5;
+      if (!write_dir.empty()) {
+        const std::string stem = write_dir + "/" + (group == 0 ? "rest" : "posed") + std::to_string(i);
+        std::filesystem::create_directories(write_dir);
+        mesh::write_mesh(s.mesh, stem + "_scan.ply");
+        for (const auto& [name, points] : {std::pair<const char*, const mesh::Points*>{"truth", &person.truth}, {"search", &found.positions},
+                                           {"refined", &refined.positions}}) {
+          mesh::Mesh out;
+          out.positions = *points;
+          out.triangles = tri;
+          mesh::write_mesh(out, stem + "_" + name + ".ply");
+        }
+      }
+      if (parts)
+        std::printf("    parts (error/off mm), search:%s\n    refined:%s\n", part_report(part, part_names, found.positions, person.truth, scan_bvh).c_str(),
+                    part_report(part, part_names, refined.positions, person.truth, scan_bvh).c_str());
+      if (markerless_only) {
+        std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): markerless search %.1f, refined %.1f/%.1f mm, %.2f mm off the scan, yaw %+.0f, %.1fs %s\n",
+                    group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.search.vertex_mm, r.markerless.vertex_mm,
+                    r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s, r.success ? "ok" : "FAIL");
+        std::fflush(stdout);
+        rows.push_back(r);
+        continue;
+      }
       // Markers: marker-only, and the model as the prior of the registration.
       match::MarkerTargets mt;
       for (const scan::Marker& mk : s.markers) {

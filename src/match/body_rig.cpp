@@ -84,6 +84,19 @@ void set_shape_basis(BodyRig& rig, const Eigen::MatrixXd& directions) {
   }
 }
 
+std::vector<int> dominant_joints(const BodyRig& rig) {
+  std::vector<int> out(static_cast<size_t>(rig.vertex_count()), 0);
+  for (int v = 0; v < rig.vertex_count(); ++v) {
+    double best = -1;
+    for (int e = rig.skin_offsets[static_cast<size_t>(v)]; e < rig.skin_offsets[static_cast<size_t>(v) + 1]; ++e)
+      if (rig.skin_weight[static_cast<size_t>(e)] > best) {
+        best = rig.skin_weight[static_cast<size_t>(e)];
+        out[static_cast<size_t>(v)] = rig.skin_joint[static_cast<size_t>(e)];
+      }
+  }
+  return out;
+}
+
 mesh::Points joint_centres(const BodyRig& rig, const mesh::Points& body) {
   mesh::Points h = mesh::Points::Zero(rig.joint_count(), 3);
   for (int j = 0; j < rig.joint_count(); ++j)

@@ -51,6 +51,9 @@ struct BodyRig {
 /// The joint centres of a body in the rig's topology (rows: rig joints).
 mesh::Points joint_centres(const BodyRig& rig, const mesh::Points& body);
 
+/// For each vertex, the rig joint that carries most of its skin weight (what part of the body it is on).
+std::vector<int> dominant_joints(const BodyRig& rig);
+
 /// The major joints the rig keeps, parents first ("root" first).
 const std::vector<std::string>& major_joints();
 

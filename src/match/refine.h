@@ -18,7 +18,7 @@ struct RefineInput {
   const mesh::Points* start = nullptr;                 ///< the model body, template topology, on the scan
   const mesh::Triangles* triangles = nullptr;
   const std::vector<body::Landmark>* landmarks = nullptr;  ///< the template's (or the user's) landmarks
-  std::vector<int> poor_region;
+  std::vector<int> poor_region;  ///< faded as in the registration, with the scan's markers only (see refine.cpp)
   const mesh::Mesh* scan = nullptr;
   /// The scan's markers (names of `landmarks`); empty: the start body's landmark vertices are used.
   std::vector<scan::Marker> markers;

@@ -38,6 +38,11 @@ struct MatchOptions {
   int yaw_hypotheses = 4;       ///< 1, 2 or 4 (along the lateral axis, reversed, and across)
   int model_samples = 1500;     ///< body points drawn to the scan per round (area-weighted)
   int scan_samples = 1500;      ///< scan points drawn to the body per round
+  /// How much more densely the hands are sampled than their area says. A hand's turn is told
+  /// by its shape, it is 3 % of the body's area (some 40 samples at 1), and the hands hold most
+  /// of the template's vertices, so a hand turned a few degrees wrong dominated the failures
+  /// (measured: 17-27 mm on the hands of every failed markerless fit).
+  double hand_sample_boost = 4;
   double data_sigma_m = 0.01;   ///< scale of a surface residual
   double marker_sigma_m = 0.005;
   std::vector<int> poor_region;  ///< template vertices that scan poorly: their pull is weakened
