@@ -194,7 +194,7 @@ TEST_CASE("kill -9 in the middle of an import leaves a sound database, readers s
   test::TempDir dir;
   write_body(dir, "a", 1);
   std::string manifest = "subject,sex,age_years,height_m,weight_kg,fitted\n";
-  const int rows = 400;
+  const int rows = 200;  // the reader stops at a quarter: the import is still running then, whatever the build
   for (int i = 0; i < rows; ++i) manifest += "s" + std::to_string(i) + ",F,30,1.62,58,bodies/a.ply\n";
   test::write_text(dir / "m.csv", manifest);
   const std::filesystem::path db_path = dir / "k.bodydb";
