@@ -35,6 +35,24 @@ Eigen::VectorXd model_weights(const TemplateRecord& t, const StoredModel& m, con
   return m.model.project(match::unpose(rig, body, pose, t.rest_positions));
 }
 
+ModelMove move_along_model(const TemplateRecord& t, const StoredModel& m, const mesh::Points& body, const Eigen::VectorXd& dp) {
+  if (body.rows() != m.model.vertex_count() || t.id != m.template_id)
+    throw_usage("the body is not of model '" + m.name + "''s template");
+  const mesh::Points delta = model::as_body(m.model.components.leftCols(dp.size()) * dp);
+  ModelMove out;
+  if (!model_is_unposed(m)) {
+    out.positions = body + delta;
+    out.weights = m.model.project(out.positions);
+    return out;
+  }
+  const match::BodyRig& rig = t.require_rig();
+  match::BodyPose pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
+  const mesh::Points rest = match::unpose(rig, body, pose, t.rest_positions) + delta;
+  out.weights = m.model.project(rest);
+  out.positions = match::repose(rig, rest, pose);
+  return out;
+}
+
 mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points positions) {
   return template_mesh(load_template(db, m.template_id), std::move(positions));
 }
@@ -73,9 +91,8 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
     const double now = st.real(0);
     df(it - f.names.begin()) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
   }
-  const Eigen::VectorXd dp = model::delta_weights(f, df);
   out.after = out.before;
-  out.after.positions += model::as_body(m.model.components.leftCols(dp.size()) * dp);
+  out.after.positions = move_along_model(codecs.template_record(m.template_id), m, out.before.positions, model::delta_weights(f, df)).positions;
   return out;
 }
 

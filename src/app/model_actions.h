@@ -28,6 +28,19 @@ bool model_is_unposed(const store::StoredModel& m);
 /// \throw Error(usage) for a body of another template.
 Eigen::VectorXd model_weights(const store::TemplateRecord& t, const store::StoredModel& m, const mesh::Points& body);
 
+/// A body moved along the model's components by `dp` (units of the model, the first dp.size()
+/// components) and its weights after the move. For an unposed model the move happens in the
+/// rest pose: the body is unposed by its pose estimated against the template, moved, and
+/// reposed, so that a taller person's bent knee stays bent (adding a rest-pose delta to a posed
+/// body would lengthen the shin along the rest pose's direction).
+/// \throw Error(usage) for a body of another template.
+struct ModelMove {
+  mesh::Points positions;
+  Eigen::VectorXd weights;  ///< of the moved body, all components
+};
+ModelMove move_along_model(const store::TemplateRecord& t, const store::StoredModel& m, const mesh::Points& body,
+                           const Eigen::VectorXd& dp);
+
 /// The average person with these features (every feature of the model's map must be given;
 /// "weight" in kilograms, "height" in metres, "age" in years, others as stored).
 /// \throw Error(usage) naming a missing or unknown feature, or a model without a feature map.

@@ -148,9 +148,10 @@ class EditTable : public ModelTable {
     row->template_id = m.template_id;
     row->original = app::subject_body(c_.db(), c_.codecs(), subject).positions;
     if (row->original.rows() != m.model.vertex_count()) throw_usage("edit(): subject '" + subject + "' is not of model '" + m.name + "''s template");
-    const Eigen::VectorXd dp = model::delta_weights(*m.features, f.after - f.before);
-    row->edited = row->original + model::as_body(m.model.components.leftCols(dp.size()) * dp);
-    row->weights = z_scores(m, m.model.project(row->edited));
+    const app::ModelMove moved = app::move_along_model(c_.codecs().template_record(m.template_id), m, row->original,
+                                                       model::delta_weights(*m.features, f.after - f.before));
+    row->edited = moved.positions;
+    row->weights = z_scores(m, moved.weights);
     return row;
   }
 

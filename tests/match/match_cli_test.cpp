@@ -10,6 +10,9 @@
 
 #include "app/model_actions.h"
 #include "app/template_record.h"
+#include "body/population.h"
+#include "match/body_pose.h"
+#include "model/shape_model.h"
 #include "match/articulated_body.h"
 #include "common/file_util.h"
 #include "helpers.h"
@@ -157,4 +160,47 @@ TEST_CASE("a model of another template is refused by name", "[match]") {
   const store::TemplateRecord t = app::makehuman_template_record(test::makehuman());
   CHECK_THROWS_WITH(match::ArticulatedBody(match::ShapeSpace{&mean, &components, &variances}, *t.rig),
                     Contains("10 vertices") && Contains("another template"));
+}
+
+TEST_CASE("an edit along an unposed model happens in the rest pose: a posed person made taller keeps the stance", "[match][data]") {
+  body::MakeHuman& mh = test::makehuman();
+  store::TemplateRecord t = app::makehuman_template_record(mh);
+  t.id = 1;
+  const mesh::Points& rest = t.rest_positions;
+  // One component, taller (stature grows from the floor up), unit length as a PCA component is.
+  store::StoredModel m;
+  m.name = "taller";
+  m.template_id = t.id;
+  m.options_json = R"({"pose":"unposed"})";
+  m.model.mean = model::as_row(rest).transpose();
+  m.model.components = Eigen::MatrixXd::Zero(3 * rest.rows(), 1);
+  const double floor = rest.col(1).minCoeff();
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) m.model.components(3 * v + 1, 0) = rest(v, 1) - floor;
+  m.model.components.col(0).normalize();
+  m.model.variances = Eigen::VectorXd::Ones(1);
+  body::PopulationOptions po;
+  po.seed = 47;
+  po.pose_deg = 15;
+  body::Person person = body::draw_person(po, 0);
+  const mesh::Points posed = body::realise_person(mh, person);
+
+  // No move: the body comes back (unposed and reposed).
+  const app::ModelMove same = app::move_along_model(t, m, posed, Eigen::VectorXd::Zero(1));
+  CHECK((same.positions - posed).rowwise().norm().maxCoeff() < 1e-5);
+  // A move: the stance is the person's (estimated afresh on the moved body), and the weights
+  // are the unposed person's moved along the component (not those of a posed body).
+  const Eigen::VectorXd dp = Eigen::VectorXd::Constant(1, 3.0);  // some 4 cm taller
+  const app::ModelMove taller = app::move_along_model(t, m, posed, dp);
+  const match::BodyRig& rig = t.require_rig();
+  match::BodyPose before = match::estimate_pose(rig, rest, t.triangles, posed);
+  const match::BodyPose after = match::estimate_pose(rig, rest, t.triangles, taller.positions);
+  CHECK(taller.positions.col(1).maxCoeff() - taller.positions.col(1).minCoeff() >
+        posed.col(1).maxCoeff() - posed.col(1).minCoeff() + 0.03);
+  double turned = 0;
+  for (size_t j = 1; j < before.joints.size(); ++j) turned = std::max(turned, (after.joints[j] - before.joints[j]).norm() * 180 / M_PI);
+  INFO("largest change of a joint's rotation " << turned << " degrees");
+  CHECK(turned < 1);
+  CHECK(taller.weights(0) == Approx(m.model.project(match::unpose(rig, posed, before, rest))(0) + 3).margin(1e-6));
+  // A body of another template is refused.
+  CHECK_THROWS_WITH(app::move_along_model(t, m, posed.topRows(100), dp), Contains("not of model 'taller''s template"));
 }

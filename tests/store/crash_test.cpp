@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 using SteadyClock = std::chrono::steady_clock;
 
-// `rows` subjects named PREFIX0.., both sexes, over twelve different bodies (six a sex).
+// `rows` subjects named PREFIX0.., both sexes, over up to twelve different bodies (six a sex).
 void write_manifest(const fs::path& path, const std::string& prefix, int rows) {
   std::string text = "subject,sex,age_years,height_m,weight_kg,fitted\n";
   for (int i = 0; i < rows; ++i)
@@ -122,7 +122,7 @@ TEST_CASE("SIGKILL at 50+ random points of import, merge and CREATE MODEL never 
           "[store][crash][data]") {
   test::TempDir dir;
   for (int b = 0; b < 12; ++b) test::write_drawn_body(dir.path(), "b" + std::to_string(b), 11 + b);
-  const int rows = 24;
+  const int rows = 16;  // every row's import estimates a pose: more rows only slow the sanitizer build's run
   write_manifest(dir / "m.csv", "s", rows);
   write_manifest(dir / "other.csv", "t", rows);
   const fs::path db = dir / "k.bodydb", other = dir / "other.bodydb", merged = dir / "merged.bodydb";
