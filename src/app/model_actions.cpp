@@ -22,6 +22,14 @@ const model::FeatureMap& feature_map(const StoredModel& m) {
   if (!m.features) throw_usage("model '" + m.name + "' has no feature map (build it with --features)");
   return *m.features;
 }
+
+// The body unposed by its pose estimated against the template (as an unposed model's members
+// were); `pose` is set to that pose, which reposes the result onto the body.
+mesh::Points unposed_against_template(const TemplateRecord& t, const mesh::Points& body, match::BodyPose& pose) {
+  const match::BodyRig& rig = t.require_rig();
+  pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
+  return match::unpose(rig, body, pose, t.rest_positions);
+}
 }  // namespace
 
 bool model_is_unposed(const StoredModel& m) { return options_unposed(m.options_json); }
@@ -30,9 +38,8 @@ Eigen::VectorXd model_weights(const TemplateRecord& t, const StoredModel& m, con
   if (body.rows() != m.model.vertex_count() || t.id != m.template_id)
     throw_usage("the body is not of model '" + m.name + "''s template");
   if (!model_is_unposed(m)) return m.model.project(body);
-  const match::BodyRig& rig = t.require_rig();
-  match::BodyPose pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
-  return m.model.project(match::unpose(rig, body, pose, t.rest_positions));
+  match::BodyPose pose;
+  return m.model.project(unposed_against_template(t, body, pose));
 }
 
 ModelMove move_along_model(const TemplateRecord& t, const StoredModel& m, const mesh::Points& body, const Eigen::VectorXd& dp) {
@@ -45,11 +52,10 @@ ModelMove move_along_model(const TemplateRecord& t, const StoredModel& m, const 
     out.weights = m.model.project(out.positions);
     return out;
   }
-  const match::BodyRig& rig = t.require_rig();
-  match::BodyPose pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
-  const mesh::Points rest = match::unpose(rig, body, pose, t.rest_positions) + delta;
+  match::BodyPose pose;
+  const mesh::Points rest = unposed_against_template(t, body, pose) + delta;
   out.weights = m.model.project(rest);
-  out.positions = match::repose(rig, rest, pose);
+  out.positions = match::repose(t.require_rig(), rest, pose);
   return out;
 }
 

@@ -98,9 +98,10 @@ class Matcher {
       if (v >= 0 && v < body.vertex_count()) region_(v) = 0.3;
     const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
     Eigen::VectorXd weight = vertex_areas(mean, triangles).cwiseProduct(region_);
+    const int wrists[2] = {body.rig().joint_index("wrist.L"), body.rig().joint_index("wrist.R")};
     const std::vector<int> part = dominant_joints(body.rig());
     for (int v = 0; v < body.vertex_count(); ++v)
-      if (body.rig().joints[static_cast<size_t>(part[static_cast<size_t>(v)])].rfind("wrist", 0) == 0) weight(v) *= o.hand_sample_boost;
+      if (part[static_cast<size_t>(v)] == wrists[0] || part[static_cast<size_t>(v)] == wrists[1]) weight(v) *= o.hand_sample_boost;
     model_samples_ = weighted_samples(weight, o.model_samples, o.seed);
     if (scan) {
       scan_ = scan;
