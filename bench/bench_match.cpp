@@ -5,8 +5,8 @@
 // The test people: MakeHuman bodies drawn with a fresh seed, whose individual detail comes from
 // 8-15 random local modifiers (torso, hips, stomach, buttocks, arms, legs, neck: the training
 // population uses a different set), posed on 17 joints of the full skeleton (the minor bones
-// neck02, neck03 and both shoulder01 included, which the model's 21 major joints do not have), turned
-// uniformly in +-180 degrees and shifted up to 0.3 m, then scanned with the scanner's defaults.
+// neck02, neck03 and both shoulder01 included, which the model's 21 major joints do not have),
+// turned uniformly in +-180 degrees and shifted up to 0.3 m, then scanned with the scanner's defaults.
 //
 // Usage: bench_match [--train N] [--cases N] [--seed S] [--components K] [--model truth|fits] [--markerless-only 1]
 //                    [--parts 1] [--soft-markers 0] [--write DIR]
@@ -21,21 +21,23 @@
 //   --soft-markers 0: the markerless refinement without the model's landmarks as soft markers
 //   --write DIR: each case's truth, scan, markerless search and refined fit as PLY files in DIR
 //   --only LIST: these cases alone (the same people and scans as in the whole run)
-//   --fits-cache FILE: with --model fits, the training fits (before unposing) are read from FILE
-//           when it holds fits of as many bodies, else fitted and written there (the fits are
-//           most of the run's time, and do not change with the rig or the matching)
+//   --fits-cache FILE: with --model fits, the training fits (before unposing) are read from
+//           FILE.F and FILE.M when they hold fits of as many bodies, else fitted and written
+//           there (the fits are most of the run's time and do not change with the rig or the
+//           matching; delete the files when fit/ changes)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
 
 #include "body/data_dir.h"
 #include "body/population.h"
+#include "common/byte_order.h"
+#include "common/file_util.h"
 #include "common/parallel.h"
 #include "common/random.h"
 #include "common/stopwatch.h"
@@ -67,31 +69,33 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
-// The training fits of one sex, as rows, with each fit's mean vertex error (mm).
+// The training fits of one sex, a body a row, with each fit's mean vertex error (mm); cached
+// in a file as the two sizes, the rows and the errors, little-endian.
 struct TrainingFits {
   Eigen::MatrixXd rows;
   std::vector<double> errors;
 };
-bool read_fits(const std::string& path, char sex, int train, Eigen::Index cols, TrainingFits& out) {
-  std::ifstream in(path + "." + sex, std::ios::binary);
-  std::int64_t header[2] = {0, 0};
-  if (!in.read(reinterpret_cast<char*>(header), sizeof header) || header[0] != train || header[1] != cols) return false;
-  out.rows.resize(train, cols);
-  out.errors.resize(static_cast<size_t>(train));
-  in.read(reinterpret_cast<char*>(out.rows.data()),
-          static_cast<std::streamsize>(sizeof(double) * static_cast<size_t>(out.rows.size())));
-  in.read(reinterpret_cast<char*>(out.errors.data()), static_cast<std::streamsize>(sizeof(double) * out.errors.size()));
-  return static_cast<bool>(in);
+std::string fits_file(const std::string& cache, char sex) { return cache + "." + sex; }
+bool read_fits(const std::string& cache, char sex, Eigen::Index bodies, Eigen::Index cols, TrainingFits& out) {
+  if (!std::filesystem::exists(fits_file(cache, sex))) return false;
+  const std::string bytes = read_file(fits_file(cache, sex));
+  std::size_t at = 0;
+  if (bytes.size() != 8 * (2 + static_cast<size_t>(bodies * cols + bodies)) || read_le<std::int64_t>(bytes, at) != bodies ||
+      read_le<std::int64_t>(bytes, at) != cols)
+    return false;
+  out.rows.resize(bodies, cols);
+  for (Eigen::Index i = 0; i < out.rows.size(); ++i) out.rows.data()[i] = read_le<double>(bytes, at);
+  out.errors.resize(static_cast<size_t>(bodies));
+  for (double& e : out.errors) e = read_le<double>(bytes, at);
+  return true;
 }
-void write_fits(const std::string& path, char sex, const TrainingFits& f) {
-  std::ofstream out(path + "." + sex, std::ios::binary);
-  const std::int64_t header[2] = {f.rows.rows(), f.rows.cols()};
-  out.write(reinterpret_cast<const char*>(header), sizeof header);
-  out.write(reinterpret_cast<const char*>(f.rows.data()),
-            static_cast<std::streamsize>(sizeof(double) * static_cast<size_t>(f.rows.size())));
-  out.write(reinterpret_cast<const char*>(f.errors.data()),
-            static_cast<std::streamsize>(sizeof(double) * f.errors.size()));
-  if (!out) std::fprintf(stderr, "bench_match: could not write %s.%c\n", path.c_str(), sex);
+void write_fits(const std::string& cache, char sex, const TrainingFits& f) {
+  std::string bytes;
+  append_le<std::int64_t>(bytes, f.rows.rows());
+  append_le<std::int64_t>(bytes, f.rows.cols());
+  for (Eigen::Index i = 0; i < f.rows.size(); ++i) append_le(bytes, f.rows.data()[i]);
+  for (double e : f.errors) append_le(bytes, e);
+  write_file_atomic(fits_file(cache, sex), bytes);
 }
 double mean(const std::vector<double>& v) {
   double s = 0;
@@ -114,9 +118,8 @@ TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, doub
   const auto& own = body::population_modifiers();
   std::vector<const body::Modifier*> pool;
   for (const body::Modifier& m : mh.modifiers())
-    if (std::find(groups.begin(), groups.end(), m.group) != groups.end() &&
-        std::find(own.begin(), own.end(), m.name) == own.end() && m.name.find("hand") == std::string::npos &&
-        m.name.find("trans") == std::string::npos)
+    if (std::find(groups.begin(), groups.end(), m.group) != groups.end() && std::find(own.begin(), own.end(), m.name) == own.end() &&
+        m.name.find("hand") == std::string::npos && m.name.find("trans") == std::string::npos)
       pool.push_back(&m);
   std::vector<body::LocalTarget> locals;
   const int count = 8 + static_cast<int>(rng.uniform() * 8);
@@ -128,10 +131,9 @@ TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, doub
     for (const body::LocalTarget& t : m->targets_for(value)) locals.push_back(t);
   }
   const body::ComposedBody composed = mh.compose(person.macro, locals);
-  static const std::vector<std::string> posed = {
-      "spine04",      "spine02",      "neck02",       "head",         "upperarm01.L", "upperarm01.R",
-      "lowerarm01.L", "lowerarm01.R", "upperleg01.L", "upperleg01.R", "lowerleg01.L", "lowerleg01.R",
-      "foot.L",       "foot.R",       "neck03",       "shoulder01.L", "shoulder01.R"};
+  static const std::vector<std::string> posed = {"spine04", "spine02", "neck02", "head", "upperarm01.L", "upperarm01.R",
+                                                 "lowerarm01.L", "lowerarm01.R", "upperleg01.L", "upperleg01.R", "lowerleg01.L",
+                                                 "lowerleg01.R", "foot.L", "foot.R", "neck03", "shoulder01.L", "shoulder01.R"};
   const body::Skeleton& sk = mh.skeleton();
   std::vector<Eigen::Matrix3d> rot(sk.bones.size(), Eigen::Matrix3d::Identity());
   TestPerson out;
@@ -139,8 +141,7 @@ TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, doub
     Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
     const double deg = rng.uniform(pose_lo, pose_hi) * (rng.uniform() < 0.5 ? -1 : 1);
     out.pose_max_deg = std::max(out.pose_max_deg, std::abs(deg));
-    rot[static_cast<size_t>(sk.bone_index(bone))] =
-        Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()).toRotationMatrix();
+    rot[static_cast<size_t>(sk.bone_index(bone))] = Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()).toRotationMatrix();
   }
   const mesh::Points body = mh.body_positions(body::skin(sk, mh.skin_weights(), composed.bones, rot, composed.full));
   out.yaw_deg = rng.uniform(-180, 180);
@@ -194,8 +195,7 @@ std::string part_report(const std::vector<int>& part, const std::vector<std::str
   std::string out;
   char buf[96];
   for (size_t p = 0; p < names.size(); ++p) {
-    std::snprintf(buf, sizeof buf, " %s %.1f/%.2f", names[p].c_str(), 1000 * err[p] / std::max(1, n[p]),
-                  1000 * off[p] / std::max(1, m[p]));
+    std::snprintf(buf, sizeof buf, " %s %.1f/%.2f", names[p].c_str(), 1000 * err[p] / std::max(1, n[p]), 1000 * off[p] / std::max(1, m[p]));
     out += buf;
   }
   return out;
@@ -215,35 +215,23 @@ int main(int argc, char** argv) {
   bool markerless_only = false, parts = false, soft_markers = true;
   std::string write_dir, only, fits_cache;
   for (int a = 1; a + 1 < argc; a += 2) {
-    if (!std::strcmp(argv[a], "--train"))
-      train = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--cases"))
-      cases = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--seed"))
-      seed = std::strtoull(argv[a + 1], nullptr, 10);
-    else if (!std::strcmp(argv[a], "--components"))
-      components = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--model"))
-      kind = argv[a + 1];
-    else if (!std::strcmp(argv[a], "--markerless-only"))
-      markerless_only = std::atoi(argv[a + 1]) != 0;
-    else if (!std::strcmp(argv[a], "--parts"))
-      parts = std::atoi(argv[a + 1]) != 0;
-    else if (!std::strcmp(argv[a], "--soft-markers"))
-      soft_markers = std::atoi(argv[a + 1]) != 0;
-    else if (!std::strcmp(argv[a], "--write"))
-      write_dir = argv[a + 1];
-    else if (!std::strcmp(argv[a], "--only"))
-      only = "," + std::string(argv[a + 1]) + ",";
-    else if (!std::strcmp(argv[a], "--fits-cache"))
-      fits_cache = argv[a + 1];
+    if (!std::strcmp(argv[a], "--train")) train = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--cases")) cases = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--seed")) seed = std::strtoull(argv[a + 1], nullptr, 10);
+    else if (!std::strcmp(argv[a], "--components")) components = std::atoi(argv[a + 1]);
+    else if (!std::strcmp(argv[a], "--model")) kind = argv[a + 1];
+    else if (!std::strcmp(argv[a], "--markerless-only")) markerless_only = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--parts")) parts = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--soft-markers")) soft_markers = std::atoi(argv[a + 1]) != 0;
+    else if (!std::strcmp(argv[a], "--write")) write_dir = argv[a + 1];
+    else if (!std::strcmp(argv[a], "--only")) only = "," + std::string(argv[a + 1]) + ",";
+    else if (!std::strcmp(argv[a], "--fits-cache")) fits_cache = argv[a + 1];
   }
   body::MakeHuman mh(body::find_makehuman_data());
   const auto& tmpl = mh.body_template();
   const mesh::Triangles& tri = tmpl.mesh.triangles;
   const std::vector<int> region = fit::default_poor_regions(mh);
-  const match::BodyRig rig =
-      match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
   std::vector<std::string> part_names;
   const std::vector<int> part = body_parts(rig, part_names);
   // The registration from the template with the scan's markers (threads 0: one a core).
@@ -274,27 +262,26 @@ int main(int argc, char** argv) {
     model::BodyMatrix X(train, 3 * tmpl.vertex_count());
     TrainingFits fits;
     const bool cached = kind == "fits" && !fits_cache.empty() && read_fits(fits_cache, sex, train, X.cols(), fits);
-    if (kind == "fits" && !cached) {
-      fits.rows.resize(train, X.cols());
-      fits.errors.assign(static_cast<size_t>(train), 0);
-    }
+    if (kind == "fits" && !cached) fits.rows.resize(train, X.cols()), fits.errors.assign(static_cast<size_t>(train), 0);
     parallel_for(train, 0, [&](std::int64_t i, int) {
       body::Person p = body::draw_person(po, static_cast<int>(i));
       if (kind != "fits") {
         X.row(i) = model::as_row(body::realise_person(mh, p));
         return;
       }
-      if (!cached) {
+      mesh::Points fitted;
+      if (cached) {
+        fitted = model::as_body(fits.rows.row(i).transpose());
+      } else {
         const mesh::Points truth = body::realise_person(mh, p);
         scan::ScanOptions so;
         so.set_seed(static_cast<std::uint64_t>(i) + 500);
         so.threads = 1;
         const scan::Scan s = scan::scan_body(truth, tmpl, scan::ScanTexture::checkerboard(), so);
-        const mesh::Points fitted = template_fit(s, 1).positions;
+        fitted = template_fit(s, 1).positions;
         fits.errors[static_cast<size_t>(i)] = 1000 * (fitted - truth).rowwise().norm().mean();
         fits.rows.row(i) = model::as_row(fitted);
       }
-      const mesh::Points fitted = model::as_body(fits.rows.row(i).transpose());
       match::BodyPose pose = match::estimate_pose(estimation_rig, tmpl.mesh.positions, tri, fitted);
       X.row(i) = model::as_row(match::unpose(estimation_rig, fitted, pose, tmpl.mesh.positions));
     });
@@ -303,20 +290,16 @@ int main(int argc, char** argv) {
     model::PcaOptions pca;
     pca.components = components;
     models[sex] = model::build_model(X, pca);
-    if (kind == "fits")
-      std::printf("  %c: %d fits, their mean vertex error %.2f mm (median over fits)\n", sex, train,
-                  median(fit_errors));
+    if (kind == "fits") std::printf("  %c: %d fits, their mean vertex error %.2f mm (median over fits)\n", sex, train, median(fit_errors));
   }
-  std::printf("%s models: %d bodies a sex, %d components, %.1f s\n",
-              kind == "fits" ? "fits-built (unposed)" : "ground-truth", train, components, seconds_since(t0));
+  std::printf("%s models: %d bodies a sex, %d components, %.1f s\n", kind == "fits" ? "fits-built (unposed)" : "ground-truth", train,
+              components, seconds_since(t0));
 
   for (int group = 0; group < 2; ++group) {
     const double lo = group == 0 ? 0 : 10, hi = group == 0 ? 5 : 15;
     std::vector<Row> rows;
     for (int i = 0; i < cases; ++i) {
-      if (!only.empty() &&
-          only.find("," + std::string(group == 0 ? "rest" : "posed") + std::to_string(i) + ",") == std::string::npos)
-        continue;
+      if (!only.empty() && only.find("," + std::string(group == 0 ? "rest" : "posed") + std::to_string(i) + ",") == std::string::npos) continue;
       const TestPerson person = other_person(mh, seed, group * 1000 + i, lo, hi);
       const model::ShapeModel& m = models.at(person.sex);
       const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
@@ -358,8 +341,7 @@ int main(int argc, char** argv) {
         const std::string stem = write_dir + "/" + (group == 0 ? "rest" : "posed") + std::to_string(i);
         std::filesystem::create_directories(write_dir);
         mesh::write_mesh(s.mesh, stem + "_scan.ply");
-        for (const auto& [name, points] : {std::pair<const char*, const mesh::Points*>{"truth", &person.truth},
-                                           {"search", &found.positions},
+        for (const auto& [name, points] : {std::pair<const char*, const mesh::Points*>{"truth", &person.truth}, {"search", &found.positions},
                                            {"refined", &refined.positions}}) {
           mesh::Mesh out;
           out.positions = *points;
@@ -368,16 +350,12 @@ int main(int argc, char** argv) {
         }
       }
       if (parts)
-        std::printf("    parts (error/off mm), search:%s\n    refined:%s\n",
-                    part_report(part, part_names, found.positions, person.truth, scan_bvh).c_str(),
+        std::printf("    parts (error/off mm), search:%s\n    refined:%s\n", part_report(part, part_names, found.positions, person.truth, scan_bvh).c_str(),
                     part_report(part, part_names, refined.positions, person.truth, scan_bvh).c_str());
       if (markerless_only) {
-        std::printf(
-            "  %s %d (%c, yaw %+4.0f, pose %4.1f deg): markerless search %.1f, refined %.1f/%.1f mm, %.2f mm off the "
-            "scan, yaw %+.0f, %.1fs %s\n",
-            group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.search.vertex_mm,
-            r.markerless.vertex_mm, r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s,
-            r.success ? "ok" : "FAIL");
+        std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): markerless search %.1f, refined %.1f/%.1f mm, %.2f mm off the scan, yaw %+.0f, %.1fs %s\n",
+                    group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.search.vertex_mm, r.markerless.vertex_mm,
+                    r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s, r.success ? "ok" : "FAIL");
         std::fflush(stdout);
         rows.push_back(r);
         continue;
@@ -399,14 +377,11 @@ int main(int argc, char** argv) {
       const fit::FitSummary prior = match::refine(ri);
       r.prior_s = seconds_since(t1);
       r.prior = errors(prior.positions, person.truth, area);
-      std::printf(
-          "  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm (%.2f off) %.1fs | markerless search %.1f, "
-          "refined %.1f/%.1f mm, "
-          "%.2f mm off the scan, yaw %+.0f, %.1fs %s | markers only %.1f mm %.2fs | prior %.1f/%.1f mm %.1fs\n",
-          group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.templ.vertex_mm,
-          r.templ.area_mm, r.template_scan_mm, r.template_s, r.search.vertex_mm, r.markerless.vertex_mm,
-          r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s, r.success ? "ok" : "FAIL",
-          r.markers_only.vertex_mm, r.markers_s, r.prior.vertex_mm, r.prior.area_mm, r.prior_s);
+      std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm (%.2f off) %.1fs | markerless search %.1f, refined %.1f/%.1f mm, "
+                  "%.2f mm off the scan, yaw %+.0f, %.1fs %s | markers only %.1f mm %.2fs | prior %.1f/%.1f mm %.1fs\n",
+                  group == 0 ? "rest" : "posed", i, person.sex, person.yaw_deg, person.pose_max_deg, r.templ.vertex_mm, r.templ.area_mm,
+                  r.template_scan_mm, r.template_s, r.search.vertex_mm, r.markerless.vertex_mm, r.markerless.area_mm, r.scan_mm, found.yaw_deg, r.markerless_s,
+                  r.success ? "ok" : "FAIL", r.markers_only.vertex_mm, r.markers_s, r.prior.vertex_mm, r.prior.area_mm, r.prior_s);
       std::fflush(stdout);
       rows.push_back(r);
     }
@@ -417,22 +392,14 @@ int main(int argc, char** argv) {
     };
     int ok = 0, prior_ok = 0;
     for (const Row& r : rows) ok += r.success, prior_ok += r.prior.vertex_mm <= r.templ.vertex_mm + 0.3;
-    std::printf(
-        "%s (%zu scans): markerless success %d/%zu, median %.1f mm (area-weighted %.1f), %.1f s | template fit mean "
-        "%.1f mm "
-        "(area %.1f), %.1f s | prior mean %.1f mm (area %.1f), no worse (+0.3) on %d/%zu, %.1f s | markers only mean "
-        "%.1f mm, %.2f s\n",
-        group == 0 ? "near rest" : "posed", rows.size(), ok, rows.size(),
-        median(col([](const Row& r) { return r.markerless.vertex_mm; })),
-        median(col([](const Row& r) { return r.markerless.area_mm; })),
-        mean(col([](const Row& r) { return r.markerless_s; })),
-        mean(col([](const Row& r) { return r.templ.vertex_mm; })),
-        mean(col([](const Row& r) { return r.templ.area_mm; })), mean(col([](const Row& r) { return r.template_s; })),
-        mean(col([](const Row& r) { return r.prior.vertex_mm; })),
-        mean(col([](const Row& r) { return r.prior.area_mm; })), prior_ok, rows.size(),
-        mean(col([](const Row& r) { return r.prior_s; })),
-        mean(col([](const Row& r) { return r.markers_only.vertex_mm; })),
-        mean(col([](const Row& r) { return r.markers_s; })));
+    std::printf("%s (%zu scans): markerless success %d/%zu, median %.1f mm (area-weighted %.1f), %.1f s | template fit mean %.1f mm "
+                "(area %.1f), %.1f s | prior mean %.1f mm (area %.1f), no worse (+0.3) on %d/%zu, %.1f s | markers only mean %.1f mm, %.2f s\n",
+                group == 0 ? "near rest" : "posed", rows.size(), ok, rows.size(), median(col([](const Row& r) { return r.markerless.vertex_mm; })),
+                median(col([](const Row& r) { return r.markerless.area_mm; })), mean(col([](const Row& r) { return r.markerless_s; })),
+                mean(col([](const Row& r) { return r.templ.vertex_mm; })), mean(col([](const Row& r) { return r.templ.area_mm; })),
+                mean(col([](const Row& r) { return r.template_s; })), mean(col([](const Row& r) { return r.prior.vertex_mm; })),
+                mean(col([](const Row& r) { return r.prior.area_mm; })), prior_ok, rows.size(), mean(col([](const Row& r) { return r.prior_s; })),
+                mean(col([](const Row& r) { return r.markers_only.vertex_mm; })), mean(col([](const Row& r) { return r.markers_s; })));
   }
   return 0;
 }

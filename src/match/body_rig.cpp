@@ -16,10 +16,10 @@ const std::vector<std::string>& major_joints() {
   // neck02 as well, neck01, neck02 and head traded a bend between them from one estimate to
   // the next (7 degrees apart on a body made 4 cm taller).
   static const std::vector<std::string> joints = {
-      "root",         "spine05",      "spine04",    "spine03",    "spine02",      "spine01",
-      "neck01",       "head",         "clavicle.L", "clavicle.R", "upperarm01.L", "upperarm01.R",
-      "lowerarm01.L", "lowerarm01.R", "wrist.L",    "wrist.R",    "upperleg01.L", "upperleg01.R",
-      "lowerleg01.L", "lowerleg01.R", "foot.L",     "foot.R"};
+      "root",         "spine05",      "spine04",      "spine03",      "spine02",      "spine01",      "neck01",
+      "head",         "clavicle.L",   "clavicle.R",   "upperarm01.L", "upperarm01.R", "lowerarm01.L", "lowerarm01.R",
+      "wrist.L",      "wrist.R",      "upperleg01.L", "upperleg01.R", "lowerleg01.L", "lowerleg01.R", "foot.L",
+      "foot.R"};
   return joints;
 }
 
@@ -61,17 +61,14 @@ void BodyRig::validate(const std::string& what) const {
     if (!std::isfinite(w)) bad("a skin weight is not finite");
   for (double w : head_weight)
     if (!std::isfinite(w)) bad("a joint centre weight is not finite");
-  if (shape_basis.cols() != shape_variances.size() ||
-      (shape_basis.cols() > 0 && shape_basis.rows() != 3 * static_cast<Eigen::Index>(n)))
+  if (shape_basis.cols() != shape_variances.size() || (shape_basis.cols() > 0 && shape_basis.rows() != 3 * static_cast<Eigen::Index>(n)))
     bad("a shape basis of the wrong size");
-  if (!shape_basis.allFinite() || !shape_variances.allFinite() ||
-      (shape_variances.size() > 0 && shape_variances.minCoeff() <= 0))
+  if (!shape_basis.allFinite() || !shape_variances.allFinite() || (shape_variances.size() > 0 && shape_variances.minCoeff() <= 0))
     bad("a shape basis that is not finite and positive");
 }
 
 void set_shape_basis(BodyRig& rig, const Eigen::MatrixXd& directions) {
-  if (directions.rows() != 3 * static_cast<Eigen::Index>(rig.vertex_count()))
-    throw_internal("set_shape_basis: directions of another template");
+  if (directions.rows() != 3 * static_cast<Eigen::Index>(rig.vertex_count())) throw_internal("set_shape_basis: directions of another template");
   // Gram-Schmidt twice (numerically as good as QR here, and it keeps each direction's own
   // length as its variance); directions that add nothing new are dropped.
   std::vector<Eigen::VectorXd> kept;
@@ -114,8 +111,8 @@ mesh::Points joint_centres(const BodyRig& rig, const mesh::Points& body) {
   return h;
 }
 
-BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weights,
-                 const transfer::JointRegressor& regressor, int vertex_count) {
+BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weights, const transfer::JointRegressor& regressor,
+                 int vertex_count) {
   if (weights.vertex_count() < vertex_count)
     throw_data("the skin weights cover " + std::to_string(weights.vertex_count()) + " vertices, the template has " +
                std::to_string(vertex_count));
@@ -126,8 +123,7 @@ BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weight
   // Each skeleton bone's major joint: itself when major, else its nearest major ancestor.
   std::vector<int> major_of(skeleton.bones.size(), -1);
   for (const std::string& name : major_joints())
-    if (skeleton.bone_index(name) < 0)
-      throw_data("the skeleton has no bone '" + name + "', which the articulated model needs");
+    if (skeleton.bone_index(name) < 0) throw_data("the skeleton has no bone '" + name + "', which the articulated model needs");
   for (size_t b = 0; b < skeleton.bones.size(); ++b) {
     const body::Bone& bone = skeleton.bones[b];
     const auto it = std::find(major_joints().begin(), major_joints().end(), bone.name);
@@ -140,8 +136,7 @@ BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weight
     }
   }
   if (rig.joints.empty() || rig.joints.front() != "root")
-    throw_data("the skeleton's first major bone is '" + (rig.joints.empty() ? std::string() : rig.joints.front()) +
-               "', not the root");
+    throw_data("the skeleton's first major bone is '" + (rig.joints.empty() ? std::string() : rig.joints.front()) + "', not the root");
   for (size_t b = 0; b < skeleton.bones.size(); ++b)
     if (major_of[b] < 0) throw_data("bone '" + skeleton.bones[b].name + "' has no major ancestor");
   // Joint centres: the regressor's rows for each major bone's head joint.
@@ -151,11 +146,9 @@ BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weight
   for (const std::string& name : rig.joints) {
     const std::string& head = skeleton.bones[static_cast<size_t>(skeleton.bone_index(name))].head_joint;
     const auto it = row.find(head);
-    if (it == row.end())
-      throw_data("the joint regressor has no joint '" + head + "' (the head of bone '" + name + "')");
+    if (it == row.end()) throw_data("the joint regressor has no joint '" + head + "' (the head of bone '" + name + "')");
     // Normalised as JointRegressor::apply does, so that a moved body moves its joints exactly.
-    const int k0 = regressor.offsets[static_cast<size_t>(it->second)],
-              k1 = regressor.offsets[static_cast<size_t>(it->second) + 1];
+    const int k0 = regressor.offsets[static_cast<size_t>(it->second)], k1 = regressor.offsets[static_cast<size_t>(it->second) + 1];
     double sum = 0;
     for (int k = k0; k < k1; ++k) sum += regressor.weight[static_cast<size_t>(k)];
     if (!(sum > 0)) throw_data("the joint regressor's joint '" + head + "' has no weight");
@@ -172,8 +165,7 @@ BodyRig make_rig(const body::Skeleton& skeleton, const body::SkinWeights& weight
   for (int v = 0; v < vertex_count; ++v) {
     std::fill(gathered.begin(), gathered.end(), 0.0);
     for (int k = weights.offsets[static_cast<size_t>(v)]; k < weights.offsets[static_cast<size_t>(v) + 1]; ++k)
-      gathered[static_cast<size_t>(major_of[static_cast<size_t>(weights.bone[static_cast<size_t>(k)])])] +=
-          weights.weight[static_cast<size_t>(k)];
+      gathered[static_cast<size_t>(major_of[static_cast<size_t>(weights.bone[static_cast<size_t>(k)])])] += weights.weight[static_cast<size_t>(k)];
     double total = 0;
     for (double w : gathered) total += w;
     if (total <= 0) gathered[0] = total = 1;  // an unweighted vertex moves with the body
@@ -247,8 +239,7 @@ std::string encode_rig(const BodyRig& rig) {
   append_le<std::uint32_t>(out, static_cast<std::uint32_t>(rig.shape_basis.cols()));
   for (Eigen::Index c = 0; c < rig.shape_basis.cols(); ++c) {
     append_le<double>(out, rig.shape_variances(c));
-    for (Eigen::Index r = 0; r < rig.shape_basis.rows(); ++r)
-      append_le<float>(out, static_cast<float>(rig.shape_basis(r, c)));
+    for (Eigen::Index r = 0; r < rig.shape_basis.rows(); ++r) append_le<float>(out, static_cast<float>(rig.shape_basis(r, c)));
   }
   return out;
 }
@@ -258,9 +249,7 @@ BodyRig decode_rig(std::string_view bytes, const std::string& what) {
   r.need(12);
   if (read_le<std::uint32_t>(bytes, r.at) != kRigMagic) throw_data(what + ": not a bodyspace rig");
   const auto version = read_le<std::uint32_t>(bytes, r.at);
-  if (version != kRigVersion)
-    throw_data(what + ": rig version " + std::to_string(version) + " (this build reads " + std::to_string(kRigVersion) +
-               ")");
+  if (version != kRigVersion) throw_data(what + ": rig version " + std::to_string(version) + " (this build reads " + std::to_string(kRigVersion) + ")");
   BodyRig rig;
   const std::uint32_t joints = r.count(2);
   for (std::uint32_t j = 0; j < joints; ++j) {
@@ -281,15 +270,13 @@ BodyRig decode_rig(std::string_view bytes, const std::string& what) {
   const auto basis = read_le<std::uint32_t>(bytes, r.at);
   const auto rows = 3 * static_cast<std::size_t>(std::max(0, static_cast<int>(rig.skin_offsets.size()) - 1));
   // Bounded before multiplying, so that a damaged count cannot wrap the size check around.
-  if (basis > 4096 || rows > bytes.size())
-    throw_data(what + ": a shape basis of " + std::to_string(basis) + " columns");
+  if (basis > 4096 || rows > bytes.size()) throw_data(what + ": a shape basis of " + std::to_string(basis) + " columns");
   r.need(static_cast<std::size_t>(basis) * (8 + 4 * rows));
   rig.shape_basis.resize(static_cast<Eigen::Index>(rows), basis);
   rig.shape_variances.resize(basis);
   for (std::uint32_t c = 0; c < basis; ++c) {
     rig.shape_variances(c) = read_le<double>(bytes, r.at);
-    for (std::size_t i = 0; i < rows; ++i)
-      rig.shape_basis(static_cast<Eigen::Index>(i), c) = read_le<float>(bytes, r.at);
+    for (std::size_t i = 0; i < rows; ++i) rig.shape_basis(static_cast<Eigen::Index>(i), c) = read_le<float>(bytes, r.at);
   }
   if (r.at != bytes.size()) throw_data(what + ": " + std::to_string(bytes.size() - r.at) + " bytes after the rig");
   rig.validate(what);

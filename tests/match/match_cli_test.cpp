@@ -2,19 +2,21 @@
 // stand turned and posed imported with a model (with and without markers), users' own marker
 // names, and the bad input each path refuses.
 #include <catch2/catch.hpp>
+
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "app/model_actions.h"
 #include "app/template_record.h"
 #include "body/population.h"
+#include "match/body_pose.h"
+#include "model/shape_model.h"
+#include "match/articulated_body.h"
 #include "common/file_util.h"
 #include "helpers.h"
-#include "match/articulated_body.h"
-#include "match/body_pose.h"
 #include "mesh/mesh_file.h"
-#include "model/shape_model.h"
 #include "store/catalogue.h"
 #include "store/database.h"
 #include "store/models.h"
@@ -30,8 +32,7 @@ double compactness_at(const std::string& db, const std::string& model, size_t k)
 }
 }  // namespace
 
-TEST_CASE("pose-normalised models, scans imported with a model, users' marker names, bad input named",
-          "[match][cli][data]") {
+TEST_CASE("pose-normalised models, scans imported with a model, users' marker names, bad input named", "[match][cli][data]") {
   test::TempDir dir;
   const std::string pop = (dir / "pop").string(), db = (dir / "b.bodydb").string();
   REQUIRE(test::run_cli("-q makehuman -n 30 --seed 3 --sex M --pose-deg 10 --no-table -o " + pop).code == 0);
@@ -57,9 +58,7 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
   // (the markerless search), and with markers (the model as the prior).
   const std::string newcomer = (dir / "new").string();
   REQUIRE(test::run_cli("-q makehuman -n 1 --seed 77 --sex M --pose-deg 12 --no-table -o " + newcomer).code == 0);
-  REQUIRE(test::run_cli("-q scan-sim " + newcomer +
-                        "/bodies/mh77_0001.ply --seed 4 --turn-deg 150 --shift 0.2,-0.1 -o " + newcomer + "/scan")
-              .code == 0);
+  REQUIRE(test::run_cli("-q scan-sim " + newcomer + "/bodies/mh77_0001.ply --seed 4 --turn-deg 150 --shift 0.2,-0.1 -o " + newcomer + "/scan").code == 0);
   test::write_text(dir / "scans.csv",
                    "subject,sex,age_years,height_m,weight_kg,scan,markers\n"
                    "bare,M,40,1.8,80,new/scan/scan.ply,\n"
@@ -67,38 +66,30 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
   const auto no_model = test::run_cli("-q import " + db + " --manifest " + (dir / "scans.csv").string());
   CHECK(no_model.code != 0);
   CHECK_THAT(no_model.output, Contains("scans.csv:2") && Contains("a scan without markers needs a model"));
-  const auto unknown_model =
-      test::run_cli("-q import " + db + " --model nosuch --manifest " + (dir / "scans.csv").string());
+  const auto unknown_model = test::run_cli("-q import " + db + " --model nosuch --manifest " + (dir / "scans.csv").string());
   CHECK(unknown_model.code != 0);
   CHECK_THAT(unknown_model.output, Contains("no model named 'nosuch'"));
-  const auto imported =
-      test::run_cli("-q import " + db + " --model unposed --manifest " + (dir / "scans.csv").string());
+  const auto imported = test::run_cli("-q import " + db + " --model unposed --manifest " + (dir / "scans.csv").string());
   REQUIRE(imported.code == 0);
   CHECK_THAT(imported.output, Contains("imported 1"));  // 'marked' was imported by the run above (it has markers)
   {
     const store::Connection after = store::open_database(db, false);
-    CHECK(after.scalar(
-              "SELECT count(*) FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare' AND "
-              "f.method = 'fit:markerless:unposed' AND abs(json_extract(f.metrics, '$.yaw_deg')) > 0") == 1);
+    CHECK(after.scalar("SELECT count(*) FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare' AND "
+                       "f.method = 'fit:markerless:unposed' AND abs(json_extract(f.metrics, '$.yaw_deg')) > 0") == 1);
     store::CodecCache codecs(after);
     const mesh::Mesh truth = mesh::read_mesh(dir / "new" / "scan" / "placed_body.ply");
-    const mesh::Points bare = store::load_fit_positions(
-        after, codecs,
-        after.scalar("SELECT f.id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare'"));
+    const mesh::Points bare = store::load_fit_positions(after, codecs, after.scalar(
+        "SELECT f.id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare'"));
     const double error = (bare - truth.positions).rowwise().norm().mean();
     INFO("markerless import: mean vertex error " << error * 1000 << " mm");
     CHECK(error < 0.015);
   }
   // The prior path from the command line, with the scan's markers.
-  const auto prior =
-      test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --markers " + newcomer +
-                    "/scan/markers.csv -o " + (dir / "prior.ply").string());
+  const auto prior = test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --markers " + newcomer +
+                                   "/scan/markers.csv -o " + (dir / "prior.ply").string());
   REQUIRE(prior.code == 0);
-  CHECK((mesh::read_mesh(dir / "prior.ply").positions -
-         mesh::read_mesh(dir / "new" / "scan" / "placed_body.ply").positions)
-            .rowwise()
-            .norm()
-            .mean() < 0.012);
+  CHECK((mesh::read_mesh(dir / "prior.ply").positions - mesh::read_mesh(dir / "new" / "scan" / "placed_body.ply").positions)
+            .rowwise().norm().mean() < 0.012);
 
   // A lab's own marker names: a landmark file maps them to template vertices.
   std::string lab = "name,vertex\n", renamed = "name,x,y,z\n";
@@ -120,32 +111,28 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
   }
   test::write_text(dir / "lab_landmarks.csv", lab);
   test::write_text(dir / "lab_markers.csv", renamed);
-  const auto own =
-      test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() +
-                    " --landmarks " + (dir / "lab_landmarks.csv").string() + " -o " + (dir / "lab.ply").string());
+  const auto own = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks " +
+                                 (dir / "lab_landmarks.csv").string() + " -o " + (dir / "lab.ply").string());
   CHECK(own.code == 0);
   CHECK_THAT(own.output, Contains("116 markers"));
   // ... or the same as a set stored in the database.
   const auto added = test::run_cli("db landmarks add " + db + " lab " + (dir / "lab_landmarks.csv").string());
   CHECK(added.code == 0);
   CHECK_THAT(added.output, Contains("landmark set 'lab' (116 landmarks"));
-  const auto stored =
-      test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() +
-                    " --landmarks lab -o " + (dir / "lab2.ply").string());
+  const auto stored = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks lab -o " +
+                                    (dir / "lab2.ply").string());
   CHECK(stored.code == 0);
-  const auto no_set =
-      test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() +
-                    " --landmarks labs -o " + (dir / "lab3.ply").string());
+  const auto no_set = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " --landmarks labs -o " +
+                                    (dir / "lab3.ply").string());
   CHECK(no_set.code != 0);
   CHECK_THAT(no_set.output, Contains("'labs' is neither a landmark file nor a landmark set") && Contains("sets: lab"));
-  const auto without = test::run_cli("model fit-markers " + db + " unposed --markers " +
-                                     (dir / "lab_markers.csv").string() + " -o " + (dir / "x.ply").string());
+  const auto without = test::run_cli("model fit-markers " + db + " unposed --markers " + (dir / "lab_markers.csv").string() + " -o " +
+                                     (dir / "x.ply").string());
   CHECK(without.code != 0);
   CHECK_THAT(without.output, Contains("does not know: LAB0"));
   // Options without effect are errors.
-  const auto idle =
-      test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --landmarks " +
-                    (dir / "lab_landmarks.csv").string() + " -o " + (dir / "x.ply").string());
+  const auto idle = test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --landmarks " +
+                                  (dir / "lab_landmarks.csv").string() + " -o " + (dir / "x.ply").string());
   CHECK(idle.code != 0);
   CHECK_THAT(idle.output, Contains("--landmarks names the markers of --markers"));
 
@@ -153,8 +140,7 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
   mesh::Mesh cube = test::unit_cube();
   cube.positions *= 0.3;
   mesh::write_mesh(cube, dir / "cube.ply");
-  const auto small = test::run_cli("model fit-scan " + db + " unposed --scan " + (dir / "cube.ply").string() + " -o " +
-                                   (dir / "x.ply").string());
+  const auto small = test::run_cli("model fit-scan " + db + " unposed --scan " + (dir / "cube.ply").string() + " -o " + (dir / "x.ply").string());
   CHECK(small.code != 0);
   CHECK_THAT(small.output, Contains("no body-sized piece") && Contains("0.30 m tall"));
 
@@ -176,8 +162,7 @@ TEST_CASE("a model of another template is refused by name", "[match]") {
                     Contains("10 vertices") && Contains("another template"));
 }
 
-TEST_CASE("an edit along an unposed model happens in the rest pose: a posed person made taller keeps the stance",
-          "[match][data]") {
+TEST_CASE("an edit along an unposed model happens in the rest pose: a posed person made taller keeps the stance", "[match][data]") {
   body::MakeHuman& mh = test::makehuman();
   store::TemplateRecord t = app::makehuman_template_record(mh);
   t.id = 1;
@@ -215,14 +200,12 @@ TEST_CASE("an edit along an unposed model happens in the rest pose: a posed pers
   // chain (adjacent spine segments may share a bend differently between two estimates).
   auto orientations = [&](const match::BodyPose& p) {
     std::vector<Eigen::Matrix3d> g(p.joints.size(), Eigen::Matrix3d::Identity());
-    for (size_t j = 1; j < p.joints.size(); ++j)
-      g[j] = g[static_cast<size_t>(rig.parent[j])] * match::rotation_of(p.joints[j]);
+    for (size_t j = 1; j < p.joints.size(); ++j) g[j] = g[static_cast<size_t>(rig.parent[j])] * match::rotation_of(p.joints[j]);
     return g;
   };
   const std::vector<Eigen::Matrix3d> g0 = orientations(before), g1 = orientations(after);
   double turned = 0;
-  for (size_t j = 1; j < g0.size(); ++j)
-    turned = std::max(turned, Eigen::AngleAxisd(g0[j].transpose() * g1[j]).angle() * 180 / M_PI);
+  for (size_t j = 1; j < g0.size(); ++j) turned = std::max(turned, Eigen::AngleAxisd(g0[j].transpose() * g1[j]).angle() * 180 / M_PI);
   INFO("largest change of a segment's orientation " << turned << " degrees");
   CHECK(turned < 1);
   CHECK(taller.weights(0) == Approx(m.model.project(match::unpose(rig, posed, before, rest))(0) + 3).margin(1e-6));

@@ -1,27 +1,28 @@
-#include "app/import.h"
+#include <catch2/catch.hpp>
 
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <catch2/catch.hpp>
 #include <chrono>
 #include <thread>
 
-#include "app/export.h"
-#include "app/template_record.h"
 #include "body/population.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/text.h"
-#include "helpers.h"
 #include "match/body_rig.h"
+#include "helpers.h"
+#include "store/manifest.h"
 #include "mesh/mesh_file.h"
 #include "store/catalogue.h"
 #include "store/database.h"
+#include "app/export.h"
+#include "app/import.h"
 #include "store/inspect.h"
 #include "store/manifest.h"
 #include "store/merge.h"
+#include "app/template_record.h"
 
 using namespace bodyspace;
 using Catch::Matchers::Contains;
@@ -38,9 +39,7 @@ app::ImportOptions quiet() {
   return o;
 }
 
-std::int64_t count(const store::Connection& db, const std::string& table) {
-  return db.scalar("SELECT count(*) FROM " + table);
-}
+std::int64_t count(const store::Connection& db, const std::string& table) { return db.scalar("SELECT count(*) FROM " + table); }
 }  // namespace
 
 TEST_CASE("the database refuses demographics outside its rules, naming the rule", "[store][import][data]") {
@@ -102,8 +101,7 @@ TEST_CASE("an import takes the good rows, reports each bad one, and a rerun adds
                    "b,M,45,1.78,80,,bodies/b.ply,,,York\n"
                    "scanned,M,50,1.75,75,,,notamesh.ply,markers.csv,York\n");
   store::Connection db = store::create_database(dir / "a.bodydb");
-  const app::ImportSummary s =
-      app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary s = app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
   CHECK(s.imported == 2);
   CHECK(s.failed == 4);
   REQUIRE(s.failures.size() == 4);
@@ -119,15 +117,13 @@ TEST_CASE("an import takes the good rows, reports each bad one, and a rerun adds
   CHECK(count(db, "fits") == 2);
   CHECK(count(db, "bodies") == 2);
   // Free attributes and the demographics arrive; the body comes back in template order.
-  CHECK(db.scalar("SELECT count(*) FROM subjects WHERE json_extract(attributes, '$.site') = 'Leeds, UK' AND ethnicity "
-                  "= 'asian'") == 1);
+  CHECK(db.scalar("SELECT count(*) FROM subjects WHERE json_extract(attributes, '$.site') = 'Leeds, UK' AND ethnicity = 'asian'") == 1);
   store::CodecCache codecs(db);
   const mesh::Mesh back = app::subject_body(db, codecs, "a");
   CHECK((back.positions - a).cwiseAbs().maxCoeff() <= 1e-4);
   CHECK(back.triangles == test::makehuman().body_template().mesh.triangles);
   // Rerun: everything good is already there.
-  const app::ImportSummary again =
-      app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary again = app::import_manifest(db, dir / "manifest.csv", app::makehuman_template_record(test::makehuman()), quiet());
   CHECK(again.imported == 0);
   CHECK(again.skipped == 2);
   CHECK(again.failed == 4);
@@ -139,14 +135,9 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   test::TempDir dir;
   write_body(dir, "a", 1);
   write_body(dir, "b", 2);
-  test::write_text(dir / "one.csv",
-                   "subject,sex,age_years,height_m,weight_kg,fitted\na,F,30,1.62,58,bodies/"
-                   "a.ply\nshared,M,40,1.8,80,bodies/b.ply\n");
-  test::write_text(dir / "two.csv",
-                   "subject,sex,age_years,height_m,weight_kg,fitted\nb,M,45,1.78,80,bodies/"
-                   "b.ply\nshared,M,40,1.8,80,bodies/a.ply\n");
-  const std::string one = (dir / "one.bodydb").string(), two = (dir / "two.bodydb").string(),
-                    all = (dir / "all.bodydb").string();
+  test::write_text(dir / "one.csv", "subject,sex,age_years,height_m,weight_kg,fitted\na,F,30,1.62,58,bodies/a.ply\nshared,M,40,1.8,80,bodies/b.ply\n");
+  test::write_text(dir / "two.csv", "subject,sex,age_years,height_m,weight_kg,fitted\nb,M,45,1.78,80,bodies/b.ply\nshared,M,40,1.8,80,bodies/a.ply\n");
+  const std::string one = (dir / "one.bodydb").string(), two = (dir / "two.bodydb").string(), all = (dir / "all.bodydb").string();
   CHECK(test::run_cli("db init " + one).code == 0);
   const auto imp = test::run_cli("-q import " + one + " --manifest " + (dir / "one.csv").string());
   CHECK(imp.code == 0);
@@ -156,8 +147,7 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   CHECK(merged.code == 0);
   CHECK_THAT(merged.output, Contains("3 subjects (1 in several inputs)") && Contains("4 fits"));
   const auto info = test::run_cli("db info " + all);
-  CHECK_THAT(info.output,
-             Contains("3 (1 F, 2 M)") && Contains("schema version  " + std::to_string(store::schema_version())));
+  CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  " + std::to_string(store::schema_version())));
   CHECK(test::run_cli("db check " + all).code == 0);
   // Every fit carries its pose through the import and the merge, and the template its rig.
   {
@@ -178,20 +168,17 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   const mesh::Mesh shared = mesh::read_mesh(dir / "shared.obj");
   const mesh::Mesh a = mesh::read_mesh(dir / "bodies" / "a.ply");
   CHECK((shared.positions - a.positions).cwiseAbs().maxCoeff() < 2e-4);
-  const auto sel =
-      test::run_cli("export " + all + " --where \"sex = 'M'\" --format drc --out " + (dir / "men").string());
+  const auto sel = test::run_cli("export " + all + " --where \"sex = 'M'\" --format drc --out " + (dir / "men").string());
   CHECK(sel.code == 0);
   CHECK_THAT(sel.output, Contains("wrote 2 bodies"));
   CHECK(std::filesystem::exists(dir / "men" / "shared.drc"));
-  const auto inject =
-      test::run_cli("export " + all + " --where \"1; DELETE FROM subjects\" --out " + (dir / "x").string());
+  const auto inject = test::run_cli("export " + all + " --where \"1; DELETE FROM subjects\" --out " + (dir / "x").string());
   CHECK(inject.code != 0);
   const auto unknown = test::run_cli("export " + all + " --subject nobody --out " + (dir / "n.ply").string());
   CHECK(unknown.code != 0);
   CHECK_THAT(unknown.output, Contains("no subject 'nobody'"));
   // Demographics that disagree between shards stop the merge, and nothing is written.
-  test::write_text(dir / "three.csv",
-                   "subject,sex,age_years,height_m,weight_kg,fitted\nshared,F,41,1.7,70,bodies/a.ply\n");
+  test::write_text(dir / "three.csv", "subject,sex,age_years,height_m,weight_kg,fitted\nshared,F,41,1.7,70,bodies/a.ply\n");
   const std::string three = (dir / "three.bodydb").string();
   CHECK(test::run_cli("-q import " + three + " --create --manifest " + (dir / "three.csv").string()).code == 0);
   const auto clash = test::run_cli("db merge " + (dir / "bad.bodydb").string() + " " + one + " " + three);
@@ -205,9 +192,8 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   CHECK_THAT(bad.output, Contains("bad.csv:2") && Contains("sex 'Q'"));
 }
 
-TEST_CASE(
-    "kill -9 in the middle of an import leaves a sound database, readers see whole subjects, a rerun completes it",
-    "[store][import][data]") {
+TEST_CASE("kill -9 in the middle of an import leaves a sound database, readers see whole subjects, a rerun completes it",
+          "[store][import][data]") {
   test::TempDir dir;
   write_body(dir, "a", 1);
   std::string manifest = "subject,sex,age_years,height_m,weight_kg,fitted\n";
@@ -219,8 +205,8 @@ TEST_CASE(
   const pid_t child = fork();
   REQUIRE(child >= 0);
   if (child == 0) {
-    execl(BODYSPACE_CLI_PATH, BODYSPACE_CLI_PATH, "-q", "import", db_path.c_str(), "--manifest",
-          (dir / "m.csv").c_str(), static_cast<char*>(nullptr));
+    execl(BODYSPACE_CLI_PATH, BODYSPACE_CLI_PATH, "-q", "import", db_path.c_str(), "--manifest", (dir / "m.csv").c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Read while it writes: every subject a reader sees has its fit (one transaction each).
@@ -290,24 +276,17 @@ TEST_CASE("merging databases whose templates differ under one name is refused", 
   CHECK_THAT(r.output, Contains("already current"));
 }
 
-TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan recorded",
-          "[store][import][fit][data]") {
+TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan recorded", "[store][import][fit][data]") {
   test::TempDir dir;
   const mesh::Points truth = write_body(dir, "a", 3);
-  const auto sim = test::run_cli("-q scan-sim " + (dir / "bodies" / "a.ply").string() + " --seed 2 --out " +
-                                 (dir / "scan").string());
+  const auto sim = test::run_cli("-q scan-sim " + (dir / "bodies" / "a.ply").string() + " --seed 2 --out " + (dir / "scan").string());
   REQUIRE(sim.code == 0);
-  test::write_text(
-      dir / "m.csv",
-      "subject,sex,age_years,height_m,weight_kg,scan,markers\nscanned,F,33,1.65,60,scan/scan.ply,scan/markers.csv\n");
+  test::write_text(dir / "m.csv", "subject,sex,age_years,height_m,weight_kg,scan,markers\nscanned,F,33,1.65,60,scan/scan.ply,scan/markers.csv\n");
   store::Connection db = store::create_database(dir / "s.bodydb");
-  const app::ImportSummary s =
-      app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), quiet());
+  const app::ImportSummary s = app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), quiet());
   REQUIRE(s.imported == 1);
-  CHECK(db.scalar("SELECT count(*) FROM scans WHERE length(source_hash) = 16 AND vertex_count > 100000 AND "
-                  "json_array_length(markers) = 116") == 1);
-  CHECK(db.scalar("SELECT count(*) FROM fits WHERE method = 'fit:fast' AND scan_id IS NOT NULL AND "
-                  "json_extract(metrics, '$.seconds') > 0") == 1);
+  CHECK(db.scalar("SELECT count(*) FROM scans WHERE length(source_hash) = 16 AND vertex_count > 100000 AND json_array_length(markers) = 116") == 1);
+  CHECK(db.scalar("SELECT count(*) FROM fits WHERE method = 'fit:fast' AND scan_id IS NOT NULL AND json_extract(metrics, '$.seconds') > 0") == 1);
   store::CodecCache codecs(db);
   const mesh::Mesh fitted = app::subject_body(db, codecs, "scanned");
   const double mean_error = (fitted.positions - truth).rowwise().norm().mean();
@@ -317,10 +296,8 @@ TEST_CASE("a manifest row with a scan and markers is fitted on import, its scan 
 TEST_CASE("OpenBLAS's threads can be capped for parallel imports", "[store][import]") {
   // ./run installs libopenblas0-pthread, which Debian's alternatives make the BLAS; with
   // another BLAS there is nothing to cap and the call says so.
-  const bool openblas =
-      std::filesystem::exists("/usr/lib/x86_64-linux-gnu/openblas-pthread/libblas.so.3") &&
-      std::filesystem::canonical("/usr/lib/x86_64-linux-gnu/libblas.so.3").string().find("openblas") !=
-          std::string::npos;
+  const bool openblas = std::filesystem::exists("/usr/lib/x86_64-linux-gnu/openblas-pthread/libblas.so.3") &&
+                        std::filesystem::canonical("/usr/lib/x86_64-linux-gnu/libblas.so.3").string().find("openblas") != std::string::npos;
   CHECK(limit_blas_threads(1) == openblas);
   limit_blas_threads(2);
 }
@@ -336,8 +313,7 @@ TEST_CASE("malformed manifests are refused naming the file and line", "[store][i
   test::write_text(dir / "twice.csv", "subject,sex,sex,age_years,height_m,weight_kg,fitted\n");
   CHECK_THROWS_WITH(store::read_manifest(dir / "twice.csv"), Contains("'sex' appears twice"));
   // Row-level problems stay with their row.
-  test::write_text(dir / "q.csv",
-                   "subject,sex,age_years,height_m,weight_kg,fitted\n\"a,F,30,1.6,50,x.ply\nb,F,30,1.6,50\n");
+  test::write_text(dir / "q.csv", "subject,sex,age_years,height_m,weight_kg,fitted\n\"a,F,30,1.6,50,x.ply\nb,F,30,1.6,50\n");
   const store::Manifest m = store::read_manifest(dir / "q.csv");
   REQUIRE(m.rows.size() == 2);
   CHECK(m.rows[0].line == 2);
@@ -346,21 +322,17 @@ TEST_CASE("malformed manifests are refused naming the file and line", "[store][i
 }
 
 TEST_CASE("manifests: text that is not UTF-8 is a row's error, not a crash (found by fuzz_manifest)", "[store]") {
-  const std::string text =
-      "subject,sex,age_years,height_m,weight_kg,fitted,shoe\n"
-      "a,F,30,1.6,60,a.ply,\x8a\x9b\n"
-      "b,M,40,1.8,80,b.ply,44\n";
+  const std::string text = "subject,sex,age_years,height_m,weight_kg,fitted,shoe\n"
+                           "a,F,30,1.6,60,a.ply,\x8a\x9b\n"
+                           "b,M,40,1.8,80,b.ply,44\n";
   const store::Manifest m = store::parse_manifest(text, "dir/manifest.csv");
   REQUIRE(m.rows.size() == 2);
   CHECK_THAT(m.rows[0].error, Catch::Matchers::Contains("field 7 is not valid UTF-8"));
   CHECK(m.rows[1].error.empty());
   CHECK(m.rows[1].record.attributes_json == "{\"shoe\":44.0}");
-  CHECK_THROWS_WITH(store::parse_manifest("subj\xff"
-                                          "ect,sex\n",
-                                          "m.csv"),
-                    Catch::Matchers::Contains("m.csv:1: the header is not valid UTF-8"));
+  CHECK_THROWS_WITH(store::parse_manifest("subj\xff" "ect,sex\n", "m.csv"), Catch::Matchers::Contains("m.csv:1: the header is not valid UTF-8"));
   CHECK(valid_utf8("plain, caf\xc3\xa9, \xe2\x82\xac, \xf0\x9f\x98\x80"));
-  CHECK_FALSE(valid_utf8("\xc0\xaf"));      // overlong
-  CHECK_FALSE(valid_utf8("\xed\xa0\x80"));  // a surrogate
-  CHECK_FALSE(valid_utf8("ok\xe2\x82"));    // cut short
+  CHECK_FALSE(valid_utf8("\xc0\xaf"));          // overlong
+  CHECK_FALSE(valid_utf8("\xed\xa0\x80"));      // a surrogate
+  CHECK_FALSE(valid_utf8("ok\xe2\x82"));        // cut short
 }
