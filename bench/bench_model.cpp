@@ -33,6 +33,7 @@
 #include "spatial/triangle_bvh.h"
 #include "store/database.h"
 #include "app/import.h"
+#include "app/member_bodies.h"
 #include "query/selection.h"
 #include "store/models.h"
 #include "app/template_record.h"
@@ -48,6 +49,10 @@ double p95_error_mm(const mesh::Points& a, const mesh::Points& b) {
   Eigen::VectorXd d = (a - b).rowwise().norm();
   std::sort(d.data(), d.data() + d.size());
   return 1000 * d(static_cast<Eigen::Index>(0.95 * static_cast<double>(d.size() - 1)));
+}
+// The fits' bodies as stored, in one matrix.
+model::BodyMatrix stored_bodies(const store::Connection& db, const store::Selection& s) {
+  return model::read_all(app::MemberBodies(db, s.template_id, s.fit_ids, false));
 }
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -87,12 +92,13 @@ int main(int argc, char** argv) {
   // PCA of all of them, k = 50, reading included.
   t0 = std::chrono::steady_clock::now();
   store::Selection sel = store::read_selection(db, query::select_fit_ids(db.path(), ""), {"height", "weight"});
+  model::BodyMatrix sel_bodies = stored_bodies(db, sel);
   const double read_s = since(t0);
-  const model::BodyMatrix first200 = sel.bodies.topRows(200);  // for the SVD check below (outside the timing)
+  const model::BodyMatrix first200 = sel_bodies.topRows(200);  // for the SVD check below (outside the timing)
   t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(read_s));
   model::PcaOptions pca;
   pca.components = 50;
-  const model::ShapeModel m = model::build_model_in_place(sel.bodies, pca);
+  const model::ShapeModel m = model::build_model_in_place(sel_bodies, pca);
   std::printf("PCA of %ld bodies, k = 50: %.2f s (reading %.2f s, PCA %.2f s); the first 5 components hold %.1f %% of the variance\n",
               static_cast<long>(m.training_count), since(t0), read_s, since(t0) - read_s,
               100 * m.variances.head(5).sum() / m.total_variance);
@@ -132,11 +138,12 @@ int main(int argc, char** argv) {
   // Feature analysis, per sex (as the paper does).
   for (const char* sex : {"F", "M"}) {
     const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), std::string("sex = '") + sex + "'"), {"height", "weight"});
+    const model::BodyMatrix s_bodies = stored_bodies(db, s);
     model::PcaOptions p40;
     p40.components = 40;
-    const model::ShapeModel sm = model::build_model(s.bodies, p40);
-    Eigen::MatrixXd w(s.bodies.rows(), 40);
-    for (Eigen::Index i = 0; i < w.rows(); ++i) w.row(i) = sm.project(model::as_body(s.bodies.row(i).transpose())).transpose();
+    const model::ShapeModel sm = model::build_model(s_bodies, p40);
+    Eigen::MatrixXd w(s_bodies.rows(), 40);
+    for (Eigen::Index i = 0; i < w.rows(); ++i) w.row(i) = sm.project(model::as_body(s_bodies.row(i).transpose())).transpose();
     const model::FeatureMap f = model::fit_feature_map(w, s.features, {"height", "weight"});
     double err = 0, worst = 0;
     int n = 0;
@@ -151,13 +158,13 @@ int main(int argc, char** argv) {
     std::vector<double> moves;
     const Eigen::VectorXd dp = model::delta_weights(f, Eigen::Vector2d(0.05, 0));
     for (int i = 0; i < 20; ++i) {
-      const mesh::Points b = model::as_body(s.bodies.row(i).transpose());
+      const mesh::Points b = model::as_body(s_bodies.row(i).transpose());
       const mesh::Points e = b + model::as_body(sm.components * dp);
       moves.push_back(100 * (body::measure(e, tmpl.mesh.triangles).stature_m - body::measure(b, tmpl.mesh.triangles).stature_m));
     }
     std::printf("features (%s, %ld bodies, k = 40): R^2 height %.3f, cbrt(weight) %.3f; stature asked 1.55-1.95 m x BMI 20/25/30: "
                 "mean error %.2f cm (worst %.2f); +5 cm edits moved stature by %.2f-%.2f cm (median %.2f)\n",
-                sex, static_cast<long>(s.bodies.rows()), f.r2(0), f.r2(1), 100 * err / n, 100 * worst,
+                sex, static_cast<long>(s_bodies.rows()), f.r2(0), f.r2(1), 100 * err / n, 100 * worst,
                 *std::min_element(moves.begin(), moves.end()), *std::max_element(moves.begin(), moves.end()), median(moves));
   }
 
@@ -249,14 +256,15 @@ int main(int argc, char** argv) {
   {
     t0 = std::chrono::steady_clock::now();
     const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), "subject_id <= 300"), {});
+    const model::BodyMatrix s_bodies = stored_bodies(db, s);
     model::EvaluationOptions eo;
     eo.max_components = 40;
-    const model::Evaluation e = model::evaluate_model(s.bodies, eo);
+    const model::Evaluation e = model::evaluate_model(s_bodies, eo);
     write_file_atomic(out / "evaluation.csv", model::evaluation_csv(e));
     write_png(render::plot_evaluation(e), out / "evaluation.png");
     std::printf("evaluation of %ld bodies (k = 1..40) in %.1f s: compactness k=5 %.3f, k=20 %.3f; generalisation k=5 %.2f mm, k=20 %.2f mm, "
                 "k=40 %.2f mm; specificity k=5 %.2f mm, k=20 %.2f mm -> %s\n",
-                static_cast<long>(s.bodies.rows()), since(t0), e.compactness[4], e.compactness[19], e.generalisation_mm[4],
+                static_cast<long>(s_bodies.rows()), since(t0), e.compactness[4], e.compactness[19], e.generalisation_mm[4],
                 e.generalisation_mm[19], e.generalisation_mm[39], e.specificity_mm[4], e.specificity_mm[19],
                 (out / "evaluation.png").string().c_str());
   }

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/export.h"
+#include "app/member_bodies.h"
 #include "app/model_actions.h"
 #include "app/model_building.h"
 #include "body/measurements.h"
@@ -58,7 +59,7 @@ std::map<std::string, double> assignments(const std::string& s, const char* opti
 
 }  // namespace
 
-void attach_model(CLI::App& app, Context& /*ctx*/) {
+void attach_model(CLI::App& app, Context& ctx) {
   app.require_subcommand(1);
   static std::string path, name, where, features = "height,weight", out, subject, delta, markers, scan, from, to, with,
                                         plot, pose_kind = "unposed", landmarks;
@@ -66,6 +67,8 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
   static std::uint64_t seed = 1;
   static bool json = false, no_refine = false, replace = false;
+  static std::string pca_method = "automatic";
+  static int oversampling = 10, power_iterations = 3;
 
   CLI::App* build = app.add_subcommand("build", "PCA of a selection of bodies, stored in the database");
   build->add_option("DB", path)->required();
@@ -83,7 +86,20 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
                    "Features for the feature map (height, weight, age, or subject columns; '' for none)")
       ->capture_default_str();
   build->add_flag("--replace", replace, "Replace a model of that name");
-  build->callback([variance_option] {
+  build->add_option("--pca", pca_method,
+                    "automatic: exact (the Gram matrix) for up to 2000 bodies that fit 1 GB, else randomized and streamed in "
+                    "blocks; gram: always exact (all bodies in memory); randomized: always streamed")
+      ->check(CLI::IsMember({"automatic", "gram", "exact", "randomized"}))
+      ->capture_default_str();
+  build->add_option("--oversampling", oversampling, "Randomized PCA: directions carried beyond the components")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  build->add_option("--power-iterations", power_iterations, "Randomized PCA: passes over the bodies beyond the first")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
+  build->add_option("--seed", seed, "Randomized PCA: the seed of its random start (the same seed, the same model)")
+      ->capture_default_str();
+  build->callback([variance_option, &ctx] {
     const auto t0 = std::chrono::steady_clock::now();
     // The condition runs through the query engine (read-only, one statement); the fits it
     // chose are then read by id.
@@ -98,14 +114,23 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     spec.pose = pose_kind == "as-fitted" ? app::ModelSpec::Pose::as_fitted : app::ModelSpec::Pose::unposed;
     spec.features = split(features, ',');
     spec.if_exists = replace ? app::ModelSpec::IfExists::replace : app::ModelSpec::IfExists::fail;
+    spec.pca_method = model::parse_pca_method(pca_method);
+    spec.oversampling = oversampling;
+    spec.power_iterations = power_iterations;
+    spec.seed = seed;
+    spec.progress = !ctx.quiet;
     store::Selection sel = store::read_selection(db, ids, spec.features);
-    app::ModelMembers members{sel.template_id, std::move(sel.fit_ids), std::move(sel.bodies), std::move(sel.features)};
+    app::ModelMembers members;
+    members.template_id = sel.template_id;
+    members.fit_ids = std::move(sel.fit_ids);
+    members.features = std::move(sel.features);
     const app::BuiltModel built = app::build_model(db, spec, std::move(members));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "model '" << name << "': " << built.components << " components of " << built.bodies << " bodies ("
               << fixed(100 * built.variance_explained, 1) << " % of the variance), " << spec.pose_description() << ", in " << fixed(s, 2)
               << " s\n";
     if (built.chosen) std::cout << "  " << built.chosen->description() << "\n";
+    std::cout << "  PCA: " << built.method_description << "\n";
     if (built.poses_estimated) std::cout << "  estimated and stored the poses of " << built.poses_estimated << " fits that had none\n";
     for (size_t j = 0; j < built.feature_r2.size(); ++j)
       std::cout << "  feature " << spec.features[j] << ": R^2 " << fixed(built.feature_r2[j], 3) << "\n";
@@ -134,6 +159,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
                                 {"members", m.members.size()},
                                 {"components", m.model.component_count()},
                                 {"pose", app::model_pose_description(m.options_json)},
+                                {"pca", app::model_pca_description(m.options_json)},
                                 {"options", nlohmann::json::parse(m.options_json)},
                                 {"created_at", m.created_at}};
     std::vector<double> sd, cumulative;
@@ -159,6 +185,7 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
     std::cout << "model " << m.name << ": " << m.model.component_count() << " components of " << m.members.size()
               << " bodies (" << m.selection << "), made " << m.created_at << "\n";
     std::cout << "bodies " << app::model_pose_description(m.options_json) << "\n";
+    std::cout << "PCA: " << app::model_pca_description(m.options_json) << "\n";
     TextTable table({"component", "sigma_vertex_rms_mm", "cumulative_variance"});
     for (size_t i = 0; i < sd.size() && i < 10; ++i)
       table.add_row({std::to_string(i + 1), fixed(sd[i], 2), fixed(cumulative[i], 4)});
@@ -313,14 +340,16 @@ void attach_model(CLI::App& app, Context& /*ctx*/) {
   ev->add_option("--plot", plot,
                  "Also draw the three curves against k as PNG (compactness, generalisation mm, specificity mm)");
   ev->callback([] {
-    const store::Connection db = store::open_database(path, false);
+    store::Connection db = store::open_database(path, true);
     const store::StoredModel m = store::load_model(db, name);
-    const store::Selection sel = store::read_selection(db, m.members, {});
+    // The members as the model saw them (unposed when it was built so).
+    app::MemberBodies members(db, m.template_id, m.members, app::options_unposed(m.options_json));
+    members.prepare_poses(db);
     model::EvaluationOptions o;
     o.max_components = max_k;
     o.samples = samples;
     o.seed = seed;
-    const model::Evaluation e = model::evaluate_model(sel.bodies, o);
+    const model::Evaluation e = model::evaluate_model(model::read_all(members), o);
     write_file_atomic(out, model::evaluation_csv(e));
     if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
     std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness "

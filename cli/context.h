@@ -39,6 +39,7 @@ void attach_score(CLI::App& sub, Context& ctx);
 void attach_fit(CLI::App& sub, Context& ctx);
 void attach_db(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);
+void attach_populate(CLI::App& sub, Context& ctx);
 void attach_export(CLI::App& sub, Context& ctx);
 void attach_model(CLI::App& sub, Context& ctx);
 void attach_query(CLI::App& sub, Context& ctx);

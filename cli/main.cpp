@@ -34,6 +34,7 @@ const Command kCommands[] = {
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
     {"db", "The shape database: init, info, check, migrate, merge, schema", attach_db},
     {"import", "Import a manifest of subjects (fitted bodies, or scans to fit) into a database", attach_import},
+    {"populate", "Synthesized people from a model into a database (optionally with the demographics of a CSV)", attach_populate},
     {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
     {"model", "PCA shape models: build, list, show, drop, synthesize, edit, fit-markers, fit-scan, morph, evaluate", attach_model},
     {"query", "SQL over the shape database, with model statements and body functions (a shell on a terminal)", attach_query},

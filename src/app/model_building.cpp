@@ -2,17 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/member_bodies.h"
 #include "common/errors.h"
 #include "common/stopwatch.h"
 #include "common/table.h"
-#include "common/parallel.h"
-#include "common/random.h"
-#include "match/body_pose.h"
 #include "model/evaluation.h"
 #include "model/features.h"
 #include "store/catalogue.h"
 #include "store/models.h"
-#include "store/poses.h"
 
 namespace bodyspace::app {
 
@@ -43,27 +40,40 @@ std::string model_pose_description(const std::string& options_json) {
   return spec.pose_description();
 }
 
+std::string model_pca_description(const std::string& options_json) {
+  try {
+    const nlohmann::json how = nlohmann::json::parse(options_json);
+    if (how.contains("pca") && how["pca"].contains("described")) return how["pca"]["described"].get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return model::describe_pca_method(model::PcaMethod::gram, {});
+}
+
 std::string ComponentChoice::description() const {
   return std::to_string(components) + " components: leave-one-out generalisation " + fixed(error_mm, 2) + " mm, within 1 mm or 5 % of the lowest (" +
          fixed(best_error_mm, 2) + " mm at k = " + std::to_string(best_at) + ")";
 }
 
-ComponentChoice choose_components(const model::BodyMatrix& bodies) {
-  const auto m = bodies.rows();
+ComponentChoice choose_components(const model::BodySource& bodies) {
+  const auto m = bodies.count();
   if (m < 4) throw_usage("a model needs at least 4 bodies to choose its component count, got " + std::to_string(m));
   // Up to 200 bodies, drawn evenly: the leave-one-out evaluation costs m eigen decompositions of m x m.
   constexpr Eigen::Index kMaxEvaluated = 200;
   model::BodyMatrix some;
-  const model::BodyMatrix* use = &bodies;
   if (m > kMaxEvaluated) {
-    some.resize(kMaxEvaluated, bodies.cols());
-    for (Eigen::Index i = 0; i < kMaxEvaluated; ++i) some.row(i) = bodies.row(i * m / kMaxEvaluated);
-    use = &some;
+    some.resize(kMaxEvaluated, bodies.dimension());
+    model::BodyMatrix one;
+    for (Eigen::Index i = 0; i < kMaxEvaluated; ++i) {
+      bodies.read(i * m / kMaxEvaluated, 1, one);
+      some.row(i) = one.row(0);
+    }
+  } else {
+    some = model::read_all(bodies);
   }
   model::EvaluationOptions eo;
-  eo.max_components = static_cast<int>(std::min<Eigen::Index>(use->rows() - 2, 60));
+  eo.max_components = static_cast<int>(std::min<Eigen::Index>(some.rows() - 2, 60));
   eo.samples = 0;
-  const model::Evaluation e = model::evaluate_model(*use, eo);
+  const model::Evaluation e = model::evaluate_model(some, eo);
   ComponentChoice c;
   c.best_error_mm = e.generalisation_mm.front();
   for (size_t i = 0; i < e.k.size(); ++i)
@@ -77,45 +87,6 @@ ComponentChoice choose_components(const model::BodyMatrix& bodies) {
     }
   return c;
 }
-
-namespace {
-// Each member unposed by its pose: the stored one, or one estimated now (and stored, so the
-// next model need not estimate it again). Bodies that are not stored fits are estimated only.
-int unpose_members(store::Connection& writer, ModelMembers& members) {
-  const store::TemplateRecord t = store::load_template(writer, members.template_id);
-  const match::BodyRig& rig = t.require_rig();
-  const auto m = members.bodies.rows();
-  const auto n = static_cast<Eigen::Index>(rig.vertex_count());
-  if (members.bodies.cols() != 3 * n) throw_internal("unpose_members: bodies of another template");
-  std::vector<std::optional<match::BodyPose>> poses(static_cast<size_t>(m));
-  const bool stored = members.fit_ids.size() == static_cast<size_t>(m);
-  if (stored)
-    for (Eigen::Index i = 0; i < m; ++i) poses[static_cast<size_t>(i)] = store::load_fit_pose(writer, members.fit_ids[static_cast<size_t>(i)], rig);
-  std::vector<char> estimated(static_cast<size_t>(m), 0);
-  parallel_for(m, 0, [&](std::int64_t i, int) {
-    auto row = members.bodies.row(i);
-    mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-    auto& pose = poses[static_cast<size_t>(i)];
-    if (!pose) {
-      pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
-      estimated[static_cast<size_t>(i)] = 1;
-    }
-    const mesh::Points rest = match::unpose(rig, body, *pose, t.rest_positions);
-    Eigen::Map<mesh::Points>(row.data(), n, 3) = rest;
-  });
-  int count = 0;
-  for (char e : estimated) count += e;
-  if (stored && count > 0) {
-    store::Transaction tx(writer);
-    for (Eigen::Index i = 0; i < m; ++i)
-      if (estimated[static_cast<size_t>(i)]) {
-        store::save_fit_pose(writer, members.fit_ids[static_cast<size_t>(i)], rig, *poses[static_cast<size_t>(i)]);
-      }
-    tx.commit();
-  }
-  return count;
-}
-}  // namespace
 
 std::string ModelSpec::pca_description() const {
   if (components) return std::to_string(*components) + " components";
@@ -136,16 +107,25 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
   if (exists && spec.if_exists == ModelSpec::IfExists::keep) return out;
   if (exists && spec.if_exists == ModelSpec::IfExists::fail)
     throw_usage("a model named '" + spec.name + "' exists (replace it, or drop it first)");
-  if (members.features.rows() != members.bodies.rows() ||
-      members.features.cols() != static_cast<Eigen::Index>(spec.features.size()))
+  if (members.features.rows() != members.count() || members.features.cols() != static_cast<Eigen::Index>(spec.features.size()))
     throw_internal("build_model: the features do not match the members or the spec");
-  if (spec.pose == ModelSpec::Pose::unposed) out.poses_estimated = unpose_members(writer, members);
+  const bool unposed = spec.pose == ModelSpec::Pose::unposed;
+  MemberBodies bodies = members.payloads.empty()
+                            ? MemberBodies(writer, members.template_id, members.fit_ids, unposed)
+                            : MemberBodies(writer, members.template_id, std::move(members.payloads), std::move(members.raw),
+                                           members.fit_ids, unposed);
+  out.poses_estimated = bodies.prepare_poses(writer);
   model::PcaOptions o;
   if (spec.components) o.components = *spec.components;
   if (spec.variance) o.variance_fraction = *spec.variance;
+  o.method = spec.pca_method;
+  o.oversampling = spec.oversampling;
+  o.power_iterations = spec.power_iterations;
+  o.seed = spec.seed;
+  o.progress = spec.progress;
   // With under 4 bodies there is nothing to leave out: the PCA's own rule (and its errors) apply.
-  if (!spec.components && !spec.variance && members.bodies.rows() >= 4) {
-    out.chosen = choose_components(members.bodies);
+  if (!spec.components && !spec.variance && bodies.count() >= 4) {
+    out.chosen = choose_components(bodies);
     o.components = out.chosen->components;
   }
   store::StoredModel m;
@@ -159,11 +139,22 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
     how["components_chosen_by"] = out.chosen->description();
     m.options_json = how.dump();
   }
-  out.bodies = members.bodies.rows();
-  Eigen::MatrixXd weights;
-  m.model = model::build_model_in_place(members.bodies, o, &weights);
-  members.bodies = model::BodyMatrix();  // the centred copy is no longer needed
-  if (!spec.features.empty()) m.features = model::fit_feature_map(weights, members.features, spec.features);
+  out.bodies = bodies.count();
+  model::PcaResult pca = model::principal_components(bodies, o, true);
+  out.method = pca.method;
+  out.method_description = model::describe_pca_method(pca.method, o);
+  {
+    nlohmann::json how = nlohmann::json::parse(m.options_json);
+    how["pca"] = {{"method", model::pca_method_name(pca.method)}, {"described", out.method_description}};
+    if (pca.method == model::PcaMethod::randomized) {
+      how["pca"]["oversampling"] = o.oversampling;
+      how["pca"]["power_iterations"] = o.power_iterations;
+      how["pca"]["seed"] = o.seed;
+    }
+    m.options_json = how.dump();
+  }
+  m.model = std::move(pca.model);
+  if (!spec.features.empty()) m.features = model::fit_feature_map(pca.training_weights, members.features, spec.features);
   {
     store::Transaction tx(writer);
     store::Statement del = writer.prepare("DELETE FROM models WHERE name = ?");

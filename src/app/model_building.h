@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "model/body_source.h"
+#include "model/pca.h"
 #include "model/shape_model.h"
 #include "store/sqlite.h"
 
@@ -27,9 +29,16 @@ struct ModelSpec {
   Pose pose = Pose::unposed;
   enum class IfExists { fail, replace, keep };
   IfExists if_exists = IfExists::fail;
+  /// How the PCA runs (model::PcaOptions: the method, the randomized method's oversampling,
+  /// power iterations and seed); its component count comes from `components` / `variance`.
+  model::PcaMethod pca_method = model::PcaMethod::automatic;
+  int oversampling = 10, power_iterations = 3;
+  std::uint64_t seed = 1;
+  bool progress = false;  ///< show the passes over the bodies on a terminal
 
   /// {"components": k | "variance": f, "features": [...], "pose": "unposed" | "as fitted"}: what
-  /// models.options records (with "components_chosen_by" when the count came from the rule below).
+  /// models.options records (with "components_chosen_by" when the count came from the rule below,
+  /// and "pca": the method that ran, with its settings).
   std::string options_json() const;
   /// "12 components", "the fewest components that keep 95.0 % of the variance", or the
   /// generalisation rule's description.
@@ -38,13 +47,16 @@ struct ModelSpec {
   std::string pose_description() const;
 };
 
-/// The members: bodies of one template, rows of `bodies`, and their feature values (one
-/// column a feature of the spec, in its order).
+/// The members: bodies of one template and their feature values (one column a feature of the
+/// spec, in its order). Stored fits are read by id, block by block, as the PCA needs them; a
+/// query's mesh values are held as their payloads (app/member_bodies.h).
 struct ModelMembers {
   std::int64_t template_id = 0;
-  std::vector<std::int64_t> fit_ids;  ///< empty when the bodies are not stored fits
-  model::BodyMatrix bodies;           ///< consumed: the PCA centres it in place
+  std::vector<std::int64_t> fit_ids;  ///< one a member; empty when the bodies are not stored fits
+  std::vector<std::string> payloads;  ///< empty: the bodies are the fits of fit_ids
+  std::vector<char> raw;              ///< per payload: raw float64 positions rather than the codec's bytes
   Eigen::MatrixXd features;
+  Eigen::Index count() const { return static_cast<Eigen::Index>(payloads.empty() ? fit_ids.size() : payloads.size()); }
 };
 
 /// The default component count when neither a count nor a variance share is asked for: the
@@ -59,7 +71,7 @@ struct ComponentChoice {
   int best_at = 0;
   std::string description() const;
 };
-ComponentChoice choose_components(const model::BodyMatrix& bodies);
+ComponentChoice choose_components(const model::BodySource& bodies);
 
 struct BuiltModel {
   bool stored = false;  ///< false: a model of that name existed and IfExists::keep kept it
@@ -68,6 +80,8 @@ struct BuiltModel {
   double variance_explained = 0;   ///< share of the total variance the components keep
   std::vector<double> feature_r2;  ///< per feature
   std::optional<ComponentChoice> chosen;  ///< when the component count came from the rule
+  model::PcaMethod method = model::PcaMethod::gram;  ///< the PCA method that ran
+  std::string method_description;  ///< model::describe_pca_method of it
   int poses_estimated = 0;         ///< members whose pose was estimated now (none was stored)
   double seconds = 0;
 };
@@ -83,6 +97,9 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
 bool options_unposed(const std::string& options_json);
 /// The same in words (ModelSpec::pose_description).
 std::string model_pose_description(const std::string& options_json);
+/// The PCA method a model's recorded options name, in words ("exact (Gram)" for models made
+/// before the choice was recorded).
+std::string model_pca_description(const std::string& options_json);
 
 /// Whether a model of that name is stored.
 bool model_exists(const store::Connection& db, const std::string& name);

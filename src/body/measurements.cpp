@@ -1,6 +1,7 @@
 #include "body/measurements.h"
 
 #include "mesh/geometry.h"
+#include "mesh/topology.h"
 
 namespace bodyspace::body {
 
@@ -10,10 +11,14 @@ double mosteller_weight_kg(double surface_area_m2, double stature_m) {
 }
 
 Measurements measure(const mesh::Points& positions, const mesh::Triangles& triangles) {
+  return measure(positions, triangles, mesh::boundary_loops(triangles, static_cast<int>(positions.rows())));
+}
+
+Measurements measure(const mesh::Points& positions, const mesh::Triangles& triangles, const std::vector<std::vector<int>>& boundary) {
   Measurements m;
   m.stature_m = mesh::bounding_box(positions).extent()(1);
   m.surface_area_m2 = mesh::surface_area(positions, triangles);
-  m.volume_m3 = mesh::enclosed_volume(positions, triangles);
+  m.volume_m3 = mesh::enclosed_volume(positions, triangles, boundary);
   m.mosteller_weight_kg = mosteller_weight_kg(m.surface_area_m2, m.stature_m);
   return m;
 }

@@ -115,7 +115,10 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
   const mesh::Points y = (body.rowwise() - pose.translation.transpose()) * pose.rotation;
   mesh::Points rest = y;
   const int n = rig.vertex_count();
-  for (int round = 0; round < kFixedPointRounds; ++round) {
+  // A body in the rest pose (a synthesized person) needs no skinning inverted: every joint's
+  // motion is the identity.
+  const bool at_rest = std::all_of(pose.joints.begin(), pose.joints.end(), [](const Eigen::Vector3d& a) { return a.isZero(0); });
+  for (int round = 0; round < (at_rest ? 0 : kFixedPointRounds); ++round) {
     const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_centres(rig, rest), pose.joints);
     for (int v = 0; v < n; ++v) {
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();

@@ -33,10 +33,23 @@ struct ShapeModel {
   Eigen::VectorXd project(const mesh::Points& body) const;
 };
 
+/// How the components are found. gram: exact, from the m x m Gram matrix of all the bodies
+/// held at once (m x 3n doubles: 3.2 GB for 10,000 bodies). randomized: a randomized block
+/// subspace iteration (Halko, Martinsson & Tropp 2011) over blocks of bodies read from a
+/// model::BodySource, holding 3n x (k + oversampling) numbers and one block.
+/// automatic: gram while the bodies fit kGramBytes and m <= kGramMaxBodies, else randomized.
+enum class PcaMethod { automatic, gram, randomized };
+
 struct PcaOptions {
   int components = 0;              ///< k; 0: by variance_fraction
   double variance_fraction = 0.95; ///< when components == 0: the fewest that keep this much
   int threads = 0;
+  PcaMethod method = PcaMethod::automatic;
+  // The randomized method's settings (see model/randomized_pca.h).
+  int oversampling = 10;           ///< directions beyond k carried through the iteration
+  int power_iterations = 3;        ///< passes over the bodies beyond the first
+  std::uint64_t seed = 1;          ///< of the random start: the same seed, the same model
+  bool progress = false;           ///< show the passes on a terminal
 };
 
 /// The model of the rows of `bodies`.

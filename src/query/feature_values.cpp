@@ -4,7 +4,10 @@
 
 #include "common/errors.h"
 #include "model/features.h"
+#include "query/body_context.h"
+#include "query/functions.h"
 #include "query/parser.h"
+#include "store/database.h"
 
 namespace bodyspace::query {
 namespace {
@@ -112,6 +115,45 @@ FeatureChange features_changed(const store::Connection& db, const store::StoredM
     }
   };
   return {evaluate(false), evaluate(true)};
+}
+
+Eigen::MatrixXd features_of_people(const std::filesystem::path& database, const store::StoredModel& m, const app::People& people) {
+  if (!m.features)
+    throw_usage("model '" + m.name + "' has no features to condition on (build it with features, e.g. height_m, cbrt(weight_kg))");
+  const model::FeatureMap& f = *m.features;
+  const store::Connection db = store::open_database(database, false);
+  BodyContext context(db);
+  register_functions(db.handle(), context);
+  // The columns are names of letters, digits and '_' (read_people_csv), the values are bound.
+  std::string sql = select_features(f) + " FROM (SELECT ";
+  for (std::size_t c = 0; c < people.columns.size(); ++c) sql += (c ? ", ?" : "?") + std::to_string(c + 1) + " AS " + people.columns[c];
+  sql += ")";
+  std::optional<store::Statement> st;
+  try {
+    st.emplace(db.prepare(sql));
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::database) throw;
+    throw_usage(people.path.string() + ": model '" + m.name + "' has the features " + feature_list(f) +
+                "; the file's columns cannot give them (" + e.what() + ")");
+  }
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(people.rows.size()), static_cast<Eigen::Index>(f.names.size()));
+  for (std::size_t r = 0; r < people.rows.size(); ++r) {
+    const app::People::Row& p = people.rows[r];
+    st->reset();
+    for (std::size_t c = 0; c < p.fields.size(); ++c) {
+      const auto v = app::number_field(p.fields[c]);
+      if (v) st->bind(static_cast<int>(c + 1), *v);
+      else st->bind(static_cast<int>(c + 1), p.fields[c]);
+    }
+    if (!st->step()) throw_internal("features_of_people: no row");
+    for (std::size_t j = 0; j < f.names.size(); ++j) {
+      if (st->is_null(static_cast<int>(j)))
+        throw_input(people.path.string() + ":" + std::to_string(p.line) + ": the feature " + model::feature_expression(f.names[j]) +
+                    " of model '" + m.name + "' is NULL here");
+      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j)) = st->real(static_cast<int>(j));
+    }
+  }
+  return out;
 }
 
 }  // namespace bodyspace::query

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "app/populate.h"
 #include "store/models.h"
 
 namespace bodyspace::query {
@@ -23,5 +24,11 @@ struct FeatureChange {
 };
 FeatureChange features_changed(const store::Connection& db, const store::StoredModel& m, const std::string& subject,
                                const std::map<std::string, double>& changes, const std::string& function);
+
+/// The model's features at each person of a CSV (populate's conditioning), evaluated by
+/// SQLite with the query functions (cbrt, ...) on a read-only connection to `database`.
+/// \throw Error(usage) naming the file when its columns cannot give a feature; Error(input)
+/// naming the file and line where a feature is NULL.
+Eigen::MatrixXd features_of_people(const std::filesystem::path& database, const store::StoredModel& m, const app::People& people);
 
 }  // namespace bodyspace::query

@@ -4,6 +4,7 @@
 
 #include "app/model_building.h"
 #include "model/features.h"
+#include "model/pca.h"
 #include "model/shape_model.h"
 #include "query/session_impl.h"
 #include "store/body_rows.h"
@@ -20,11 +21,24 @@ app::ModelSpec spec_of(const CreateModel& c) {
   spec.components = c.components;
   spec.variance = c.variance;
   spec.pose = c.unposed ? app::ModelSpec::Pose::unposed : app::ModelSpec::Pose::as_fitted;
+  spec.pca_method = c.pca_method;
+  spec.oversampling = c.oversampling;
+  spec.power_iterations = c.power_iterations;
+  spec.seed = c.seed;
   for (const auto& f : c.features) spec.features.push_back(f.text);
   spec.if_exists = c.or_replace      ? app::ModelSpec::IfExists::replace
                    : c.if_not_exists ? app::ModelSpec::IfExists::keep
                                      : app::ModelSpec::IfExists::fail;
   return spec;
+}
+
+model::PcaOptions pca_options_of(const CreateModel& c) {
+  model::PcaOptions o;
+  o.method = c.pca_method;
+  o.oversampling = c.oversampling;
+  o.power_iterations = c.power_iterations;
+  o.seed = c.seed;
+  return o;
 }
 
 }  // namespace
@@ -70,7 +84,8 @@ class CreateModelPlan : public SessionPlan {
       rows.push_back("unpose each body to the template's rest pose (its stored pose, or one estimated now by the articulated solver)");
     else
       rows.push_back("bodies as fitted (poses left in)");
-    rows.push_back("PCA of their bodies: " + spec.pca_description() + " (Gram matrix by BLAS, eigenpairs by Spectra)");
+    rows.push_back("PCA of their bodies: " + spec.pca_description() + "; " +
+                   model::describe_pca_method(spec.pca_method, pca_options_of(c_)));
     if (!c_.features.empty()) {
       std::string list;
       for (const auto& f : c_.features) list += (list.empty() ? "" : ", ") + f.text;
@@ -180,15 +195,14 @@ void Session::Impl::create_model(const CreateModel& c, const Source& src, std::s
   if (meshes.size() < 2)
     throw_at(src, c.select.source_begin(),
              "CREATE MODEL: the query gives " + std::to_string(meshes.size()) + " bodies; a model needs at least 2");
-  std::vector<store::BodyBytes> rows;
-  rows.reserve(meshes.size());
-  for (std::size_t i = 0; i < meshes.size(); ++i) rows.push_back({mesh_payload(meshes[i]), raw[i] != 0});
-  store::decode_bodies(context.codec(input.template_id), rows, input.bodies,
-                       [](std::size_t i) { return "CREATE MODEL: the mesh of row " + std::to_string(i + 1); });
-  rows.clear();
+  // The bodies are held as their payloads (the codec's 20-odd KB, not 320 KB of coordinates)
+  // and decoded block by block as the PCA reads them.
+  input.payloads.reserve(meshes.size());
+  for (const std::string& mesh : meshes) input.payloads.emplace_back(mesh_payload(mesh));
+  input.raw = std::move(raw);
   meshes.clear();
   meshes.shrink_to_fit();
-  const auto count = input.bodies.rows();
+  const auto count = input.count();
   input.features = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       features.data(), count, f);
   app::BuiltModel built;

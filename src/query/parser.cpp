@@ -255,8 +255,24 @@ class Parser {
           const std::string v = name("'unposed' or 'as fitted'");
           if (v != "unposed" && v != "as fitted") throw_at(src_, value_at, "pose is 'unposed' or 'as fitted', not '" + v + "'");
           c.unposed = v == "unposed";
+        } else if (option == "pca") {
+          const std::size_t value_at = here();
+          const std::string v = name("'gram', 'randomized' or 'automatic'");
+          if (v != "gram" && v != "randomized" && v != "automatic")
+            throw_at(src_, value_at, "pca is 'gram', 'randomized' or 'automatic', not '" + v + "'");
+          c.pca_method = v == "gram" ? model::PcaMethod::gram : v == "randomized" ? model::PcaMethod::randomized : model::PcaMethod::automatic;
+        } else if (option == "oversampling" || option == "power_iterations") {
+          const double v = number(option.c_str());
+          if (v != std::floor(v) || v < 0 || v > 1000) throw_at(src_, at, option + " must be a whole number from 0 to 1000");
+          (option == "oversampling" ? c.oversampling : c.power_iterations) = static_cast<int>(v);
+        } else if (option == "seed") {
+          const double v = number("seed");
+          if (v != std::floor(v) || v < 0 || v > 9007199254740992.0) throw_at(src_, at, "seed must be a whole number from 0 to 2^53");
+          c.seed = static_cast<std::uint64_t>(v);
         } else {
-          throw_at(src_, at, "unknown option '" + option + "' (CREATE MODEL takes components, variance, features, pose)");
+          throw_at(src_, at,
+                   "unknown option '" + option +
+                       "' (CREATE MODEL takes components, variance, features, pose, pca, oversampling, power_iterations, seed)");
         }
         if (!at_symbol(",")) break;
         ++i_;

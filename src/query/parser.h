@@ -4,10 +4,12 @@
 // (`_named_args('name', value, ...)`), and keeps a map back to the source so that SQLite's
 // error offsets point at the user's text.
 #pragma once
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "model/shape_model.h"
 #include "query/lexer.h"
 
 namespace bodyspace::query {
@@ -40,6 +42,10 @@ struct CreateModel {
   std::optional<int> components;
   std::optional<double> variance;
   bool unposed = true;  ///< OPTIONS (pose = 'as fitted') keeps the bodies as fitted
+  /// OPTIONS (pca = 'gram' | 'randomized' | 'automatic', oversampling = p, power_iterations = q, seed = s)
+  model::PcaMethod pca_method = model::PcaMethod::automatic;
+  int oversampling = 10, power_iterations = 3;
+  std::uint64_t seed = 1;
   struct Feature {
     std::string text;  ///< as written (the feature's name in the model)
     SqlText sql;

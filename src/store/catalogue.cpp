@@ -176,7 +176,10 @@ std::int64_t insert_scan(Connection& db, const ScanRecord& s) {
 
 std::int64_t insert_fit(Connection& db, const FitRecord& f, const BodyCodec& codec, const mesh::Points& positions,
                         const CodecOptions& options) {
-  const EncodedBody e = codec.encode(positions, options);
+  return insert_encoded_fit(db, f, codec.encode(positions, options));
+}
+
+std::int64_t insert_encoded_fit(Connection& db, const FitRecord& f, const EncodedBody& e) {
   Statement st = db.prepare(
       "INSERT INTO fits (subject_id, template_id, scan_id, positions, codec, quantization_bits, max_error_m, method, metrics) "
       "VALUES (?, ?, ?, ?, 'bsd1-template', ?, ?, ?, ?)");

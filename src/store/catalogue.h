@@ -78,6 +78,8 @@ std::int64_t insert_scan(Connection& db, const ScanRecord& s);
 /// Encodes `positions` with the template's codec and inserts the fit. Returns its id.
 std::int64_t insert_fit(Connection& db, const FitRecord& f, const BodyCodec& codec, const mesh::Points& positions,
                         const CodecOptions& options = {});
+/// The same for a body encoded already (by the template's codec; encoding on many cores).
+std::int64_t insert_encoded_fit(Connection& db, const FitRecord& f, const EncodedBody& encoded);
 
 /// A body of the template as a mesh: these positions with its triangles and UVs.
 mesh::Mesh template_mesh(const TemplateRecord& t, mesh::Points positions);

@@ -25,7 +25,7 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
                          const std::vector<std::string>& features) {
   if (fit_ids.empty()) throw_usage("the selection holds no bodies");
   // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
-  std::string sql = "SELECT f.id, s.external_id, f.template_id, f.positions";
+  std::string sql = "SELECT f.id, s.external_id, f.template_id";
   for (const auto& name : features) sql += ", " + feature_sql(db, model::feature_column(name), "s");
   sql += " FROM json_each(?) j JOIN fits f ON f.id = j.value JOIN subjects s ON s.id = f.subject_id ORDER BY j.key";
   Statement st = db.prepare(sql);
@@ -33,10 +33,6 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   Selection out;
   std::vector<Eigen::RowVectorXd> feats;
   std::vector<std::string> missing;
-  // The blobs are copied out here (SQLite is single-threaded on one connection), then
-  // decoded on every core straight into their rows (the codec is const and keeps no scratch).
-  std::vector<std::string> blobs;
-  CodecCache codecs(db);
   while (st.step()) {
     const std::int64_t fit = st.int64(0), tmpl = st.int64(2);
     if (out.fit_ids.empty())
@@ -45,10 +41,9 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
       throw_usage("the selection spans several templates; choose bodies of one");
     out.fit_ids.push_back(fit);
     out.subjects.push_back(st.text(1));
-    blobs.emplace_back(st.blob(3));
     Eigen::RowVectorXd f(static_cast<Eigen::Index>(features.size()));
     for (size_t j = 0; j < features.size(); ++j) {
-      const int col = 4 + static_cast<int>(j);
+      const int col = 3 + static_cast<int>(j);
       if (st.is_null(col)) {
         missing.push_back(st.text(1) + " (" + features[j] + ")");
         f(static_cast<Eigen::Index>(j)) = 0;
@@ -73,10 +68,6 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   // pointer (undefined behaviour, found by UBSan).
   if (!features.empty())
     for (Eigen::Index i = 0; i < rows; ++i) out.features.row(i) = feats[static_cast<size_t>(i)];
-  std::vector<BodyBytes> bytes(blobs.size());
-  for (size_t i = 0; i < blobs.size(); ++i) bytes[i].bytes = blobs[i];
-  decode_bodies(codecs.codec(out.template_id), bytes, out.bodies,
-                [&](std::size_t i) { return db.path().string() + ": fit " + std::to_string(out.fit_ids[i]); });
   return out;
 }
 

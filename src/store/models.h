@@ -18,17 +18,18 @@ namespace bodyspace::store {
 /// \throw Error(usage) for any other name.
 std::string feature_sql(const Connection& db, const std::string& column, const std::string& alias);
 
-/// The bodies a selection names, read into one matrix, with their subjects' features.
+/// The fits a selection names, with their subjects' features.
 struct Selection {
   std::vector<std::int64_t> fit_ids;
   std::vector<std::string> subjects;
   std::int64_t template_id = 0;
-  model::BodyMatrix bodies;  ///< rows in fit_ids order
   Eigen::MatrixXd features;  ///< rows x features (values as feature_value gives them)
 };
 
-/// Reads these fits, in this order, and the named features of each subject (bound as data:
-/// choosing the fits by a condition is the query engine's work, query/selection.h).
+/// Checks that these fits exist and share a template, and reads the named features of each
+/// subject, in this order. The bodies themselves are read in blocks as a model needs them
+/// (app/member_bodies.h). The ids are bound as data: choosing the fits by a condition is the
+/// query engine's work (query/selection.h).
 /// \throw Error(usage) when the selection is empty, spans several templates, or a feature is
 /// missing for some rows (they are named); Error(database) for ids that are not there.
 Selection read_selection(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::vector<std::string>& features);

@@ -30,6 +30,14 @@ void save_fit_pose(Connection& db, std::int64_t fit_id, const match::BodyRig& ri
   }
 }
 
+void save_rest_pose(Connection& db, std::int64_t fit_id) {
+  Statement st = db.prepare(
+      "INSERT OR REPLACE INTO fit_poses (fit_id, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
+      "max_angle_deg, residual_m) VALUES (?, 0, 0, 0, 0, 0, 0, 0, 0)");
+  st.bind(1, fit_id);
+  st.run("storing the pose of fit " + std::to_string(fit_id));
+}
+
 std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig) {
   Statement st = db.prepare(
       "SELECT rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, residual_m FROM fit_poses WHERE fit_id = ?");

@@ -12,6 +12,10 @@ namespace bodyspace::store {
 /// Stores (replaces) the pose of a fit. \throw Error(database) when the fit is not there.
 void save_fit_pose(Connection& db, std::int64_t fit_id, const match::BodyRig& rig, const match::BodyPose& pose);
 
+/// Stores the rest pose for a fit that stands in it (a body synthesized from a model of unposed
+/// bodies): the placement row alone, with no joint rows, since a joint with no row is unturned.
+void save_rest_pose(Connection& db, std::int64_t fit_id);
+
 /// The fit's pose, or nothing when none is stored.
 /// \throw Error(database) naming the fit when a stored joint is not the rig's.
 std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig);

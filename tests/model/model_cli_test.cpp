@@ -43,7 +43,13 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   CHECK(women.code == 0);
   CHECK(test::run_cli("model drop " + db + " women").code == 0);
   CHECK_THAT(test::run_cli("model list " + db).output, Contains("all"));
-  CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("sigma_vertex_rms_mm"));
+  CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("sigma_vertex_rms_mm") && Contains("PCA: exact"));
+  // The randomized, streamed PCA when asked for; build and show say so.
+  const auto streamed = test::run_cli("model build " + db + " streamed -k 4 --pca randomized --power-iterations 4 --seed 3");
+  CHECK(streamed.code == 0);
+  CHECK_THAT(streamed.output, Contains("PCA: randomized block subspace iteration") && Contains("4 power iterations, seed 3"));
+  CHECK_THAT(test::run_cli("model show " + db + " streamed --json").output, Contains("\"pca\": \"randomized"));
+  CHECK(test::run_cli("model build " + db + " bad --pca svd").code != 0);
   const auto synth = test::run_cli("model synthesize " + db + " all -n 3 --seed 2 --out " + (dir / "syn").string());
   CHECK(synth.code == 0);
   CHECK(mesh::read_mesh(dir / "syn" / "synth_0003.ply").vertex_count() == 13380);

@@ -1,0 +1,134 @@
+#include "model/randomized_pca.h"
+
+#include <cmath>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
+#include "common/errors.h"
+#include "common/progress.h"
+#include "common/random.h"
+
+extern "C" {
+void dgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
+}
+
+namespace bodyspace::model {
+namespace {
+
+// A block's bytes: large enough that each GEMM runs near BLAS's peak, small enough that the
+// block is a small share of what the method holds (64 MB: 200 bodies of 13,380 vertices).
+constexpr std::size_t kBlockBytes = std::size_t{64} << 20;
+
+// An orthonormal basis of W's columns (thin Householder QR; W has full column rank in practice,
+// and a rank-deficient W still gives orthonormal columns spanning it).
+Eigen::MatrixXd orthonormal(const Eigen::MatrixXd& w) {
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(w);
+  return qr.householderQ() * Eigen::MatrixXd::Identity(w.rows(), w.cols());
+}
+
+// For one block X' (b x d, row-major, shifted): Z = X' Q (b x l) and W += X'^T Z. A row-major
+// b x d block is, in memory, the column-major d x b matrix A = X'^T that BLAS takes.
+void accumulate(const BodyMatrix& x, const Eigen::MatrixXd& q, Eigen::MatrixXd& z, Eigen::MatrixXd& w) {
+  const int b = static_cast<int>(x.rows()), d = static_cast<int>(x.cols()), l = static_cast<int>(q.cols());
+  z.resize(b, l);
+  const double one = 1, zero = 0;
+  dgemm_("T", "N", &b, &l, &d, &one, x.data(), &d, q.data(), &d, &zero, z.data(), &b);
+  dgemm_("N", "N", &d, &l, &b, &one, x.data(), &d, z.data(), &b, &one, w.data(), &d);
+}
+
+}  // namespace
+
+ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
+  const Eigen::Index m = bodies.count(), d = bodies.dimension();
+  if (m < 2) throw_usage("a shape model needs at least 2 bodies, got " + std::to_string(m));
+  if (d % 3 != 0 || d == 0) throw_usage("bodies must be 3n coordinates");
+  const int k = o.components;
+  if (k < 1 || k > m - 1)
+    throw_usage(std::to_string(k) + " components asked of " + std::to_string(m) + " bodies: the randomized PCA needs 1 to " +
+                std::to_string(m - 1));
+  if (o.oversampling < 0) throw_usage("the oversampling must be 0 or more");
+  if (o.power_iterations < 0) throw_usage("the power iterations must be 0 or more");
+  const Eigen::Index l = std::min<Eigen::Index>({k + o.oversampling, m, d});
+
+  Eigen::MatrixXd q(d, l);
+  {
+    Random random(o.seed);
+    for (Eigen::Index c = 0; c < l; ++c)
+      for (Eigen::Index r = 0; r < d; ++r) q(r, c) = random.normal();
+  }
+  q = orthonormal(q);
+
+  const Eigen::Index block_rows = block_rows_for(bodies, kBlockBytes);
+  const Eigen::Index blocks = (m + block_rows - 1) / block_rows;
+  const int passes = o.power_iterations + 1;
+  Progress progress("PCA (randomized, " + std::to_string(passes) + " passes)", static_cast<long>(passes * blocks), o.progress);
+
+  Eigen::RowVectorXd shift;                      // the first block's mean
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(d);  // of the shifted bodies
+  double squares = 0;                            // their squared norms
+  Eigen::VectorXd delta;                         // mean - shift
+  Eigen::MatrixXd w(d, l), z, y;                 // y: the last pass's X' Q, for the weights
+  const bool want_weights = training_weights != nullptr;
+  ShapeModel model;
+  model.training_count = static_cast<int>(m);
+  BodyMatrix block;
+  for (int pass = 0; pass < passes; ++pass) {
+    const bool first_pass = pass == 0, last_pass = pass == passes - 1;
+    if (last_pass && want_weights) y.resize(m, l);
+    w.setZero();
+    for (Eigen::Index first = 0; first < m; first += block_rows) {
+      const Eigen::Index rows = std::min(block_rows, m - first);
+      bodies.read(first, rows, block);
+      if (block.rows() != rows || block.cols() != d) throw_internal("randomized_model: a source read the wrong shape");
+      if (first_pass) {
+        for (Eigen::Index r = 0; r < rows; ++r)
+          if (!block.row(r).allFinite())
+            throw_usage("body " + std::to_string(first + r + 1) + " of " + std::to_string(m) + " has a coordinate that is not a finite number");
+        if (first == 0) shift = block.colwise().mean();
+      }
+      block.rowwise() -= shift;
+      if (first_pass) {
+        sum += block.colwise().sum().transpose();
+        squares += block.squaredNorm();
+      }
+      accumulate(block, q, z, w);
+      if (last_pass && want_weights) y.middleRows(first, rows) = z;
+      progress.tick();
+    }
+    if (first_pass) {
+      delta = sum / static_cast<double>(m);
+      model.mean = shift.transpose() + delta;
+      model.total_variance = (squares - static_cast<double>(m) * delta.squaredNorm()) / static_cast<double>(m - 1);
+    }
+    // The centring: Xc^T Xc Q = X'^T X' Q - m delta (delta^T Q).
+    const Eigen::RowVectorXd delta_q = delta.transpose() * q;
+    w.noalias() -= static_cast<double>(m) * delta * delta_q;
+    if (!last_pass) {
+      q = orthonormal(w);
+      continue;
+    }
+    // Rayleigh-Ritz in span(Q): H = Q^T C Q.
+    Eigen::MatrixXd h = q.transpose() * w;
+    h = (0.5 * (h + h.transpose())).eval();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(h);
+    const Eigen::VectorXd lambda = es.eigenvalues().reverse().head(k);
+    const Eigen::MatrixXd v = es.eigenvectors().rowwise().reverse().leftCols(k);
+    const double floor = 1e-18 * std::max(1.0, model.total_variance * static_cast<double>(m - 1));
+    for (int i = 0; i < k; ++i)
+      if (!(lambda(i) > floor))
+        throw_usage("the bodies span only " + std::to_string(i) + " directions: " + std::to_string(k) + " components are too many");
+    model.components = q * v;
+    model.variances = lambda / static_cast<double>(m - 1);
+    if (want_weights) {
+      y.rowwise() -= delta_q;
+      *training_weights = y * v;
+    }
+  }
+  progress.finish();
+  return model;
+}
+
+}  // namespace bodyspace::model
