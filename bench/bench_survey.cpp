@@ -28,6 +28,7 @@ struct Run {
 
 // Runs `bodyspace ARGS...` (the binary beside this one) with output to `log`.
 Run run(const std::filesystem::path& program, const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::fflush(stdout);  // or the child's copy of the buffer prints it again
   const auto t0 = steady_clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {

@@ -1,11 +1,13 @@
 #include "model/randomized_pca.h"
 
 #include <cmath>
+#include <future>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/progress.h"
 #include "common/random.h"
@@ -74,14 +76,26 @@ ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& o, Eigen
   const bool want_weights = training_weights != nullptr;
   ShapeModel model;
   model.training_count = static_cast<int>(m);
-  BodyMatrix block;
+  // The next block is read (decoded, on every core) while this one is multiplied: decoding is
+  // most of a pass, and BLAS on one thread leaves the cores to it (measured on 2 cores, 9000
+  // stored bodies, k = 50: 33.7 s with the two in turn and OpenBLAS's threads spinning
+  // between its calls, 25.6 s overlapped).
+  const ScopedBlasThreads one_blas_thread(1);
+  BodyMatrix block, next;
+  std::future<void> reading;
+  auto start_reading = [&](Eigen::Index first) {
+    if (first < m) reading = std::async(std::launch::async, [&bodies, &next, first, block_rows, m] { bodies.read(first, std::min(block_rows, m - first), next); });
+  };
   for (int pass = 0; pass < passes; ++pass) {
     const bool first_pass = pass == 0, last_pass = pass == passes - 1;
     if (last_pass && want_weights) y.resize(m, l);
     w.setZero();
+    start_reading(0);
     for (Eigen::Index first = 0; first < m; first += block_rows) {
       const Eigen::Index rows = std::min(block_rows, m - first);
-      bodies.read(first, rows, block);
+      reading.get();
+      std::swap(block, next);
+      start_reading(first + block_rows);
       if (block.rows() != rows || block.cols() != d) throw_internal("randomized_model: a source read the wrong shape");
       if (first_pass) {
         for (Eigen::Index r = 0; r < rows; ++r)

@@ -55,20 +55,32 @@ void check_draco_header(std::string_view draco, Eigen::Index points, const std::
     corrupt(what, "the Draco buffer declares " + std::to_string(declared) + " points, the template has " + std::to_string(points));
 }
 
-// Rounded mean of the already-visited neighbours' grid values (0 when none).
-inline void predict(const std::vector<std::int32_t>& q, const int* parents, int count, std::int32_t pred[3]) {
+// floor(a / b) for b > 0 and |a| < 2^52, without a 64-bit integer division (a third of the
+// decode's own time went to three of them a vertex): the truncated double estimate a * (1 / b)
+// is off by at most one, and one integer step either way makes it exact, so the result is the
+// same as the division's, which the stored format depends on.
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b, double inverse_b) {
+  auto q = static_cast<std::int64_t>(static_cast<double>(a) * inverse_b);  // truncated: floor or one above
+  if (q * b > a) --q;
+  else if ((q + 1) * b <= a) ++q;
+  return q;
+}
+
+// Rounded mean of the already-visited neighbours' grid values (0 when none). `inverse[c]` is
+// 1 / (2c). The sums stay far inside floor_div's range: a body's grid values are a few
+// thousand steps, and decode refuses any outside int32.
+inline void predict(const std::int32_t* q, const int* parents, int count, const double* inverse, std::int32_t pred[3]) {
   if (count == 0) {
     pred[0] = pred[1] = pred[2] = 0;
     return;
   }
   std::int64_t s[3] = {0, 0, 0};
-  for (int k = 0; k < count; ++k)
-    for (int c = 0; c < 3; ++c) s[c] += q[3 * static_cast<size_t>(parents[k]) + static_cast<size_t>(c)];
-  for (int c = 0; c < 3; ++c) {
-    // Floor division, the same on both sides for negative sums.
-    const std::int64_t twice = 2 * s[c] + count;
-    pred[c] = static_cast<std::int32_t>(twice >= 0 ? twice / (2 * count) : -((-twice + 2 * count - 1) / (2 * count)));
+  for (int k = 0; k < count; ++k) {
+    const std::int32_t* p = q + 3 * static_cast<std::ptrdiff_t>(parents[k]);
+    s[0] += p[0], s[1] += p[1], s[2] += p[2];
   }
+  // Floor division, the same on both sides for negative sums.
+  for (int c = 0; c < 3; ++c) pred[c] = static_cast<std::int32_t>(floor_div(2 * s[c] + count, 2 * count, inverse[count]));
 }
 }  // namespace
 
@@ -108,6 +120,10 @@ BodyCodec::BodyCodec(const mesh::Points& reference, const mesh::Triangles& trian
     }
     parent_offsets_.push_back(static_cast<int>(parents_.size()));
   }
+  int most = 0;
+  for (size_t k = 0; k + 1 < parent_offsets_.size(); ++k) most = std::max(most, parent_offsets_[k + 1] - parent_offsets_[k]);
+  inverse_twice_.assign(static_cast<size_t>(most) + 1, 0.0);
+  for (int c = 1; c <= most; ++c) inverse_twice_[static_cast<size_t>(c)] = 1.0 / (2.0 * c);
 }
 
 EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions& o) const {
@@ -136,7 +152,7 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
   std::vector<std::int32_t> residual(static_cast<size_t>(3 * n));
   for (size_t k = 0; k < order_.size(); ++k) {
     std::int32_t pred[3];
-    predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
+    predict(q.data(), parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], inverse_twice_.data(), pred);
     const int v = order_[k];
     for (int c = 0; c < 3; ++c) residual[3 * k + c] = q[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] - pred[c];
   }
@@ -189,12 +205,15 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
   if (!att || att->num_components() != 3 || att->data_type() != draco::DT_INT32) corrupt(what, "no 3-component integer attribute");
   std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
   if (att->byte_stride() != 3 * static_cast<std::int64_t>(sizeof(std::int32_t))) corrupt(what, "unexpected attribute layout");
+  // Read straight from Draco's buffer (ConvertValue per point cost a sixth of the decode time),
+  // all at once when its points map one to one onto its values, as a sequential cloud's do.
+  const std::uint8_t* values = att->is_mapping_identity() ? att->GetAddress(draco::AttributeValueIndex(0)) : nullptr;
   for (size_t k = 0; k < order_.size(); ++k) {
     std::int32_t r[3];
-    // Read straight from Draco's buffer (ConvertValue per point cost a sixth of the decode time).
-    std::memcpy(r, att->GetAddressOfMappedIndex(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))), sizeof r);
+    std::memcpy(r, values ? values + 12 * k : att->GetAddressOfMappedIndex(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))),
+                sizeof r);
     std::int32_t pred[3];
-    predict(q, parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], pred);
+    predict(q.data(), parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], inverse_twice_.data(), pred);
     const int v = order_[k];
     for (int c = 0; c < 3; ++c) {
       // A residual that takes the value out of int32 is damage (an overflow otherwise; found

@@ -59,6 +59,7 @@ class BodyCodec {
   std::vector<int> order_;              // visiting order
   std::vector<int> parent_offsets_;     // per position in order_: its already-visited neighbours
   std::vector<int> parents_;
+  std::vector<double> inverse_twice_;   // 1 / (2c) for each count of parents c
 };
 
 }  // namespace bodyspace::store
