@@ -5,9 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
+#include "app/measure.h"
 #include "common/errors.h"
 #include "common/table.h"
-#include <algorithm>
 #include "context.h"
 #include "store/database.h"
 #include "store/landmark_sets.h"
@@ -22,7 +24,7 @@ namespace {
 std::string megabytes(std::int64_t bytes) { return fixed(static_cast<double>(bytes) / (1024.0 * 1024.0), 2) + " MB"; }
 }  // namespace
 
-void attach_db(CLI::App& db, Context& /*ctx*/) {
+void attach_db(CLI::App& db, Context& ctx) {
   db.require_subcommand(1);
   static std::string path;
 
@@ -72,14 +74,36 @@ void attach_db(CLI::App& db, Context& /*ctx*/) {
     if (!r.problems.empty())
       throw Error(ErrorKind::database, path + ": " + std::to_string(r.problems.size()) + " problem(s) found");
     std::cout << path << ": ok (" << r.fits_decoded << " fits decoded, " << r.models_loaded << " models loaded)\n";
+    if (r.fits_unmeasured)
+      std::cout << path << ": " << r.fits_unmeasured << " fits have no stored measurements (bodyspace db measure takes them)\n";
   });
 
-  CLI::App* migrate = db.add_subcommand("migrate", "Bring an older database to the current schema");
+  CLI::App* migrate = db.add_subcommand("migrate", "Bring an older database to the current schema (and measure its fits)");
   migrate->add_option("DB", path, "The database")->required();
-  migrate->callback([] {
+  migrate->callback([&ctx] {
     const int n = store::migrate_database(path);
     std::cout << path << ": " << (n ? "applied " + std::to_string(n) + " migration(s); " : std::string("already current; "))
               << "schema version " << store::schema_version() << "\n";
+    // The fits stored before measurements were kept are measured now (and any a change left
+    // without): what the migration to stored measurements needs besides its SQL.
+    store::Connection c = store::open_database(path, true);
+    app::MeasureOptions o;
+    o.progress = !ctx.quiet;
+    const app::MeasureSummary m = app::measure_fits(c, o);
+    if (m.measured) std::cout << path << ": measured " << m.measured << " fits in " << fixed(m.seconds, 2) << " s\n";
+  });
+
+  CLI::App* measure = db.add_subcommand("measure", "Take and store the measurements of the fits that have none (or, with --all, of every fit)");
+  static bool measure_all = false;
+  measure->add_option("DB", path, "The database")->required();
+  measure->add_flag("--all", measure_all, "Measure every fit again");
+  measure->callback([&ctx] {
+    store::Connection c = store::open_database(path, true);
+    app::MeasureOptions o;
+    o.all = measure_all;
+    o.progress = !ctx.quiet;
+    const app::MeasureSummary m = app::measure_fits(c, o);
+    std::cout << path << ": measured " << m.measured << " fits in " << fixed(m.seconds, 2) << " s\n";
   });
 
   CLI::App* merge = db.add_subcommand("merge", "Merge shard databases into a new one, atomically (ids renumbered)");

@@ -4,16 +4,19 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "body/measurement_columns.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "mesh/mesh_file.h"
+#include "mesh/topology.h"
 #include "scan/markers.h"
 #include "app/model_actions.h"
 #include "match/body_pose.h"
 #include "store/manifest.h"
+#include "store/measurements.h"
 #include "store/models.h"
 #include "store/poses.h"
 
@@ -26,15 +29,26 @@ namespace {
 struct Prepared {
   std::string error;
   mesh::Points positions;
+  EncodedBody encoded;                 ///< the positions as stored
+  std::vector<double> measurements;    ///< taken on the stored body (body::measurement_columns)
   std::string method = "imported";
   std::string metrics = "{}";
   std::optional<ScanRecord> scan;
   std::optional<match::BodyPose> pose;  ///< the fit's estimated pose (with the template's rig)
 };
 
-// Every stored fit carries its pose (what pose-normalised models unpose it by).
-void estimate_pose(const TemplateRecord& tmpl, Prepared& out) {
+// What every fit is stored with, made on the worker: the codec's bytes, the measurements of
+// the body as stored, and its pose (what pose-normalised models unpose it by).
+struct Storing {
+  const BodyCodec& codec;
+  const CodecOptions& options;
+  const std::vector<std::vector<int>>& boundary;
+};
+void finish(const TemplateRecord& tmpl, const Storing& storing, Prepared& out) {
   if (tmpl.rig) out.pose = match::estimate_pose(*tmpl.rig, tmpl.rest_positions, tmpl.triangles, out.positions);
+  mesh::Points stored;
+  out.encoded = storing.codec.encode(out.positions, storing.options, &stored);
+  out.measurements = body::take_measurements(stored, tmpl.triangles, storing.boundary, tmpl.landmarks);
 }
 
 // `registration`: the worker's own, built at its first scan (the template's edges, coarse
@@ -43,8 +57,8 @@ void estimate_pose(const TemplateRecord& tmpl, Prepared& out) {
 // read the database).
 using Models = std::map<std::string, StoredModel>;
 
-Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const fit::FitOptions& fit_options, const ImportOptions& o,
-                     const Models& models, std::optional<fit::Registration>& registration) {
+Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const Storing& storing, const fit::FitOptions& fit_options,
+                     const ImportOptions& o, const Models& models, std::optional<fit::Registration>& registration) {
   Prepared out;
   try {
     if (row.fitted) {
@@ -55,7 +69,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
       if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
         throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
       out.positions = body.positions;
-      estimate_pose(tmpl, out);
+      finish(tmpl, storing, out);
       return out;
     }
     const std::string bytes = read_file(*row.scan);
@@ -97,7 +111,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const f
       out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
       out.metrics = r.to_json().dump();
     }
-    estimate_pose(tmpl, out);
+    finish(tmpl, storing, out);
     ScanRecord s;
     s.source_path = row.scan->string();
     s.source_hash = fnv1a64_hex(bytes);
@@ -128,6 +142,8 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     tx.commit();
   }
   const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
+  const std::vector<std::vector<int>> boundary = mesh::boundary_loops(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()));
+  const Storing storing{codec, o.codec, boundary};
   ImportSummary summary;
   const size_t n = manifest.rows.size();
   auto fail = [&](const ManifestRow& row, const std::string& why) {
@@ -176,7 +192,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     parallel_for(static_cast<std::int64_t>(end - begin), jobs, [&](std::int64_t k, int worker) {
       const size_t i = begin + static_cast<size_t>(k);
       prepared[static_cast<size_t>(k)] =
-          todo[i] ? prepare_row(manifest.rows[i], tmpl, fit_options, o, models, registrations[static_cast<size_t>(worker)])
+          todo[i] ? prepare_row(manifest.rows[i], tmpl, storing, fit_options, o, models, registrations[static_cast<size_t>(worker)])
                   : Prepared{};
     });
     for (size_t i = begin; i < end; ++i) {
@@ -214,8 +230,9 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
           p.scan->subject_id = *subject;
           f.scan_id = insert_scan(db, *p.scan);
         }
-        const std::int64_t fit_id = insert_fit(db, f, codec, p.positions, o.codec);
+        const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
         if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
+        save_measurements(db, fit_id, p.measurements);
         tx.commit();
         ++summary.imported;
       } catch (const Error& e) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/model_building.h"
+#include "body/measurement_columns.h"
 #include "body/measurements.h"
 #include "common/errors.h"
 #include "common/file_util.h"
@@ -20,6 +21,7 @@
 #include "store/body_codec.h"
 #include "store/catalogue.h"
 #include "store/manifest.h"
+#include "store/measurements.h"
 #include "store/models.h"
 #include "store/poses.h"
 
@@ -154,7 +156,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
   Eigen::MatrixXd w;
   Eigen::VectorXd draw(k);
   std::vector<store::EncodedBody> encoded;
-  std::vector<body::Measurements> measured;
+  std::vector<std::vector<double>> measured;  // measurement_columns() a person
   for (long first = 0; first < count; first += kBlock) {
     const long rows = std::min(kBlock, count - first);
     w.resize(rows, k);
@@ -178,18 +180,20 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
       if (exists[static_cast<std::size_t>(first + r)]) return;
       const auto row = bodies.row(r);
       const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-      measured[static_cast<std::size_t>(r)] = body::measure(body, t.triangles, boundary);
-      encoded[static_cast<std::size_t>(r)] = codec.encode(body);
+      // Measured as stored (as a query decodes it), and stored with its measurements.
+      mesh::Points stored;
+      encoded[static_cast<std::size_t>(r)] = codec.encode(body, {}, &stored);
+      measured[static_cast<std::size_t>(r)] = body::take_measurements(stored, t.triangles, boundary, t.landmarks);
     });
     store::Transaction tx(db);
     for (long r = 0; r < rows; ++r) {
       const long i = first + r;
       if (exists[static_cast<std::size_t>(i)]) continue;
-      const body::Measurements& me = measured[static_cast<std::size_t>(r)];
+      const std::vector<double>& me = measured[static_cast<std::size_t>(r)];
       store::SubjectRecord s;
       s.external_id = id_of(i);
-      s.height_m = me.stature_m;
-      s.weight_kg = me.mosteller_weight_kg;
+      s.height_m = me[0];                                        // stature_m
+      s.weight_kg = body::mosteller_weight_kg(me[1], me[0]);     // from surface_area_m2
       s.age_years = members_age;
       s.sex = o.sex ? *o.sex : members_sex.value_or('F');
       nlohmann::json attributes = {{"synthesized", {{"model", m.name}, {"seed", o.seed}, {"index", i + 1}}}};
@@ -226,6 +230,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
       f.metrics_json = nlohmann::json{{"model", m.name}}.dump();
       const std::int64_t fit = store::insert_encoded_fit(db, f, encoded[static_cast<std::size_t>(r)]);
       if (at_rest) store::save_rest_pose(db, fit);
+      store::save_measurements(db, fit, me);
       if (out.first_id.empty()) out.first_id = s.external_id;
       out.last_id = s.external_id;
       ++out.created;

@@ -126,7 +126,7 @@ BodyCodec::BodyCodec(const mesh::Points& reference, const mesh::Triangles& trian
   for (int c = 1; c <= most; ++c) inverse_twice_[static_cast<size_t>(c)] = 1.0 / (2.0 * c);
 }
 
-EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions& o) const {
+EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions& o, mesh::Points* decoded) const {
   const auto n = reference_.rows();
   if (positions.rows() != n)
     throw_input("a body of " + std::to_string(positions.rows()) + " vertices does not fit a template of " + std::to_string(n));
@@ -176,7 +176,9 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
   std::memcpy(out.bytes.data(), &h, sizeof(Header));
   std::memcpy(out.bytes.data() + sizeof(Header), buffer.data(), buffer.size());
   out.quantization_bits = std::max(1, static_cast<int>(std::ceil(std::log2(range / h.step + 1))));
-  out.max_error_m = (decode(out.bytes, "a body just encoded") - positions).cwiseAbs().maxCoeff();
+  mesh::Points back = decode(out.bytes, "a body just encoded");
+  out.max_error_m = (back - positions).cwiseAbs().maxCoeff();
+  if (decoded) *decoded = std::move(back);
   if (out.max_error_m > o.max_error_m) throw_internal("the codec missed its error bound: " + std::to_string(out.max_error_m));
   return out;
 }

@@ -47,7 +47,9 @@ class BodyCodec {
   const mesh::Points& reference() const { return reference_; }
 
   /// \throw Error(input) when a coordinate is not finite or the vertex count differs.
-  EncodedBody encode(const mesh::Points& positions, const CodecOptions& options = {}) const;
+  /// `decoded`, when given, receives the body as it will decode (the encoder decodes it to
+  /// check its error bound): what a stored measurement must be taken on.
+  EncodedBody encode(const mesh::Points& positions, const CodecOptions& options = {}, mesh::Points* decoded = nullptr) const;
 
   /// Decodes into `out` (resized to vertex_count() x 3). `what` names the blob in errors.
   /// \throw Error(database) when the bytes are not such a body of this vertex count.

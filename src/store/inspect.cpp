@@ -5,6 +5,7 @@
 
 #include "common/errors.h"
 #include "store/catalogue.h"
+#include "store/measurements.h"
 #include "store/models.h"
 
 namespace bodyspace::store {
@@ -55,6 +56,7 @@ CheckReport check_database(const Connection& db) {
   }
   // Models: each loads whole (mean, components, variances, members, feature map) and fits
   // its template.
+  r.fits_unmeasured = fits_without_measurements(db);
   for (const ModelSummary& summary : list_models(db)) {
     try {
       const StoredModel m = load_model(db, summary.name);

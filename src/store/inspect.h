@@ -24,6 +24,7 @@ struct CheckReport {
   std::vector<std::string> problems;  ///< empty: the database is sound
   std::int64_t fits_decoded = 0;
   std::int64_t models_loaded = 0;
+  std::int64_t fits_unmeasured = 0;   ///< fits with no stored measurements (not a problem: db measure takes them)
 };
 /// SQLite's integrity and foreign-key checks, then every fit decoded (finite positions, the
 /// template's vertex count) and every model loaded (whole, finite, of its template's size).

@@ -11,6 +11,7 @@
 
 #include "common/errors.h"
 #include "store/database.h"
+#include "store/measurements.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::store {
@@ -93,6 +94,7 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
     }
   }
   {
+    const std::string columns = measurement_column_list();
     Statement st = db.prepare("SELECT id, subject_id, template_id, scan_id FROM src.fits ORDER BY id");
     while (st.step()) {
       Statement ins = db.prepare(
@@ -114,6 +116,10 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
           "INSERT INTO main.fit_joint_rotations (fit_id, joint, x, y, z) SELECT ?, joint, x, y, z FROM src.fit_joint_rotations "
           "WHERE fit_id = ?");
       joints.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the pose of fit " + std::to_string(st.int64(0)));
+      // And its measurements.
+      Statement measured = db.prepare("INSERT INTO main.fit_measurements (fit_id, " + columns + ", measured_at) SELECT ?, " + columns +
+                                      ", measured_at FROM src.fit_measurements WHERE fit_id = ?");
+      measured.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the measurements of fit " + std::to_string(st.int64(0)));
     }
   }
   {

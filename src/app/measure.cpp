@@ -1,0 +1,50 @@
+#include "app/measure.h"
+
+#include "app/member_bodies.h"
+#include "body/measurement_columns.h"
+#include "common/parallel.h"
+#include "common/progress.h"
+#include "common/stopwatch.h"
+#include "mesh/topology.h"
+#include "store/measurements.h"
+
+namespace bodyspace::app {
+
+MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
+  const SteadyTime t0 = now();
+  const std::vector<store::FitsToMeasure> todo = store::fits_to_measure(db, o.all);
+  long total = 0;
+  for (const auto& t : todo) total += static_cast<long>(t.fit_ids.size());
+  Progress progress("measure", total, o.progress);
+  MeasureSummary out;
+  constexpr Eigen::Index kBlock = 256;
+  for (const auto& group : todo) {
+    const MemberBodies fits(db, group.template_id, group.fit_ids, false);
+    const store::TemplateRecord& t = fits.template_record();
+    const std::vector<std::vector<int>> boundary = mesh::boundary_loops(t.triangles, static_cast<int>(t.rest_positions.rows()));
+    const Eigen::Index n = t.rest_positions.rows();
+    model::BodyMatrix block;
+    std::vector<std::vector<double>> values;
+    for (Eigen::Index first = 0; first < fits.count(); first += kBlock) {
+      const Eigen::Index rows = std::min(kBlock, fits.count() - first);
+      fits.read(first, rows, block);
+      values.assign(static_cast<std::size_t>(rows), {});
+      parallel_for(rows, 0, [&](std::int64_t r, int) {
+        const auto row = block.row(r);
+        const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
+        values[static_cast<std::size_t>(r)] = body::take_measurements(body, t.triangles, boundary, t.landmarks);
+      });
+      store::Transaction tx(db);
+      for (Eigen::Index r = 0; r < rows; ++r)
+        store::save_measurements(db, group.fit_ids[static_cast<std::size_t>(first + r)], values[static_cast<std::size_t>(r)]);
+      tx.commit();
+      out.measured += rows;
+      for (Eigen::Index r = 0; r < rows; ++r) progress.tick();
+    }
+  }
+  progress.finish();
+  out.seconds = seconds_since(t0);
+  return out;
+}
+
+}  // namespace bodyspace::app

@@ -1,0 +1,87 @@
+// Stored measurements (issue 17): taken when a fit is stored, joined by the bodies view, the
+// same as the query functions give on the decoded body, dropped when a body changes, taken
+// again by `db measure`, copied by merge, and filled by `db migrate` for an older database.
+#include <catch2/catch.hpp>
+
+#include "body/measurement_columns.h"
+#include "helpers.h"
+#include "store/database.h"
+
+using namespace bodyspace;
+using Catch::Matchers::Contains;
+
+namespace {
+std::string scalar(const std::string& db, const std::string& sql) {
+  store::Connection c = store::open_database(db, false);
+  store::Statement st = c.prepare(sql);
+  REQUIRE(st.step());
+  return st.is_null(0) ? "NULL" : st.text(0);
+}
+std::string query(const std::string& db, const std::string& sql) {
+  const auto r = test::run_cli("query " + db + " \"" + sql + "\" --format csv");
+  REQUIRE(r.code == 0);
+  return r.output;
+}
+}  // namespace
+
+TEST_CASE("stored measurements: taken at import, in the bodies view, kept current, measured again, merged, migrated", "[store][measurements][cli][data]") {
+  test::TempDir dir;
+  const std::string pop = (dir / "pop").string(), db = (dir / "m.bodydb").string();
+  REQUIRE(test::run_cli("-q makehuman -n 10 --seed 6 --no-table -o " + pop).code == 0);
+  REQUIRE(test::run_cli("-q import " + db + " --create --manifest " + pop + "/manifest.csv").code == 0);
+  // The table's columns are the program's list.
+  {
+    store::Connection c = store::open_database(db, false);
+    store::Statement st = c.prepare("SELECT name FROM pragma_table_info('fit_measurements') WHERE name NOT IN ('fit_id', 'measured_at') ORDER BY cid");
+    std::vector<std::string> columns;
+    while (st.step()) columns.push_back(st.text(0));
+    REQUIRE(columns.size() == body::measurement_columns().size());
+    for (std::size_t i = 0; i < columns.size(); ++i) CHECK(columns[i] == body::measurement_columns()[i].column);
+  }
+  // Every fit measured at import, on the body as stored: the same values as the functions give.
+  CHECK(scalar(db, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL AND waist_girth_m IS NOT NULL AND calf_girth_m IS NOT NULL") == "10");
+  CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12 AND abs(surface_area_m2 - surface_area(mesh)) < 1e-12 AND "
+                       "abs(volume_m3 - volume(mesh)) < 1e-12 AND abs(waist_girth_m - circumference(mesh, 'waist')) < 1e-12 AND "
+                       "abs(hip_girth_m - circumference(mesh, 'hip')) < 1e-12) AS same FROM bodies"),
+             Contains("same\n10"));
+  // A survey's question, answered from columns.
+  CHECK_THAT(query(db, "SELECT count(*) AS n, round(avg(waist_girth_m), 6) > 0.5 AS plausible FROM bodies WHERE stature_m > 1.0"),
+             Contains("n,plausible\n10,1"));
+  // A fit whose body changes loses its measurements; db check says so, db measure takes them again.
+  {
+    store::Connection c = store::open_database(db, true);
+    c.exec("UPDATE fits SET positions = positions WHERE id = 3");
+  }
+  CHECK(scalar(db, "SELECT count(*) FROM fit_measurements") == "9");
+  const auto check = test::run_cli("db check " + db);
+  CHECK(check.code == 0);
+  CHECK_THAT(check.output, Contains("1 fits have no stored measurements"));
+  const auto measure = test::run_cli("-q db measure " + db);
+  CHECK(measure.code == 0);
+  CHECK_THAT(measure.output, Contains("measured 1 fits"));
+  CHECK(scalar(db, "SELECT count(*) FROM fit_measurements") == "10");
+  CHECK_THAT(test::run_cli("-q db measure " + db + " --all").output, Contains("measured 10 fits"));
+  // Merged with their fits (the ids renumbered).
+  const std::string merged = (dir / "merged.bodydb").string();
+  REQUIRE(test::run_cli("db merge " + merged + " " + db).code == 0);
+  CHECK(scalar(merged, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL") == "10");
+  CHECK(scalar(merged, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)") ==
+        scalar(db, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)"));
+  // A database from before stored measurements (schema version 3): db migrate adds the table and
+  // measures every fit it holds.
+  {
+    store::Connection c = store::open_database(db, true);
+    c.exec("DROP TRIGGER fit_measurements_stale; DROP TABLE fit_measurements; DROP VIEW bodies;"
+           "CREATE VIEW bodies AS SELECT s.id AS subject_id, s.external_id AS subject, s.sex, s.age_years, s.height_m, s.weight_kg, "
+           "s.weight_kg / (s.height_m * s.height_m) AS bmi, s.ethnicity, s.attributes, f.id AS fit_id, f.template_id, f.method, "
+           "f.max_error_m, f.created_at AS fitted_at FROM subjects s JOIN fits f ON f.id = (SELECT max(id) FROM fits WHERE subject_id = s.id);"
+           "PRAGMA user_version = 3");
+  }
+  const auto old = test::run_cli("query " + db + " \"SELECT 1\"");
+  CHECK(old.code != 0);
+  CHECK_THAT(old.output, Contains("bodyspace db migrate"));
+  const auto migrated = test::run_cli("-q db migrate " + db);
+  CHECK(migrated.code == 0);
+  CHECK_THAT(migrated.output, Contains("applied 1 migration(s)") && Contains("measured 10 fits"));
+  CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
+}
