@@ -237,9 +237,14 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
         ++summary.imported;
       } catch (const Error& e) {
         if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
-        // A row the database refuses (a constraint) fails alone; a database that cannot be
-        // written at all (disk full, locked) fails the same way on the next row, and the
-        // summary says so for each.
+        // A database that cannot be written at all (disk full, an I/O error, a read-only file,
+        // a lost lock) would fail every later row the same way, after fitting it: the import
+        // stops here, keeping what was committed. A row the database refuses (a constraint)
+        // fails alone.
+        if (store::fatal_database_error(e))
+          throw Error(ErrorKind::database, std::string(e.what()) + " (import stopped at line " + std::to_string(row.line) + ", subject '" +
+                                               row.subject + "': " + std::to_string(summary.imported) +
+                                               " rows imported before it are kept; rerun the import to finish)");
         fail(row, e.what());
       }
     }

@@ -157,35 +157,11 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
   Eigen::VectorXd draw(k);
   std::vector<store::EncodedBody> encoded;
   std::vector<std::vector<double>> measured;  // measurement_columns() a person
-  for (long first = 0; first < count; first += kBlock) {
-    const long rows = std::min(kBlock, count - first);
-    w.resize(rows, k);
-    for (long r = 0; r < rows; ++r) {
-      const long i = first + r;
-      // Every person's draw is made, skipped or not, so a resumed run makes the same people.
-      if (sampler) {
-        sampler->next(draw);
-      } else {
-        model::SynthesisOptions one = so;
-        one.seed = Random::stream(o.seed, static_cast<std::uint64_t>(i)).next();
-        model::WeightSampler conditioned(m.model, *m.features, features.row(i).transpose(), one);
-        conditioned.next(draw);
-      }
-      w.row(r) = draw.transpose();
-    }
-    model::synthesize_into(m.model, w, bodies);
-    encoded.assign(static_cast<std::size_t>(rows), {});
-    measured.assign(static_cast<std::size_t>(rows), {});
-    parallel_for(rows, 0, [&](std::int64_t r, int) {
-      if (exists[static_cast<std::size_t>(first + r)]) return;
-      const auto row = bodies.row(r);
-      const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-      // Measured as stored (as a query decodes it), and stored with its measurements.
-      mesh::Points stored;
-      encoded[static_cast<std::size_t>(r)] = codec.encode(body, {}, &stored);
-      measured[static_cast<std::size_t>(r)] = body::take_measurements(stored, t.triangles, boundary, t.landmarks);
-    });
+  // One block's people into the database, in one transaction (whole people or none).
+  auto store_block = [&](long first, long rows) {
     store::Transaction tx(db);
+    long made = 0;
+    std::string first_id, last_id;
     for (long r = 0; r < rows; ++r) {
       const long i = first + r;
       if (exists[static_cast<std::size_t>(i)]) continue;
@@ -231,11 +207,51 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
       const std::int64_t fit = store::insert_encoded_fit(db, f, encoded[static_cast<std::size_t>(r)]);
       if (at_rest) store::save_rest_pose(db, fit);
       store::save_measurements(db, fit, me);
-      if (out.first_id.empty()) out.first_id = s.external_id;
-      out.last_id = s.external_id;
-      ++out.created;
+      if (first_id.empty()) first_id = s.external_id;
+      last_id = s.external_id;
+      ++made;
     }
     tx.commit();
+    // Counted once committed: a block that fails leaves nothing behind.
+    out.created += made;
+    if (out.first_id.empty()) out.first_id = first_id;
+    if (!last_id.empty()) out.last_id = last_id;
+  };
+  for (long first = 0; first < count; first += kBlock) {
+    const long rows = std::min(kBlock, count - first);
+    w.resize(rows, k);
+    for (long r = 0; r < rows; ++r) {
+      const long i = first + r;
+      // Every person's draw is made, skipped or not, so a resumed run makes the same people.
+      if (sampler) {
+        sampler->next(draw);
+      } else {
+        model::SynthesisOptions one = so;
+        one.seed = Random::stream(o.seed, static_cast<std::uint64_t>(i)).next();
+        model::WeightSampler conditioned(m.model, *m.features, features.row(i).transpose(), one);
+        conditioned.next(draw);
+      }
+      w.row(r) = draw.transpose();
+    }
+    model::synthesize_into(m.model, w, bodies);
+    encoded.assign(static_cast<std::size_t>(rows), {});
+    measured.assign(static_cast<std::size_t>(rows), {});
+    parallel_for(rows, 0, [&](std::int64_t r, int) {
+      if (exists[static_cast<std::size_t>(first + r)]) return;
+      const auto row = bodies.row(r);
+      const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
+      // Measured as stored (as a query decodes it), and stored with its measurements.
+      mesh::Points stored;
+      encoded[static_cast<std::size_t>(r)] = codec.encode(body, {}, &stored);
+      measured[static_cast<std::size_t>(r)] = body::take_measurements(stored, t.triangles, boundary, t.landmarks);
+    });
+    try {
+      store_block(first, rows);
+    } catch (const Error& e) {
+      if (!store::fatal_database_error(e)) throw;
+      throw Error(ErrorKind::database, std::string(e.what()) + " (populate stopped: " + std::to_string(out.created + out.skipped) +
+                                           " people of " + std::to_string(count) + " are stored; the same command with --resume finishes)");
+    }
     for (long r = 0; r < rows; ++r) progress.tick();
   }
   progress.finish();

@@ -29,9 +29,29 @@ const mesh::Points& BodyContext::positions(std::string_view value, const std::st
   Decoded& slot = decoded_[next_slot_];
   next_slot_ = (next_slot_ + 1) % decoded_.size();
   slot.key.clear();
-  codec(h.template_id).decode(payload, slot.positions, what);
+  try {
+    codec(h.template_id).decode(payload, slot.positions, what);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::database) throw;
+    throw Error(ErrorKind::database, std::string(e.what()) + stored_fit_named(payload));
+  }
   slot.key = std::move(key);
   return slot.positions;
+}
+
+std::string BodyContext::stored_fit_named(std::string_view payload) const {
+  // Only when a body does not decode: which stored fit holds these bytes (the damaged blob
+  // itself, read from the database), so that its owner can be found. The length is compared
+  // first, which SQLite reads from the record without the blob.
+  try {
+    store::Statement st = db_.prepare(
+        "SELECT f.id, s.external_id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE length(f.positions) = ? AND f.positions = ? LIMIT 1");
+    st.bind(1, static_cast<std::int64_t>(payload.size())).bind_blob(2, payload);
+    if (st.step()) return " (fit " + std::to_string(st.int64(0)) + " of subject '" + st.text(1) + "')";
+  } catch (const Error&) {
+    // Naming the fit is a courtesy; the error itself stands.
+  }
+  return "";
 }
 
 const std::vector<std::vector<int>>& BodyContext::boundary_loops(std::int64_t template_id) {

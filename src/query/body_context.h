@@ -55,6 +55,9 @@ class BodyContext {
   /// A body's weights in the model (app::model_weights: an unposed model unposes it first),
   /// kept for the last bodies asked, since pca_weight(mesh, m, 1), (mesh, m, 2), ... ask again.
   const Eigen::VectorXd& model_weights(const std::string& model, std::int64_t template_id, const mesh::Points& body);
+  /// " (fit 12 of subject 'S3')": the stored fit whose blob these bytes are, or "" (a body
+  /// made in the query).
+  std::string stored_fit_named(std::string_view payload) const;
 
  private:
   const store::Connection& db_;

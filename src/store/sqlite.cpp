@@ -71,7 +71,26 @@ void Connection::fail(std::string_view doing) const {
            std::to_string(busy_timeout_ms()) + " ms (wait longer with BODYSPACE_BUSY_TIMEOUT_MS)";
   else
     msg += sqlite3_errmsg(db_);
-  throw Error(ErrorKind::database, msg);
+  throw SqliteError(code, msg);
+}
+
+bool SqliteError::fatal() const noexcept {
+  switch (code_ & 0xff) {
+    case SQLITE_FULL:      // disk full
+    case SQLITE_IOERR:     // an I/O error, a lost lock (SQLITE_IOERR_LOCK, _UNLOCK, ...) among them
+    case SQLITE_READONLY:  // a read-only file or folder
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB:
+    case SQLITE_CANTOPEN:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool fatal_database_error(const std::exception& e) {
+  const auto* s = dynamic_cast<const SqliteError*>(&e);
+  return s && s->fatal();
 }
 
 void Connection::exec(std::string_view sql, std::string_view doing) {

@@ -9,10 +9,28 @@
 #include <string>
 #include <string_view>
 
+#include "common/errors.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
 namespace bodyspace::store {
+
+/// An SQLite failure: Error(database) with SQLite's extended result code.
+class SqliteError : public Error {
+ public:
+  SqliteError(int code, const std::string& message) : Error(ErrorKind::database, message), code_(code) {}
+  int code() const noexcept { return code_; }
+  /// Whether no later write to the database can succeed either: the disk is full, an I/O
+  /// error, the file is read-only or damaged, or its lock was lost. A batch of writes stops at
+  /// such an error rather than fail each of its remaining rows the same way.
+  bool fatal() const noexcept;
+
+ private:
+  int code_;
+};
+/// Whether `e` is a fatal SqliteError (see SqliteError::fatal).
+bool fatal_database_error(const std::exception& e);
 
 /// How long a writer waits for another one's lock, for every connection opened after it is
 /// set: 10 s unless set_busy_timeout_ms changed it (the CLI does, from

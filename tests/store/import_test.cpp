@@ -336,3 +336,40 @@ TEST_CASE("manifests: text that is not UTF-8 is a row's error, not a crash (foun
   CHECK_FALSE(valid_utf8("\xed\xa0\x80"));      // a surrogate
   CHECK_FALSE(valid_utf8("ok\xe2\x82"));        // cut short
 }
+
+TEST_CASE("an import stops at a full disk, keeping what it committed, instead of failing every later row", "[store][import][data]") {
+  test::TempDir dir;
+  std::string manifest = "subject,sex,age_years,height_m,weight_kg,fitted\n";
+  write_body(dir, "body", 5);
+  for (int i = 1; i <= 40; ++i) manifest += "p" + std::to_string(i) + ",F,30,1.65,60,bodies/body.ply\n";
+  test::write_text(dir / "m.csv", manifest);
+  const auto path = dir / "full.bodydb";
+  store::Connection db = store::create_database(path);
+  // The template alone takes most of a megabyte; a fit and its rows about 25 KB: the file may
+  // grow by about ten fits and no more, as a disk that fills up would let it.
+  const std::int64_t page_size = db.scalar("PRAGMA page_size");
+  store::TemplateRecord t = app::makehuman_template_record(test::makehuman());
+  store::ensure_template(db, t);
+  const std::int64_t pages = db.scalar("PRAGMA page_count");
+  db.exec("PRAGMA max_page_count = " + std::to_string(pages + 10 * 25 * 1024 / page_size));
+  std::string message;
+  try {
+    app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), quiet());
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::database);
+    message = e.what();
+  }
+  CHECK_THAT(message, Contains("full") && Contains("import stopped at line") && Contains("rerun the import to finish"));
+  const std::int64_t kept = count(db, "subjects");
+  CHECK(kept > 0);
+  CHECK(kept < 40);
+  CHECK(count(db, "fits") == kept);
+  CHECK(count(db, "fit_measurements") == kept);
+  CHECK(store::check_database(db).problems.empty());
+  // With room again, the rerun finishes the manifest without duplicates.
+  db.exec("PRAGMA max_page_count = 1073741823");
+  const app::ImportSummary s = app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), quiet());
+  CHECK(s.imported == 40 - kept);
+  CHECK(s.skipped == kept);
+  CHECK(count(db, "subjects") == 40);
+}

@@ -85,3 +85,27 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   CHECK_THAT(migrated.output, Contains("applied 1 migration(s)") && Contains("measured 10 fits"));
   CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
+
+TEST_CASE("a damaged fit is named by its id and subject in queries and in db measure", "[store][measurements][cli][data]") {
+  test::TempDir dir;
+  const std::string pop = (dir / "pop").string(), db = (dir / "d.bodydb").string();
+  REQUIRE(test::run_cli("-q makehuman -n 4 --seed 2 --no-table -o " + pop).code == 0);
+  REQUIRE(test::run_cli("-q import " + db + " --create --manifest " + pop + "/manifest.csv").code == 0);
+  {
+    // Bytes in the middle of fit 3's blob flipped, as a bad disk sector would.
+    store::Connection c = store::open_database(db, true);
+    store::Statement read = c.prepare("SELECT positions FROM fits WHERE id = 3");
+    REQUIRE(read.step());
+    std::string blob(read.blob(0));
+    read.finalize();
+    for (std::size_t i = 200; i < 260; ++i) blob[i] = static_cast<char>(blob[i] ^ 0x55);
+    store::Statement write = c.prepare("UPDATE fits SET positions = ? WHERE id = 3");
+    write.bind_blob(1, blob).run();
+  }
+  const auto q = test::run_cli("query " + db + " \"SELECT avg(stature(mesh)) FROM bodies\"");
+  CHECK(q.code != 0);
+  CHECK_THAT(q.output, Contains("cannot be decoded") && Contains("fit 3 of subject 'mh2_0003'"));
+  const auto m = test::run_cli("-q db measure " + db);
+  CHECK(m.code != 0);
+  CHECK_THAT(m.output, Contains("fit 3 (subject mh2_0003)") && Contains("cannot be decoded"));
+}
