@@ -115,7 +115,10 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
     throw_usage("--count " + std::to_string(o.count) + " but " + csv->path.string() + " has " + std::to_string(count) + " people");
   if (count < 1 || count > kMaxPeople) throw_usage("the count must be from 1 to " + std::to_string(kMaxPeople) + ", not " + std::to_string(count));
 
-  const auto [members_sex, members_age] = members_sex_and_age(db, m);
+  // Not a structured binding: the block's lambda below captures them (clang 14 cannot).
+  const std::pair<std::optional<char>, double> members = members_sex_and_age(db, m);
+  const std::optional<char> members_sex = members.first;
+  const double members_age = members.second;
   const int sex_column = csv ? csv->column("sex") : -1;
   if (!o.sex && sex_column < 0 && !members_sex)
     throw_usage("model '" + m.name + "' has members of both sexes: give the people's sex (--sex F|M, or a sex column in the CSV)");
