@@ -67,9 +67,9 @@ void attach_db(CLI::App& db, Context& ctx) {
 
   CLI::App* check = db.add_subcommand("check", "SQLite's integrity and foreign-key checks, every fit decoded and every model loaded");
   check->add_option("DB", path, "The database")->required();
-  check->callback([] {
+  check->callback([&ctx] {
     const store::Connection c = store::open_database(path, false);
-    const store::CheckReport r = store::check_database(c);
+    const store::CheckReport r = store::check_database(c, !ctx.quiet);
     for (const auto& p : r.problems) std::cout << "problem: " << p << "\n";
     if (!r.problems.empty())
       throw Error(ErrorKind::database, path + ": " + std::to_string(r.problems.size()) + " problem(s) found");
@@ -111,9 +111,9 @@ void attach_db(CLI::App& db, Context& ctx) {
   static std::vector<std::string> inputs;
   merge->add_option("OUT", out, "The new merged database")->required();
   merge->add_option("IN", inputs, "Input databases")->required();
-  merge->callback([] {
+  merge->callback([&ctx] {
     std::vector<std::filesystem::path> in(inputs.begin(), inputs.end());
-    const store::MergeSummary s = store::merge_databases(out, in);
+    const store::MergeSummary s = store::merge_databases(out, in, !ctx.quiet);
     std::cout << "merged " << s.inputs << " database(s) into " << out << ": " << s.subjects << " subjects ("
               << s.shared_subjects << " in several inputs), " << s.fits << " fits, " << s.scans << " scans, " << s.templates
               << " template(s), " << s.models << " model(s)\n";

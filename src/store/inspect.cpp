@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "store/catalogue.h"
 #include "store/measurements.h"
 #include "store/models.h"
@@ -30,7 +31,7 @@ DatabaseInfo database_info(const Connection& db) {
   return i;
 }
 
-CheckReport check_database(const Connection& db) {
+CheckReport check_database(const Connection& db, bool progress) {
   CheckReport r;
   {
     Statement st = db.prepare("PRAGMA integrity_check");
@@ -43,8 +44,10 @@ CheckReport check_database(const Connection& db) {
       r.problems.push_back("foreign key: " + st.text(0) + " row " + std::to_string(st.int64(1)) + " names a missing " + st.text(2));
   }
   CodecCache codecs(db);
+  Progress shown("check: decoding fits", static_cast<long>(db.scalar("SELECT count(*) FROM fits")), progress);
   Statement st = db.prepare("SELECT id FROM fits ORDER BY id");
   while (st.step()) {
+    shown.tick();
     const std::int64_t id = st.int64(0);
     try {
       const mesh::Points p = load_fit_positions(db, codecs, id);

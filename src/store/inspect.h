@@ -28,6 +28,7 @@ struct CheckReport {
 };
 /// SQLite's integrity and foreign-key checks, then every fit decoded (finite positions, the
 /// template's vertex count) and every model loaded (whole, finite, of its template's size).
-CheckReport check_database(const Connection& db);
+/// `progress`: the decoding, on a terminal.
+CheckReport check_database(const Connection& db, bool progress = false);
 
 }  // namespace bodyspace::store

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "store/database.h"
 #include "store/measurements.h"
 #include "store/sqlite.h"
@@ -175,7 +176,7 @@ void remove_abandoned_merges(const std::filesystem::path& out) {
 }
 }  // namespace
 
-MergeSummary merge_databases(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs) {
+MergeSummary merge_databases(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs, bool progress) {
   if (inputs.empty()) throw_usage("db merge needs at least one input");
   if (std::filesystem::exists(out)) throw_usage(out.string() + " exists: db merge writes a new database");
   for (const auto& in : inputs) open_database(in, false);  // each must be a current bodyspace database
@@ -196,6 +197,7 @@ MergeSummary merge_databases(const std::filesystem::path& out, const std::vector
     // The result is a new file renamed into place at the end, so the inputs can go in one
     // transaction each (SQLite attaches and detaches only outside transactions).
     Connection db = create_database(tmp);
+    Progress shown("merge", static_cast<long>(inputs.size()), progress);
     for (const auto& in : inputs) {
       db.exec("ATTACH DATABASE " + sql_quote(file_uri(in)) + " AS src",
               "attaching " + in.string());
@@ -206,6 +208,7 @@ MergeSummary merge_databases(const std::filesystem::path& out, const std::vector
       }
       db.exec("DETACH DATABASE src", "detaching " + in.string());
       ++summary.inputs;
+      shown.tick();
     }
     summary.templates = db.scalar("SELECT count(*) FROM templates");
     summary.subjects = db.scalar("SELECT count(*) FROM subjects");

@@ -17,6 +17,7 @@ struct MergeSummary {
 /// must have the same triangles and rest shape; a subject in several inputs must have the
 /// same demographics there, and then holds all their fits; model names must not clash.
 /// \throw Error(usage) when OUT exists; Error(database) naming the input and record at fault.
-MergeSummary merge_databases(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs);
+/// `progress`: the inputs merged, on a terminal.
+MergeSummary merge_databases(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs, bool progress = false);
 
 }  // namespace bodyspace::store
