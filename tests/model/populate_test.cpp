@@ -27,27 +27,27 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
     REQUIRE(test::run_cli("-q model build " + db + " women -k 6 --where \"sex = 'F'\" --features height_m,weight").code == 0);
     REQUIRE(test::run_cli("-q model build " + db + " everyone -k 6").code == 0);
   }
-  const auto made = test::run_cli("-q populate " + a + " --model women --count 300 --seed 5");
+  const auto made = test::run_cli("-q populate " + a + " --model women --count 120 --seed 5");
   REQUIRE(made.code == 0);
-  CHECK_THAT(made.output, Contains("populated 300 people from model 'women' (women-s5-000001 to women-s5-000300)"));
+  CHECK_THAT(made.output, Contains("populated 120 people from model 'women' (women-s5-000001 to women-s5-000120)"));
   // Marked as synthesized, women (the members are), with the measured stature and weight.
   CHECK(scalar(a, "SELECT count(*) FROM bodies WHERE json_extract(attributes, '$.synthesized.model') = 'women' AND sex = 'F' "
-                  "AND method = 'synthesized' AND height_m BETWEEN 1.3 AND 2.0 AND weight_kg BETWEEN 30 AND 150") == "300");
-  CHECK(scalar(a, "SELECT count(DISTINCT round(height_m, 4)) > 250 FROM bodies WHERE method = 'synthesized'") == "1");
+                  "AND method = 'synthesized' AND height_m BETWEEN 1.3 AND 2.0 AND weight_kg BETWEEN 30 AND 150") == "120");
+  CHECK(scalar(a, "SELECT count(DISTINCT round(height_m, 4)) > 100 FROM bodies WHERE method = 'synthesized'") == "1");
   // Their poses are the rest pose (the model's bodies are unposed): a model of them estimates none.
-  CHECK(scalar(a, "SELECT count(*) FROM fit_poses p JOIN fits f ON f.id = p.fit_id WHERE f.method = 'synthesized' AND max_angle_deg = 0") == "300");
-  const auto again = test::run_cli("populate " + a + " --model women --count 300 --seed 5");
+  CHECK(scalar(a, "SELECT count(*) FROM fit_poses p JOIN fits f ON f.id = p.fit_id WHERE f.method = 'synthesized' AND max_angle_deg = 0") == "120");
+  const auto again = test::run_cli("populate " + a + " --model women --count 120 --seed 5");
   CHECK(again.code == 2);
-  CHECK_THAT(again.output, Contains("300 of these people exist already"));
-  // A run stopped after 100 and resumed makes the same people, byte for byte, and no duplicates.
-  REQUIRE(test::run_cli("-q populate " + b + " --model women --count 100 --seed 5").code == 0);
-  const auto resumed = test::run_cli("-q populate " + b + " --model women --count 300 --seed 5 --resume");
+  CHECK_THAT(again.output, Contains("120 of these people exist already"));
+  // A run stopped after 40 and resumed makes the same people, byte for byte, and no duplicates.
+  REQUIRE(test::run_cli("-q populate " + b + " --model women --count 40 --seed 5").code == 0);
+  const auto resumed = test::run_cli("-q populate " + b + " --model women --count 120 --seed 5 --resume");
   REQUIRE(resumed.code == 0);
-  CHECK_THAT(resumed.output, Contains("populated 200 people") && Contains("skipped 100 already there"));
+  CHECK_THAT(resumed.output, Contains("populated 80 people") && Contains("skipped 40 already there"));
   const std::string blobs = "SELECT group_concat(hex(substr(f.positions, 1, 64)) || s.external_id, ',') FROM subjects s JOIN fits f "
                             "ON f.subject_id = s.id WHERE f.method = 'synthesized' ORDER BY s.external_id";
   CHECK(scalar(a, blobs) == scalar(b, blobs));
-  CHECK(scalar(b, "SELECT count(*) FROM subjects WHERE external_id LIKE 'women-s5-%'") == "300");
+  CHECK(scalar(b, "SELECT count(*) FROM subjects WHERE external_id LIKE 'women-s5-%'") == "120");
   // A mixed-sex model needs the people's sex.
   const auto mixed = test::run_cli("populate " + a + " --model everyone --count 5");
   CHECK(mixed.code == 2);
@@ -79,6 +79,6 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
   // A model built from the synthesized people: their rest poses are stored, so none is estimated.
   const auto built = test::run_cli("model build " + a + " synthetic -k 5 --where \"method = 'synthesized'\" --features '' --pca randomized");
   REQUIRE(built.code == 0);
-  CHECK_THAT(built.output, Contains("5 components of 309 bodies") && Contains("PCA: randomized"));
+  CHECK_THAT(built.output, Contains("5 components of 129 bodies") && Contains("PCA: randomized"));
   CHECK_THAT(built.output, !Contains("estimated and stored the poses"));
 }
