@@ -10,6 +10,7 @@
 #include "body/data_dir.h"
 #include "body/population.h"
 #include "mesh/mesh_file.h"
+#include "store/database.h"
 
 namespace bodyspace::test {
 
@@ -107,6 +108,13 @@ CliResult run_cli(const std::string& args) {
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+std::string scalar_text(const std::string& db, const std::string& sql) {
+  const store::Connection c = store::open_database(db, false);
+  store::Statement st = c.prepare(sql);
+  if (!st.step()) throw Error(ErrorKind::internal, "scalar_text: no row from " + sql);
+  return st.is_null(0) ? "NULL" : st.text(0);
 }
 
 }  // namespace bodyspace::test

@@ -43,4 +43,8 @@ struct CliResult {
 };
 CliResult run_cli(const std::string& args);
 
+/// The first column of the first row of `sql` on the database at `db` (read-only), as text;
+/// "NULL" for NULL. \throw Error when the query gives no row.
+std::string scalar_text(const std::string& db, const std::string& sql);
+
 }  // namespace bodyspace::test

@@ -22,6 +22,18 @@ std::string ModelSpec::options_json() const {
   return how.dump();
 }
 
+model::PcaOptions ModelSpec::pca_options() const {
+  model::PcaOptions o;
+  if (components) o.components = *components;
+  if (variance) o.variance_fraction = *variance;
+  o.method = pca_method;
+  o.oversampling = oversampling;
+  o.power_iterations = power_iterations;
+  o.seed = seed;
+  o.progress = progress;
+  return o;
+}
+
 std::string ModelSpec::pose_description() const {
   return pose == Pose::unposed ? "unposed to the template's rest pose" : "as fitted (poses left in)";
 }
@@ -115,14 +127,7 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
                             : MemberBodies(writer, members.template_id, std::move(members.payloads), std::move(members.raw),
                                            members.fit_ids, unposed);
   out.poses_estimated = bodies.prepare_poses(writer);
-  model::PcaOptions o;
-  if (spec.components) o.components = *spec.components;
-  if (spec.variance) o.variance_fraction = *spec.variance;
-  o.method = spec.pca_method;
-  o.oversampling = spec.oversampling;
-  o.power_iterations = spec.power_iterations;
-  o.seed = spec.seed;
-  o.progress = spec.progress;
+  model::PcaOptions o = spec.pca_options();
   // With under 4 bodies there is nothing to leave out: the PCA's own rule (and its errors) apply.
   if (!spec.components && !spec.variance && bodies.count() >= 4) {
     out.chosen = choose_components(bodies);

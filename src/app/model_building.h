@@ -43,6 +43,8 @@ struct ModelSpec {
   /// "12 components", "the fewest components that keep 95.0 % of the variance", or the
   /// generalisation rule's description.
   std::string pca_description() const;
+  /// The PCA's options: the component count or variance share and the method's settings.
+  model::PcaOptions pca_options() const;
   /// "unposed to the template's rest pose" or "as fitted".
   std::string pose_description() const;
 };

@@ -32,15 +32,6 @@ app::ModelSpec spec_of(const CreateModel& c) {
   return spec;
 }
 
-model::PcaOptions pca_options_of(const CreateModel& c) {
-  model::PcaOptions o;
-  o.method = c.pca_method;
-  o.oversampling = c.oversampling;
-  o.power_iterations = c.power_iterations;
-  o.seed = c.seed;
-  return o;
-}
-
 }  // namespace
 
 SqlText Session::Impl::member_query(const CreateModel& c, const Source& src, std::size_t at, bool& has_fit_id) {
@@ -85,7 +76,7 @@ class CreateModelPlan : public SessionPlan {
     else
       rows.push_back("bodies as fitted (poses left in)");
     rows.push_back("PCA of their bodies: " + spec.pca_description() + "; " +
-                   model::describe_pca_method(spec.pca_method, pca_options_of(c_)));
+                   model::describe_pca_method(spec.pca_method, spec.pca_options()));
     if (!c_.features.empty()) {
       std::string list;
       for (const auto& f : c_.features) list += (list.empty() ? "" : ", ") + f.text;

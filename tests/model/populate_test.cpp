@@ -9,15 +9,6 @@
 using namespace bodyspace;
 using Catch::Matchers::Contains;
 
-namespace {
-std::string scalar(const std::string& db, const std::string& sql) {
-  store::Connection c = store::open_database(db, false);
-  store::Statement st = c.prepare(sql);
-  REQUIRE(st.step());
-  return st.is_null(0) ? "NULL" : st.text(0);
-}
-}  // namespace
-
 TEST_CASE("populate: seeded synthesized people, marked, resumable without duplicates, from a CSV of demographics", "[model][populate][cli][data]") {
   test::TempDir dir;
   const std::string pop = (dir / "pop").string(), a = (dir / "a.bodydb").string(), b = (dir / "b.bodydb").string();
@@ -31,11 +22,11 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
   REQUIRE(made.code == 0);
   CHECK_THAT(made.output, Contains("populated 120 people from model 'women' (women-s5-000001 to women-s5-000120)"));
   // Marked as synthesized, women (the members are), with the measured stature and weight.
-  CHECK(scalar(a, "SELECT count(*) FROM bodies WHERE json_extract(attributes, '$.synthesized.model') = 'women' AND sex = 'F' "
+  CHECK(test::scalar_text(a, "SELECT count(*) FROM bodies WHERE json_extract(attributes, '$.synthesized.model') = 'women' AND sex = 'F' "
                   "AND method = 'synthesized' AND height_m BETWEEN 1.3 AND 2.0 AND weight_kg BETWEEN 30 AND 150") == "120");
-  CHECK(scalar(a, "SELECT count(DISTINCT round(height_m, 4)) > 100 FROM bodies WHERE method = 'synthesized'") == "1");
+  CHECK(test::scalar_text(a, "SELECT count(DISTINCT round(height_m, 4)) > 100 FROM bodies WHERE method = 'synthesized'") == "1");
   // Their poses are the rest pose (the model's bodies are unposed): a model of them estimates none.
-  CHECK(scalar(a, "SELECT count(*) FROM fit_poses p JOIN fits f ON f.id = p.fit_id WHERE f.method = 'synthesized' AND max_angle_deg = 0") == "120");
+  CHECK(test::scalar_text(a, "SELECT count(*) FROM fit_poses p JOIN fits f ON f.id = p.fit_id WHERE f.method = 'synthesized' AND max_angle_deg = 0") == "120");
   const auto again = test::run_cli("populate " + a + " --model women --count 120 --seed 5");
   CHECK(again.code == 2);
   CHECK_THAT(again.output, Contains("120 of these people exist already"));
@@ -46,8 +37,8 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
   CHECK_THAT(resumed.output, Contains("populated 80 people") && Contains("skipped 40 already there"));
   const std::string blobs = "SELECT group_concat(hex(substr(f.positions, 1, 64)) || s.external_id, ',') FROM subjects s JOIN fits f "
                             "ON f.subject_id = s.id WHERE f.method = 'synthesized' ORDER BY s.external_id";
-  CHECK(scalar(a, blobs) == scalar(b, blobs));
-  CHECK(scalar(b, "SELECT count(*) FROM subjects WHERE external_id LIKE 'women-s5-%'") == "120");
+  CHECK(test::scalar_text(a, blobs) == test::scalar_text(b, blobs));
+  CHECK(test::scalar_text(b, "SELECT count(*) FROM subjects WHERE external_id LIKE 'women-s5-%'") == "120");
   // A mixed-sex model needs the people's sex.
   const auto mixed = test::run_cli("populate " + a + " --model everyone --count 5");
   CHECK(mixed.code == 2);
@@ -60,7 +51,7 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
   const auto survey = test::run_cli("-q populate " + a + " --model women --features " + (dir / "survey.csv").string() + " --prefix survey-");
   REQUIRE(survey.code == 0);
   CHECK_THAT(survey.output, Contains("populated 4 people") && Contains("survey-000001 to survey-000004"));
-  CHECK(scalar(a, "SELECT group_concat(height_m || '/' || age_years || '/' || json_extract(attributes, '$.site'), ' ') FROM "
+  CHECK(test::scalar_text(a, "SELECT group_concat(height_m || '/' || age_years || '/' || json_extract(attributes, '$.site'), ' ') FROM "
                   "(SELECT * FROM subjects WHERE external_id LIKE 'survey-%' ORDER BY external_id)") ==
         "1.55/31.0/north 1.62/45.0/north 1.7/29.0/south 1.76/52.0/south");
   // Their bodies stand as tall as asked, within what people of one height and weight vary by.
@@ -75,7 +66,7 @@ TEST_CASE("populate: seeded synthesized people, marked, resumable without duplic
   const auto unfit = test::run_cli("populate " + a + " --model women --features " + (dir / "nofeature.csv").string() + " --prefix x-");
   CHECK(unfit.code == 2);
   CHECK_THAT(unfit.output, Contains("cannot give them") && Contains("height_m"));
-  CHECK(scalar(a, "SELECT count(*) FROM subjects WHERE external_id LIKE 'bad-%' OR external_id LIKE 'x-%'") == "0");
+  CHECK(test::scalar_text(a, "SELECT count(*) FROM subjects WHERE external_id LIKE 'bad-%' OR external_id LIKE 'x-%'") == "0");
   // A model built from the synthesized people: their rest poses are stored, so none is estimated.
   const auto built = test::run_cli("model build " + a + " synthetic -k 5 --where \"method = 'synthesized'\" --features '' --pca randomized");
   REQUIRE(built.code == 0);

@@ -11,12 +11,6 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-std::string scalar(const std::string& db, const std::string& sql) {
-  store::Connection c = store::open_database(db, false);
-  store::Statement st = c.prepare(sql);
-  REQUIRE(st.step());
-  return st.is_null(0) ? "NULL" : st.text(0);
-}
 std::string query(const std::string& db, const std::string& sql) {
   const auto r = test::run_cli("query " + db + " \"" + sql + "\" --format csv");
   REQUIRE(r.code == 0);
@@ -39,7 +33,7 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
     for (std::size_t i = 0; i < columns.size(); ++i) CHECK(columns[i] == body::measurement_columns()[i].column);
   }
   // Every fit measured at import, on the body as stored: the same values as the functions give.
-  CHECK(scalar(db, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL AND waist_girth_m IS NOT NULL AND calf_girth_m IS NOT NULL") == "10");
+  CHECK(test::scalar_text(db, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL AND waist_girth_m IS NOT NULL AND calf_girth_m IS NOT NULL") == "10");
   CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12 AND abs(surface_area_m2 - surface_area(mesh)) < 1e-12 AND "
                        "abs(volume_m3 - volume(mesh)) < 1e-12 AND abs(waist_girth_m - circumference(mesh, 'waist')) < 1e-12 AND "
                        "abs(hip_girth_m - circumference(mesh, 'hip')) < 1e-12) AS same FROM bodies"),
@@ -52,21 +46,21 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
     store::Connection c = store::open_database(db, true);
     c.exec("UPDATE fits SET positions = positions WHERE id = 3");
   }
-  CHECK(scalar(db, "SELECT count(*) FROM fit_measurements") == "9");
+  CHECK(test::scalar_text(db, "SELECT count(*) FROM fit_measurements") == "9");
   const auto check = test::run_cli("db check " + db);
   CHECK(check.code == 0);
   CHECK_THAT(check.output, Contains("1 fits have no stored measurements"));
   const auto measure = test::run_cli("-q db measure " + db);
   CHECK(measure.code == 0);
   CHECK_THAT(measure.output, Contains("measured 1 fits"));
-  CHECK(scalar(db, "SELECT count(*) FROM fit_measurements") == "10");
+  CHECK(test::scalar_text(db, "SELECT count(*) FROM fit_measurements") == "10");
   CHECK_THAT(test::run_cli("-q db measure " + db + " --all").output, Contains("measured 10 fits"));
   // Merged with their fits (the ids renumbered).
   const std::string merged = (dir / "merged.bodydb").string();
   REQUIRE(test::run_cli("db merge " + merged + " " + db).code == 0);
-  CHECK(scalar(merged, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL") == "10");
-  CHECK(scalar(merged, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)") ==
-        scalar(db, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)"));
+  CHECK(test::scalar_text(merged, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL") == "10");
+  CHECK(test::scalar_text(merged, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)") ==
+        test::scalar_text(db, "SELECT group_concat(round(stature_m, 9)) FROM (SELECT stature_m FROM bodies ORDER BY subject)"));
   // A database from before stored measurements (schema version 3): db migrate adds the table and
   // measures every fit it holds.
   {
