@@ -17,6 +17,7 @@ option(BODYSPACE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(BODYSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang; implies BODYSPACE_SANITIZE)" OFF)
 option(BODYSPACE_SANITIZE "Instrument everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(BODYSPACE_WERROR "Treat warnings as errors" OFF)
+option(BODYSPACE_TEST_SLURM "Test fitting on a real one-node Slurm cluster (needs slurm-wlm, munge, sqlite3)" ON)
 
 # Where the MakeHuman assets are expected by default (../shared/data/makehuman beside
 # the checkout); the library also looks at --data and BODYSPACE_MAKEHUMAN_DATA first.
@@ -198,6 +199,13 @@ if(BODYSPACE_BUILD_TESTS)
   add_test(NAME "layers: fit/ including a header of scan/ builds"
            COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
   set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
+
+  # A real one-node Slurm, started by the test from Debian's slurm-wlm and munge: it fails,
+  # never skips, when the cluster cannot start.
+  if(BODYSPACE_TEST_SLURM)
+    add_test(NAME "slurm: a 4-task array fits 8 scans, merged equal to one machine's import; a cancelled task resumes without duplicates"
+             COMMAND bash "${CMAKE_SOURCE_DIR}/tests/slurm/slurm_import_test.sh" "$<TARGET_FILE:bodyspace>")
+  endif()
 endif()
 
 if(BODYSPACE_BUILD_BENCH)

@@ -1,4 +1,4 @@
-// bodyspace db init|info|check|migrate|merge|schema
+// bodyspace db init|info|check|migrate|measure|merge|copy|landmarks|schema
 #include <unistd.h>
 
 #include <iostream>
@@ -117,6 +117,17 @@ void attach_db(CLI::App& db, Context& ctx) {
     std::cout << "merged " << s.inputs << " database(s) into " << out << ": " << s.subjects << " subjects ("
               << s.shared_subjects << " in several inputs), " << s.fits << " fits, " << s.scans << " scans, " << s.templates
               << " template(s), " << s.models << " model(s)\n";
+  });
+
+  CLI::App* copy = db.add_subcommand("copy", "A consistent copy of a database, complete or not there at all (e.g. scratch to a shared folder)");
+  static std::string copy_to;
+  static bool copy_replace = false;
+  copy->add_option("DB", path, "The database (may be in use: the copy is one snapshot of it)")->required();
+  copy->add_option("TO", copy_to, "The copy")->required();
+  copy->add_flag("--replace", copy_replace, "Replace TO if it exists");
+  copy->callback([] {
+    store::copy_database(path, copy_to, copy_replace);
+    std::cout << "copied " << path << " to " << copy_to << "\n";
   });
 
   CLI::App* lms = db.add_subcommand("landmarks", "Landmark sets stored in the database (a lab's own marker names)");

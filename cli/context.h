@@ -17,6 +17,8 @@ struct Context {
 
   /// The MakeHuman model from --data / $BODYSPACE_MAKEHUMAN_DATA / the default.
   body::MakeHuman& model();
+  /// Where that data is, without loading it.
+  body::DataLocation data_location() const;
 
  private:
   std::unique_ptr<body::MakeHuman> model_;
@@ -40,6 +42,7 @@ void attach_fit(CLI::App& sub, Context& ctx);
 void attach_db(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);
 void attach_populate(CLI::App& sub, Context& ctx);
+void attach_slurm(CLI::App& sub, Context& ctx);
 void attach_export(CLI::App& sub, Context& ctx);
 void attach_model(CLI::App& sub, Context& ctx);
 void attach_query(CLI::App& sub, Context& ctx);

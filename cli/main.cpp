@@ -13,13 +13,14 @@
 
 namespace bodyspace::cli {
 
+body::DataLocation Context::data_location() const {
+  if (data) return body::find_makehuman_data(data, "--data");
+  if (const auto env = data_folder_from_environment()) return body::find_makehuman_data(env, "$BODYSPACE_MAKEHUMAN_DATA");
+  return body::find_makehuman_data();
+}
+
 body::MakeHuman& Context::model() {
-  if (!model_) {
-    if (data) model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(data, "--data"));
-    else if (const auto env = data_folder_from_environment())
-      model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data(env, "$BODYSPACE_MAKEHUMAN_DATA"));
-    else model_ = std::make_unique<body::MakeHuman>(body::find_makehuman_data());
-  }
+  if (!model_) model_ = std::make_unique<body::MakeHuman>(data_location());
   return *model_;
 }
 
@@ -32,9 +33,10 @@ const Command kCommands[] = {
     {"fit", "Fit the template to a scan (Allen et al. 2003): per-vertex affine registration with markers", attach_fit},
     {"score", "Per-vertex error of a fitted body against its ground truth, split by what the scan saw", attach_score},
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
-    {"db", "The shape database: init, info, check, migrate, merge, schema", attach_db},
+    {"db", "The shape database: init, info, check, migrate, measure, merge, copy, landmarks, schema", attach_db},
     {"import", "Import a manifest of subjects (fitted bodies, or scans to fit) into a database", attach_import},
     {"populate", "Synthesized people from a model into a database (optionally with the demographics of a CSV)", attach_populate},
+    {"slurm", "Fit a manifest on a Slurm cluster: an array job of import shards, then a merge job (written, optionally submitted)", attach_slurm},
     {"export", "Write bodies from a database as PLY, OBJ or Draco files", attach_export},
     {"model", "PCA shape models: build, list, show, drop, synthesize, edit, fit-markers, fit-scan, morph, evaluate", attach_model},
     {"query", "SQL over the shape database, with model statements and body functions (a shell on a terminal)", attach_query},

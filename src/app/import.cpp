@@ -150,9 +150,14 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     ++summary.failed;
     summary.failures.push_back({row.line, row.subject, why});
   };
+  // A shard covers its rows only; the rest of the manifest is another task's.
+  const std::pair<size_t, size_t> rows = o.shard ? shard_rows(n, *o.shard) : std::pair<size_t, size_t>{0, n};
+  const size_t first = rows.first, last = rows.second;
+  summary.first_row = first;
+  summary.last_row = last;
   // Which rows need work: not bad, not already stored (that is what makes a rerun resume).
   std::vector<char> todo(n, 0);
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = first; i < last; ++i) {
     const ManifestRow& row = manifest.rows[i];
     if (!row.error.empty()) continue;
     const auto id = find_subject(db, row.subject);
@@ -163,13 +168,18 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   Models models;
   auto need_model = [&](const std::string& name) {
     if (name.empty() || models.count(name)) return;
-    StoredModel m = load_model(db, name);
-    if (m.template_id != tmpl.id)
-      throw_usage("model '" + name + "' is of another template than the import's ('" + tmpl.name + "')");
+    StoredModel m = load_model(o.models_from ? *o.models_from : db, name);
+    // From another database, the template is the same when its name and triangles are.
+    const bool same_template = o.models_from ? [&] {
+      const TemplateRecord theirs = load_template(*o.models_from, m.template_id);
+      return theirs.name == tmpl.name && theirs.connectivity_hash == tmpl.connectivity_hash;
+    }()
+                                             : m.template_id == tmpl.id;
+    if (!same_template) throw_usage("model '" + name + "' is of another template than the import's ('" + tmpl.name + "')");
     models.emplace(name, std::move(m));
   };
   need_model(o.model);
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = first; i < last; ++i)
     if (todo[i] && manifest.rows[i].scan) need_model(manifest.rows[i].model);
   fit::FitOptions fit_options = o.fit;
   fit_options.validate();  // before any row: bad options are the command's error, not each row's
@@ -179,76 +189,76 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     limit_blas_threads(1);    // nor inside each factorisation
   }
 
-  // Rows are prepared (read and fitted) a batch at a time by `jobs` workers, each with its
-  // own registration kept across batches; this thread then commits the batch in manifest
-  // order, one transaction a row. The batch bounds the bodies held in memory; a commit takes
+  // Rows are prepared (read and fitted) by `jobs` workers, each with its own registration
+  // kept across rows; this thread commits each row, in manifest order, one transaction a row,
+  // as soon as it and every row before it are ready. So an import that is stopped loses only
+  // the rows being fitted. The window bounds the bodies held in memory; a commit takes
   // milliseconds against seconds a fit, so the workers hardly wait for the writer.
   std::vector<std::optional<fit::Registration>> registrations(static_cast<size_t>(jobs));
-  const size_t batch = 4 * static_cast<size_t>(jobs);
-  std::vector<Prepared> prepared(batch);
-  Progress progress("import", static_cast<long>(n), o.progress);
-  for (size_t begin = 0; begin < n; begin += batch) {
-    const size_t end = std::min(n, begin + batch);
-    parallel_for(static_cast<std::int64_t>(end - begin), jobs, [&](std::int64_t k, int worker) {
-      const size_t i = begin + static_cast<size_t>(k);
-      prepared[static_cast<size_t>(k)] =
-          todo[i] ? prepare_row(manifest.rows[i], tmpl, storing, fit_options, o, models, registrations[static_cast<size_t>(worker)])
-                  : Prepared{};
-    });
-    for (size_t i = begin; i < end; ++i) {
-      const ManifestRow& row = manifest.rows[i];
-      Prepared p = std::move(prepared[i - begin]);
-      progress.tick();
-      if (!row.error.empty()) {
-        fail(row, row.error);
-        continue;
-      }
-      if (!todo[i]) {
-        ++summary.skipped;
-        continue;
-      }
-      if (!p.error.empty()) {
-        fail(row, p.error);
-        continue;
-      }
-      try {
-        Transaction tx(db);
-        // Checked again inside the transaction: the same subject twice in one manifest, or
-        // another importer on the same file, must not make duplicates.
-        std::optional<std::int64_t> subject = find_subject(db, row.subject);
-        if (subject && subject_has_fit(db, *subject)) {
-          ++summary.skipped;
-          continue;  // the transaction rolls back: nothing was written
-        }
-        if (!subject) subject = insert_subject(db, row.record);
-        FitRecord f;
-        f.subject_id = *subject;
-        f.template_id = tmpl.id;
-        f.method = p.method;
-        f.metrics_json = p.metrics;
-        if (p.scan) {
-          p.scan->subject_id = *subject;
-          f.scan_id = insert_scan(db, *p.scan);
-        }
-        const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
-        if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
-        save_measurements(db, fit_id, p.measurements);
-        tx.commit();
-        ++summary.imported;
-      } catch (const Error& e) {
-        if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
-        // A database that cannot be written at all (disk full, an I/O error, a read-only file,
-        // a lost lock) would fail every later row the same way, after fitting it: the import
-        // stops here, keeping what was committed. A row the database refuses (a constraint)
-        // fails alone.
-        if (store::fatal_database_error(e))
-          throw Error(ErrorKind::database, std::string(e.what()) + " (import stopped at line " + std::to_string(row.line) + ", subject '" +
-                                               row.subject + "': " + std::to_string(summary.imported) +
-                                               " rows imported before it are kept; rerun the import to finish)");
-        fail(row, e.what());
-      }
+  const size_t window = 4 * static_cast<size_t>(jobs);
+  std::vector<Prepared> prepared(window);
+  Progress progress("import", static_cast<long>(last - first), o.progress);
+  auto produce = [&](std::int64_t k, int worker) {
+    const size_t i = first + static_cast<size_t>(k);
+    prepared[i % window] =
+        todo[i] ? prepare_row(manifest.rows[i], tmpl, storing, fit_options, o, models, registrations[static_cast<size_t>(worker)])
+                : Prepared{};
+  };
+  auto commit = [&](std::int64_t k) {
+    const size_t i = first + static_cast<size_t>(k);
+    const ManifestRow& row = manifest.rows[i];
+    Prepared p = std::move(prepared[i % window]);
+    progress.tick();
+    if (!row.error.empty()) {
+      fail(row, row.error);
+      return;
     }
-  }
+    if (!todo[i]) {
+      ++summary.skipped;
+      return;
+    }
+    if (!p.error.empty()) {
+      fail(row, p.error);
+      return;
+    }
+    try {
+      Transaction tx(db);
+      // Checked again inside the transaction: the same subject twice in one manifest, or
+      // another importer on the same file, must not make duplicates.
+      std::optional<std::int64_t> subject = find_subject(db, row.subject);
+      if (subject && subject_has_fit(db, *subject)) {
+        ++summary.skipped;
+        return;  // the transaction rolls back: nothing was written
+      }
+      if (!subject) subject = insert_subject(db, row.record);
+      FitRecord f;
+      f.subject_id = *subject;
+      f.template_id = tmpl.id;
+      f.method = p.method;
+      f.metrics_json = p.metrics;
+      if (p.scan) {
+        p.scan->subject_id = *subject;
+        f.scan_id = insert_scan(db, *p.scan);
+      }
+      const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
+      if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
+      save_measurements(db, fit_id, p.measurements);
+      tx.commit();
+      ++summary.imported;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
+      // A database that cannot be written at all (disk full, an I/O error, a read-only file,
+      // a lost lock) would fail every later row the same way, after fitting it: the import
+      // stops here, keeping what was committed. A row the database refuses (a constraint)
+      // fails alone.
+      if (store::fatal_database_error(e))
+        throw Error(ErrorKind::database, std::string(e.what()) + " (import stopped at line " + std::to_string(row.line) + ", subject '" +
+                                             row.subject + "': " + std::to_string(summary.imported) +
+                                             " rows imported before it are kept; rerun the import to finish)");
+      fail(row, e.what());
+    }
+  };
+  parallel_in_order(static_cast<std::int64_t>(last - first), jobs, static_cast<std::int64_t>(window), produce, commit);
   progress.finish();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;

@@ -6,11 +6,13 @@
 #pragma once
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fit/registration.h"
 #include "store/catalogue.h"
+#include "store/manifest.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::app {
@@ -22,9 +24,14 @@ struct ImportOptions {
   /// markers, the model is the registration's prior; without, the markerless search. Empty:
   /// scans are fitted from the template, and need markers.
   std::string model;
+  /// Where the models are read from: another database (a shard imported on a cluster node
+  /// reads the survey's models, read-only); null: the database imported into.
+  const store::Connection* models_from = nullptr;
   double marker_sigma_m = 0.005;  ///< the markers' noise, for fits with a model
   store::CodecOptions codec;
   bool progress = true;  ///< on a terminal
+  /// Only this shard's rows (store::shard_rows); the others are not read, fitted or reported.
+  std::optional<store::Shard> shard;
 };
 
 struct RowFailure {
@@ -35,6 +42,7 @@ struct RowFailure {
 
 struct ImportSummary {
   int imported = 0, skipped = 0, failed = 0;
+  size_t first_row = 0, last_row = 0;  ///< the manifest rows [first, last) this import covered (0-based)
   double seconds = 0;
   std::vector<RowFailure> failures;
 };

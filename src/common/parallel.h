@@ -23,4 +23,13 @@ int parallel_workers(std::int64_t count, int threads = 0, std::int64_t min_items
 void parallel_for(std::int64_t count, int threads, const std::function<void(std::int64_t i, int worker)>& body,
                   std::int64_t min_items_per_worker = 1);
 
+/// A pipeline whose results are taken in order: workers call produce(i, worker) for i in
+/// [0, count), handed out in order, at most `window` items ahead of the calling thread, which
+/// calls consume(i) for each i in turn as soon as it is produced (so with one worker each
+/// item is consumed before the next is produced). produce(i) may write to slot i % window of
+/// the caller's storage: consume(i) has returned before produce(i + window) starts. The first
+/// exception, from either side, stops the rest and is rethrown here once every worker stopped.
+void parallel_in_order(std::int64_t count, int threads, std::int64_t window,
+                       const std::function<void(std::int64_t i, int worker)>& produce, const std::function<void(std::int64_t i)>& consume);
+
 }  // namespace bodyspace

@@ -1,5 +1,11 @@
 #include "store/database.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+
 #include "common/errors.h"
 
 namespace bodyspace::store {
@@ -107,6 +113,53 @@ std::string schema_text(const Connection& db) {
   std::string out;
   while (st.step()) out += st.text(0) + ";\n\n";
   return out;
+}
+
+void remove_abandoned_temporaries(const std::filesystem::path& target, const std::string& infix) {
+  std::error_code ec;
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : ".";
+  const std::string prefix = target.filename().string() + infix;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::string digits = rest.substr(0, rest.find_first_not_of("0123456789"));
+    if (digits.empty() || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (::kill(pid, 0) == 0 || errno == EPERM) continue;  // alive
+    std::filesystem::remove(entry.path(), ec);
+  }
+}
+
+void copy_database(const std::filesystem::path& from, const std::filesystem::path& to, bool replace) {
+  if (!replace && std::filesystem::exists(to)) throw_usage(to.string() + " exists (replace it with --replace)");
+  const Connection db = open_database(from, false);
+  remove_abandoned_temporaries(to, ".copying-");
+  std::filesystem::path tmp = to;
+  tmp += ".copying-" + std::to_string(::getpid());
+  std::error_code ec;
+  auto remove_tmp = [&] {
+    for (const char* suffix : {"", "-journal", "-wal", "-shm"}) std::filesystem::remove(tmp.string() + suffix, ec);
+  };
+  remove_tmp();
+  try {
+    Statement copy = db.prepare("VACUUM INTO ?");
+    copy.bind(1, tmp.string()).run("copying " + from.string() + " to " + tmp.string());
+    // On disk before it takes the name (SQLite leaves the new file unsynced).
+    const int fd = ::open(tmp.c_str(), O_RDONLY);
+    if (fd < 0 || ::fsync(fd) != 0) {
+      if (fd >= 0) ::close(fd);
+      throw Error(ErrorKind::database, tmp.string() + ": cannot be synced to disk (copying " + from.string() + ")");
+    }
+    ::close(fd);
+    std::filesystem::rename(tmp, to);
+  } catch (const std::filesystem::filesystem_error& e) {
+    remove_tmp();
+    throw Error(ErrorKind::database, to.string() + ": " + e.code().message() + " (copying " + from.string() + ")");
+  } catch (...) {
+    remove_tmp();
+    throw;
+  }
 }
 
 }  // namespace bodyspace::store

@@ -42,6 +42,19 @@ bool is_bodyspace_database(const std::filesystem::path& path);
 /// Applies the pending migrations, each in its own transaction. Returns how many ran.
 int migrate_database(const std::filesystem::path& path);
 
+/// A consistent copy of `from` at `to` (SQLite's VACUUM INTO: one read transaction, so a
+/// writer may go on meanwhile), written beside `to` and renamed into place, so `to` is
+/// whole or absent: what moves a shard from node-local scratch to a shared folder.
+/// \throw Error(usage) when `to` exists and `replace` is false; Error(database) naming the
+/// file when `from` is not a current bodyspace database or the copy fails.
+void copy_database(const std::filesystem::path& from, const std::filesystem::path& to, bool replace);
+
+/// A writer killed part-way leaves its temporary files (TARGET<infix>PID, with SQLite's
+/// -wal/-shm/-journal) beside TARGET: nothing else, since TARGET appears only by the final
+/// rename. They are removed when no process of that id is running; one that is running may
+/// be another writer of the same TARGET, and is left alone.
+void remove_abandoned_temporaries(const std::filesystem::path& target, const std::string& infix);
+
 /// The schema as SQLite holds it: every table, index, view and trigger, one statement each
 /// ending in ";", in type-then-name order (what schema/schema.sql records).
 std::string schema_text(const Connection& db);

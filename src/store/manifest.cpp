@@ -35,6 +35,24 @@ nlohmann::json attribute_value(const std::string& s) {
 }
 }  // namespace
 
+Shard parse_shard(std::string_view text) {
+  Shard s;
+  const size_t slash = text.find('/');
+  auto part = [&](std::string_view t, int& v) {
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && p == t.data() + t.size();
+  };
+  if (slash == std::string_view::npos || !part(text.substr(0, slash), s.index) || !part(text.substr(slash + 1), s.count) ||
+      s.count < 1 || s.index < 1 || s.index > s.count)
+    throw_usage("shard '" + std::string(text) + "': expected I/N with 1 <= I <= N (e.g. 2/8, the second of eight)");
+  return s;
+}
+
+std::pair<size_t, size_t> shard_rows(size_t rows, Shard s) {
+  const auto at = [&](int k) { return rows * static_cast<size_t>(k) / static_cast<size_t>(s.count); };
+  return {at(s.index - 1), at(s.index)};
+}
+
 std::vector<std::string> split_csv_line(std::string_view line, const std::string& where) {
   std::vector<std::string> out;
   std::string field;

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "store/catalogue.h"
@@ -27,6 +29,18 @@ struct Manifest {
   std::filesystem::path path;
   std::vector<ManifestRow> rows;
 };
+
+/// One part of a manifest cut into `count` for fitting on many machines (import --shard I/N,
+/// one Slurm array task each). Shard `index` (1-based, as array tasks are numbered) holds a
+/// contiguous run of the rows, so the shards merged in order give the rows in manifest order;
+/// the cut depends only on the number of rows, so every rerun of a shard gets the same rows.
+struct Shard {
+  int index = 1, count = 1;
+};
+/// Reads "I/N" (1 <= I <= N). \throw Error(usage) naming the text otherwise.
+Shard parse_shard(std::string_view text);
+/// The rows [first, last) of `rows` that shard `s` holds; they differ in size by at most one.
+std::pair<size_t, size_t> shard_rows(size_t rows, Shard s);
 
 /// Splits one CSV line into fields. \throw Error(input) on an unterminated quote.
 std::vector<std::string> split_csv_line(std::string_view line, const std::string& where);

@@ -1,9 +1,7 @@
 #include "store/merge.h"
 
-#include <signal.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <map>
 
@@ -156,31 +154,13 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
     }
   }
 }
-// A merge that was killed leaves its OUT.merging-PID files behind (nothing else: OUT
-// appears only by the final rename). They are removed when no process of that id is
-// running; one that is running may be another merge into the same OUT, and is left alone.
-void remove_abandoned_merges(const std::filesystem::path& out) {
-  std::error_code ec;
-  const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : ".";
-  const std::string prefix = out.filename().string() + ".merging-";
-  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const std::string rest = name.substr(prefix.size());
-    const std::string digits = rest.substr(0, rest.find_first_not_of("0123456789"));
-    if (digits.empty() || digits.size() > 9) continue;
-    const pid_t pid = static_cast<pid_t>(std::stol(digits));
-    if (::kill(pid, 0) == 0 || errno == EPERM) continue;  // alive
-    std::filesystem::remove(entry.path(), ec);
-  }
-}
 }  // namespace
 
 MergeSummary merge_databases(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs, bool progress) {
   if (inputs.empty()) throw_usage("db merge needs at least one input");
   if (std::filesystem::exists(out)) throw_usage(out.string() + " exists: db merge writes a new database");
   for (const auto& in : inputs) open_database(in, false);  // each must be a current bodyspace database
-  remove_abandoned_merges(out);
+  remove_abandoned_temporaries(out, ".merging-");
   std::filesystem::path tmp = out;
   tmp += ".merging-" + std::to_string(::getpid());
   struct Cleanup {

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -50,4 +51,59 @@ TEST_CASE("parallel_for stops at the first failure and rethrows it", "[common][p
                                  }),
                     "item 10 failed");
   CHECK(ran < 1000000);  // the rest were not started
+}
+
+TEST_CASE("parallel_in_order consumes every item in order, as soon as it is ready, never more than the window ahead",
+          "[common][parallel]") {
+  for (const int threads : {1, 3}) {
+    const std::int64_t count = 500, window = 6;
+    std::vector<std::int64_t> slots(static_cast<size_t>(window), -1), consumed;
+    std::atomic<std::int64_t> consumed_count{0}, worst_lead{0};
+    parallel_in_order(
+        count, threads, window,
+        [&](std::int64_t i, int) {
+          // What the window promises: consume(i - window) has returned before produce(i).
+          const std::int64_t lead = i - consumed_count.load();
+          std::int64_t seen = worst_lead.load();
+          while (lead > seen && !worst_lead.compare_exchange_weak(seen, lead)) {
+          }
+          slots[static_cast<size_t>(i % window)] = i;
+        },
+        [&](std::int64_t i) {
+          consumed.push_back(slots[static_cast<size_t>(i % window)]);
+          ++consumed_count;
+        });
+    INFO("threads " << threads);
+    REQUIRE(consumed.size() == static_cast<size_t>(count));
+    for (std::int64_t i = 0; i < count; ++i) REQUIRE(consumed[static_cast<size_t>(i)] == i);
+    CHECK(worst_lead < window);
+  }
+  // With one worker each item is consumed before the next is produced.
+  std::vector<std::string> trace;
+  parallel_in_order(
+      3, 1, 4, [&](std::int64_t i, int) { trace.push_back("p" + std::to_string(i)); },
+      [&](std::int64_t i) { trace.push_back("c" + std::to_string(i)); });
+  CHECK(trace == std::vector<std::string>{"p0", "c0", "p1", "c1", "p2", "c2"});
+}
+
+TEST_CASE("parallel_in_order stops at the first failure on either side and rethrows it", "[common][parallel]") {
+  std::atomic<std::int64_t> produced{0};
+  CHECK_THROWS_WITH(parallel_in_order(
+                        100000, 2, 8,
+                        [&](std::int64_t i, int) {
+                          ++produced;
+                          if (i == 20) throw std::runtime_error("item 20 failed");
+                        },
+                        [](std::int64_t) {}),
+                    "item 20 failed");
+  CHECK(produced < 100000);
+  std::int64_t last_consumed = -1;
+  CHECK_THROWS_WITH(parallel_in_order(
+                        100000, 2, 8, [](std::int64_t, int) {},
+                        [&](std::int64_t i) {
+                          if (i == 30) throw std::runtime_error("commit 30 failed");
+                          last_consumed = i;
+                        }),
+                    "commit 30 failed");
+  CHECK(last_consumed == 29);
 }

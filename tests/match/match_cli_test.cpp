@@ -84,6 +84,22 @@ TEST_CASE("pose-normalised models, scans imported with a model, users' marker na
     INFO("markerless import: mean vertex error " << error * 1000 << " mm");
     CHECK(error < 0.015);
   }
+  // A shard on a cluster node fits with the survey's model read from the survey's database:
+  // the same fit, byte for byte.
+  {
+    test::write_text(dir / "bare.csv", "subject,sex,age_years,height_m,weight_kg,scan,markers\nbare,M,40,1.8,80,new/scan/scan.ply,\n");
+    const std::string shard = (dir / "shard.bodydb").string();
+    const auto unknown = test::run_cli("-q import " + shard + " --create --model nosuch --models-from " + db + " --manifest " +
+                                       (dir / "bare.csv").string());
+    CHECK(unknown.code != 0);
+    CHECK_THAT(unknown.output, Contains("no model named 'nosuch'"));
+    const auto from = test::run_cli("-q import " + shard + " --model unposed --models-from " + db + " --manifest " + (dir / "bare.csv").string());
+    INFO(from.output);
+    REQUIRE(from.code == 0);
+    const std::string blob = "SELECT hex(f.positions) FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE s.external_id = 'bare'";
+    CHECK(test::scalar_text(shard, blob) == test::scalar_text(db, blob));
+    CHECK(test::scalar_text(shard, "SELECT count(*) FROM models") == "0");
+  }
   // The prior path from the command line, with the scan's markers.
   const auto prior = test::run_cli("model fit-scan " + db + " unposed --scan " + newcomer + "/scan/scan.ply --markers " + newcomer +
                                    "/scan/markers.csv -o " + (dir / "prior.ply").string());
