@@ -94,16 +94,20 @@ void attach_db(CLI::App& db, Context& ctx) {
   });
 
   CLI::App* measure = db.add_subcommand("measure", "Take and store the measurements of the fits that have none (or, with --all, of every fit)");
-  static bool measure_all = false;
+  static bool measure_all = false, measure_skip = false;
   measure->add_option("DB", path, "The database")->required();
   measure->add_flag("--all", measure_all, "Measure every fit again");
+  measure->add_flag("--skip-damaged", measure_skip, "Leave the fits whose stored bytes are damaged unmeasured, listing them");
   measure->callback([&ctx] {
     store::Connection c = store::open_database(path, true);
     app::MeasureOptions o;
     o.all = measure_all;
+    o.skip_damaged = measure_skip;
     o.progress = !ctx.quiet;
     const app::MeasureSummary m = app::measure_fits(c, o);
-    std::cout << path << ": measured " << m.measured << " fits in " << fixed(m.seconds, 2) << " s\n";
+    for (const auto& d : m.skipped) std::cerr << path << ": skipped damaged " << d.description() << "\n";
+    std::cout << path << ": measured " << m.measured << " fits in " << fixed(m.seconds, 2) << " s"
+              << (m.skipped.empty() ? "" : ", skipped " + std::to_string(m.skipped.size()) + " damaged") << "\n";
   });
 
   CLI::App* merge = db.add_subcommand("merge", "Merge shard databases into a new one, atomically (ids renumbered)");

@@ -12,7 +12,7 @@ namespace bodyspace::cli {
 
 void attach_export(CLI::App& sub, Context& ctx) {
   static std::string path, subject, where, out, format = "ply";
-  static bool all = false;
+  static bool all = false, skip_damaged = false;
   sub.add_option("DB", path, "The database")->required();
   sub.add_option("--subject", subject, "One subject (its id as imported); --out is then a file (.ply, .obj, .drc)");
   sub.add_option("--where", where,
@@ -21,6 +21,7 @@ void attach_export(CLI::App& sub, Context& ctx) {
   sub.add_option("--format", format, "File format for a selection")
       ->check(CLI::IsMember({"ply", "obj", "drc"}))
       ->capture_default_str();
+  sub.add_flag("--skip-damaged", skip_damaged, "Leave out the fits whose stored bytes are damaged, listing them (else nothing is written)");
   sub.add_option("--out,-o", out,
                  "Output file (one subject: .ply, .obj, .drc, or .glb with skeleton and skin) or folder (a selection)")
       ->required();
@@ -41,8 +42,10 @@ void attach_export(CLI::App& sub, Context& ctx) {
       return;
     }
     // The condition runs through the query engine (read-only, one statement).
-    const int n = app::export_fits(db, query::select_fit_ids(path, where), out, "." + format);
-    std::cout << "wrote " << n << " bodies to " << out << "\n";
+    const app::ExportSummary s = app::export_fits(db, query::select_fit_ids(path, where), out, "." + format, skip_damaged);
+    for (const auto& d : s.skipped) std::cerr << path << ": skipped damaged " << d.description() << "\n";
+    std::cout << "wrote " << s.written << " bodies to " << out << (s.skipped.empty() ? "" : ", skipped " + std::to_string(s.skipped.size()) + " damaged")
+              << "\n";
   });
 }
 

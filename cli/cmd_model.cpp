@@ -8,6 +8,7 @@
 #include "app/member_bodies.h"
 #include "app/model_actions.h"
 #include "app/model_building.h"
+#include "app/sound_fits.h"
 #include "body/measurements.h"
 #include "common/errors.h"
 #include "common/file_util.h"
@@ -66,7 +67,7 @@ void attach_model(CLI::App& app, Context& ctx) {
   static int components = 0, count = 10, max_k = 30, samples = 1000;
   static double variance = 0.95, truncate = 0, blend = 0.5, sigma_mm = 5;
   static std::uint64_t seed = 1;
-  static bool json = false, no_refine = false, replace = false;
+  static bool json = false, no_refine = false, replace = false, skip_damaged = false;
   static std::string pca_method = "automatic";
   static int oversampling = 10, power_iterations = 3;
 
@@ -86,6 +87,7 @@ void attach_model(CLI::App& app, Context& ctx) {
                    "Features for the feature map (height, weight, age, or subject columns; '' for none)")
       ->capture_default_str();
   build->add_flag("--replace", replace, "Replace a model of that name");
+  build->add_flag("--skip-damaged", skip_damaged, "Build without the fits whose stored bytes are damaged, listing them (else none is built)");
   build->add_option("--pca", pca_method,
                     "automatic: exact (the Gram matrix) for up to 2000 bodies that fit 1 GB, else randomized and streamed in "
                     "blocks; gram: always exact (all bodies in memory); randomized: always streamed")
@@ -103,8 +105,11 @@ void attach_model(CLI::App& app, Context& ctx) {
     const auto t0 = std::chrono::steady_clock::now();
     // The condition runs through the query engine (read-only, one statement); the fits it
     // chose are then read by id.
-    const std::vector<std::int64_t> ids = query::select_fit_ids(path, where);
+    const std::vector<std::int64_t> chosen = query::select_fit_ids(path, where);
     store::Connection db = store::open_database(path, true);
+    std::vector<store::DamagedFit> skipped;
+    const std::vector<std::int64_t> ids = app::sound_fits(db, chosen, skip_damaged, skipped);
+    for (const auto& d : skipped) std::cerr << path << ": skipped damaged " << d.description() << "\n";
     app::ModelSpec spec;
     spec.name = name;
     spec.selection = where.empty() ? "all bodies" : where;

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <nlohmann/json.hpp>
 
+#include "app/sound_fits.h"
 #include "common/errors.h"
 #include "mesh/mesh_file.h"
 
@@ -37,10 +38,12 @@ void export_subject(const Connection& db, const std::string& subject, const std:
   mesh::write_mesh(subject_body(db, codecs, subject), out);
 }
 
-int export_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
-                const std::string& extension) {
+ExportSummary export_fits(const Connection& db, const std::vector<std::int64_t>& selected, const std::filesystem::path& dir,
+                          const std::string& extension, bool skip_damaged) {
   if (extension != ".ply" && extension != ".obj" && extension != ".drc")
     throw_usage("unknown export format '" + extension + "' (expected .ply, .obj or .drc)");
+  ExportSummary summary;
+  const std::vector<std::int64_t> fit_ids = sound_fits(db, selected, skip_damaged, summary.skipped);
   // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
   Statement st = db.prepare(
       "SELECT s.external_id, f.id, f.template_id FROM json_each(?) j JOIN fits f ON f.id = j.value "
@@ -48,7 +51,7 @@ int export_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids, 
   st.bind(1, nlohmann::json(fit_ids).dump());
   std::filesystem::create_directories(dir);
   CodecCache codecs(db);
-  int written = 0;
+  int& written = summary.written;
   while (st.step()) {
     const std::string subject = st.text(0);
     mesh::write_mesh(template_mesh(codecs.template_record(st.int64(2)), load_fit_positions(db, codecs, st.int64(1))),
@@ -59,7 +62,7 @@ int export_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids, 
     throw Error(ErrorKind::database, db.path().string() + ": " +
                                          std::to_string(fit_ids.size() - static_cast<size_t>(written)) +
                                          " of the selected fits are not in the database");
-  return written;
+  return summary;
 }
 
 }  // namespace bodyspace::app

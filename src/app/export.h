@@ -6,6 +6,7 @@
 
 #include "mesh/mesh.h"
 #include "store/catalogue.h"
+#include "store/fit_screening.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::app {
@@ -17,10 +18,17 @@ mesh::Mesh subject_body(const store::Connection& db, store::CodecCache& codecs, 
 /// Writes the subject's latest fit; the format follows the extension (.ply, .obj, .drc).
 void export_subject(const store::Connection& db, const std::string& subject, const std::filesystem::path& out);
 
+struct ExportSummary {
+  int written = 0;
+  std::vector<store::DamagedFit> skipped;  ///< damaged fits left out (skip_damaged)
+};
+
 /// Writes `<dir>/<subject><extension>` for each of these fits (a selection the query engine
-/// chose: query/selection.h). Returns how many were written.
-/// \throw Error(usage) for another extension; Error(database) for ids that are not there.
-int export_fits(const store::Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
-                const std::string& extension);
+/// chose: query/selection.h). Damaged fits are found first (app/sound_fits.h): without
+/// `skip_damaged` nothing is written when there is one.
+/// \throw Error(usage) for another extension; Error(database) for ids that are not there, or
+/// naming the damaged fits.
+ExportSummary export_fits(const store::Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
+                          const std::string& extension, bool skip_damaged = false);
 
 }  // namespace bodyspace::app

@@ -1,6 +1,7 @@
 #include "app/measure.h"
 
 #include "app/member_bodies.h"
+#include "app/sound_fits.h"
 #include "body/measurement_columns.h"
 #include "common/parallel.h"
 #include "common/progress.h"
@@ -12,11 +13,14 @@ namespace bodyspace::app {
 
 MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
   const SteadyTime t0 = now();
-  const std::vector<store::FitsToMeasure> todo = store::fits_to_measure(db, o.all);
-  long total = 0;
-  for (const auto& t : todo) total += static_cast<long>(t.fit_ids.size());
-  Progress progress("measure", total, o.progress);
+  std::vector<store::FitsToMeasure> todo = store::fits_to_measure(db, o.all);
   MeasureSummary out;
+  long total = 0;
+  for (auto& t : todo) {
+    t.fit_ids = sound_fits(db, t.fit_ids, o.skip_damaged, out.skipped);
+    total += static_cast<long>(t.fit_ids.size());
+  }
+  Progress progress("measure", total, o.progress);
   constexpr Eigen::Index kBlock = 256;
   for (const auto& group : todo) {
     const MemberBodies fits(db, group.template_id, group.fit_ids, false);

@@ -37,7 +37,7 @@ Eigen::Index MemberBodies::count() const {
 std::string MemberBodies::what(Eigen::Index i, const std::string& subject) const {
   if (payloads_.empty())
     return db_.path().string() + ": fit " + std::to_string(fit_ids_[static_cast<size_t>(i)]) +
-           (subject.empty() ? "" : " (subject " + subject + ")");
+           (subject.empty() ? "" : " of subject '" + subject + "'");
   return "the mesh of row " + std::to_string(i + 1);
 }
 

@@ -44,15 +44,16 @@ static_assert(sizeof(Header) == 32);
 // gigabytes (found by fuzz_body_codec). The encoder here always writes the same kind of
 // buffer: "DRACO", version (2 bytes), encoder type 0 (point cloud), method 0 (sequential),
 // flags 0 (no metadata), then the point count as int32. Anything else is refused first.
-void check_draco_header(std::string_view draco, Eigen::Index points, const std::string& what) {
+std::string draco_header_problem(std::string_view draco, Eigen::Index points) {
   constexpr size_t kCountAt = 11;
-  if (draco.size() < kCountAt + 4 || draco.substr(0, 5) != "DRACO") corrupt(what, "no Draco buffer after the header");
+  if (draco.size() < kCountAt + 4 || draco.substr(0, 5) != "DRACO") return "no Draco buffer after the header";
   if (draco[7] != 0 || draco[8] != 0 || draco[9] != 0 || draco[10] != 0)
-    corrupt(what, "the Draco buffer is not a sequentially coded point cloud without metadata");
+    return "the Draco buffer is not a sequentially coded point cloud without metadata";
   std::int32_t declared = 0;
   std::memcpy(&declared, draco.data() + kCountAt, sizeof declared);
   if (declared != points)
-    corrupt(what, "the Draco buffer declares " + std::to_string(declared) + " points, the template has " + std::to_string(points));
+    return "the Draco buffer declares " + std::to_string(declared) + " points, the template has " + std::to_string(points);
+  return {};
 }
 
 // floor(a / b) for b > 0 and |a| < 2^52, without a 64-bit integer division (a third of the
@@ -183,18 +184,23 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
   return out;
 }
 
-void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::string& what) const {
+std::string BodyCodec::damage(std::string_view bytes) const {
   const auto n = reference_.rows();
-  if (bytes.size() < sizeof(Header)) corrupt(what, "only " + std::to_string(bytes.size()) + " bytes");
+  if (bytes.size() < sizeof(Header)) return "only " + std::to_string(bytes.size()) + " bytes";
   Header h;
   std::memcpy(&h, bytes.data(), sizeof(Header));
-  if (std::memcmp(h.magic, kMagic, 4) != 0) corrupt(what, "not a bodyspace body (bad magic)");
-  if (static_cast<Eigen::Index>(h.vertices) != n)
-    corrupt(what, std::to_string(h.vertices) + " vertices, the template has " + std::to_string(n));
-  if (!(h.step > 0) || !std::isfinite(h.step)) corrupt(what, "bad grid step");
-  if (fnv1a32(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header)) != h.checksum)
-    corrupt(what, "checksum mismatch (truncated or damaged)");
-  check_draco_header(bytes.substr(sizeof(Header)), n, what);
+  if (std::memcmp(h.magic, kMagic, 4) != 0) return "not a bodyspace body (bad magic)";
+  if (static_cast<Eigen::Index>(h.vertices) != n) return std::to_string(h.vertices) + " vertices, the template has " + std::to_string(n);
+  if (!(h.step > 0) || !std::isfinite(h.step)) return "bad grid step";
+  if (fnv1a32(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header)) != h.checksum) return "checksum mismatch (truncated or damaged)";
+  return draco_header_problem(bytes.substr(sizeof(Header)), n);
+}
+
+void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::string& what) const {
+  const auto n = reference_.rows();
+  if (const std::string why = damage(bytes); !why.empty()) corrupt(what, why);
+  Header h;
+  std::memcpy(&h, bytes.data(), sizeof(Header));
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
   draco::Decoder decoder;

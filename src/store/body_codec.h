@@ -51,6 +51,11 @@ class BodyCodec {
   /// check its error bound): what a stored measurement must be taken on.
   EncodedBody encode(const mesh::Points& positions, const CodecOptions& options = {}, mesh::Points* decoded = nullptr) const;
 
+  /// What can be checked without decoding (header, vertex count, grid, the checksum over
+  /// Draco's buffer, Draco's header), for the price of hashing the bytes: what is wrong with
+  /// them, or empty. A damaged blob's bytes fail here.
+  std::string damage(std::string_view bytes) const;
+
   /// Decodes into `out` (resized to vertex_count() x 3). `what` names the blob in errors.
   /// \throw Error(database) when the bytes are not such a body of this vertex count.
   void decode(std::string_view bytes, mesh::Points& out, const std::string& what) const;

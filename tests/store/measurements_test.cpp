@@ -80,10 +80,11 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
 
-TEST_CASE("a damaged fit is named by its id and subject in queries and in db measure", "[store][measurements][cli][data]") {
+TEST_CASE("a damaged fit is named by its id and subject in queries, export, db measure and model build, which can skip it",
+          "[store][measurements][cli][data]") {
   test::TempDir dir;
   const std::string pop = (dir / "pop").string(), db = (dir / "d.bodydb").string();
-  REQUIRE(test::run_cli("-q makehuman -n 4 --seed 2 --no-table -o " + pop).code == 0);
+  REQUIRE(test::run_cli("-q makehuman -n 5 --seed 2 --no-table -o " + pop).code == 0);
   REQUIRE(test::run_cli("-q import " + db + " --create --manifest " + pop + "/manifest.csv").code == 0);
   {
     // Bytes in the middle of fit 3's blob flipped, as a bad disk sector would.
@@ -99,7 +100,34 @@ TEST_CASE("a damaged fit is named by its id and subject in queries and in db mea
   const auto q = test::run_cli("query " + db + " \"SELECT avg(stature(mesh)) FROM bodies\"");
   CHECK(q.code != 0);
   CHECK_THAT(q.output, Contains("cannot be decoded") && Contains("fit 3 of subject 'mh2_0003'"));
-  const auto m = test::run_cli("-q db measure " + db);
+  // The whole-database commands find it before they start: nothing is written or measured,
+  // and the message says how to go on without it.
+  const std::string damaged = "fit 3 of subject 'mh2_0003': checksum mismatch";
+  const auto m = test::run_cli("-q db measure " + db + " --all");
   CHECK(m.code != 0);
-  CHECK_THAT(m.output, Contains("fit 3 (subject mh2_0003)") && Contains("cannot be decoded"));
+  CHECK_THAT(m.output, Contains("1 of the 5 fits are damaged") && Contains(damaged) && Contains("--skip-damaged"));
+  const std::string out = (dir / "out").string();
+  const auto e = test::run_cli("export " + db + " --all --out " + out);
+  CHECK(e.code != 0);
+  CHECK_THAT(e.output, Contains(damaged));
+  CHECK(!std::filesystem::exists(dir / "out" / "mh2_0001.ply"));
+  const auto b = test::run_cli("-q model build " + db + " all -k 2");
+  CHECK(b.code != 0);
+  CHECK_THAT(b.output, Contains(damaged));
+  // --skip-damaged: the others, and the damaged one listed.
+  const auto ms = test::run_cli("-q db measure " + db + " --all --skip-damaged");
+  CHECK(ms.code == 0);
+  CHECK_THAT(ms.output, Contains("measured 4 fits") && Contains("skipped 1 damaged") && Contains("skipped damaged " + damaged));
+  const auto es = test::run_cli("export " + db + " --all --skip-damaged --out " + out);
+  CHECK(es.code == 0);
+  CHECK_THAT(es.output, Contains("wrote 4 bodies") && Contains("skipped damaged " + damaged));
+  CHECK(!std::filesystem::exists(dir / "out" / "mh2_0003.ply"));
+  CHECK(std::filesystem::exists(dir / "out" / "mh2_0004.ply"));
+  const auto bs = test::run_cli("-q model build " + db + " all -k 2 --skip-damaged");
+  CHECK(bs.code == 0);
+  CHECK_THAT(bs.output, Contains("of 4 bodies") && Contains("skipped damaged " + damaged));
+  // db check lists it too.
+  const auto check = test::run_cli("-q db check " + db);
+  CHECK(check.code != 0);
+  CHECK_THAT(check.output, Contains("fit 3"));
 }
