@@ -1,5 +1,7 @@
 #include "app/member_bodies.h"
 
+#include "common/progress.h"
+
 #include "common/errors.h"
 #include "common/parallel.h"
 #include "store/body_rows.h"
@@ -69,7 +71,7 @@ void MemberBodies::decode(Eigen::Index first, Eigen::Index rows, model::BodyMatr
   store::decode_bodies(codec_, views, out, [&](std::size_t r) { return what(first + static_cast<Eigen::Index>(r), subjects[r]); });
 }
 
-int MemberBodies::prepare_poses(store::Connection& writer) {
+int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
   poses_ready_ = true;
   if (!unposed_) return 0;
   const match::BodyRig& rig = template_.require_rig();
@@ -89,6 +91,7 @@ int MemberBodies::prepare_poses(store::Connection& writer) {
   constexpr Eigen::Index kBlock = 64;
   model::BodyMatrix one;
   std::vector<match::BodyPose> poses;
+  Progress shown("estimating the members' poses", static_cast<long>(todo.size()), progress);
   for (std::size_t at = 0; at < todo.size(); at += kBlock) {
     const std::size_t rows = std::min<std::size_t>(kBlock, todo.size() - at);
     model::BodyMatrix block(static_cast<Eigen::Index>(rows), dimension());
@@ -109,7 +112,9 @@ int MemberBodies::prepare_poses(store::Connection& writer) {
     } else {
       for (std::size_t r = 0; r < rows; ++r) held_poses_[static_cast<size_t>(todo[at + r])] = poses[r];
     }
+    for (std::size_t r = 0; r < rows; ++r) shown.tick();
   }
+  shown.finish();
   return static_cast<int>(todo.size());
 }
 
@@ -119,18 +124,16 @@ void MemberBodies::read(Eigen::Index first, Eigen::Index rows, model::BodyMatrix
   if (!poses_ready_) throw_internal("MemberBodies::read: prepare_poses was not called");
   const match::BodyRig& rig = template_.require_rig();
   const Eigen::Index n = template_.rest_positions.rows();
-  std::vector<match::BodyPose> poses(static_cast<size_t>(rows));
-  for (Eigen::Index r = 0; r < rows; ++r) {
-    const Eigen::Index i = first + r;
-    std::optional<match::BodyPose> p = held_poses_.empty() ? store::load_fit_pose(db_, fit_ids_[static_cast<size_t>(i)], rig)
-                                                           : held_poses_[static_cast<size_t>(i)];
+  // The block's poses in two statements (not two a body).
+  std::vector<std::optional<match::BodyPose>> poses =
+      held_poses_.empty() ? store::load_fit_poses(db_, fit_ids_.data() + first, static_cast<std::size_t>(rows), rig)
+                          : std::vector<std::optional<match::BodyPose>>(held_poses_.begin() + first, held_poses_.begin() + first + rows);
+  for (const auto& p : poses)
     if (!p) throw_internal("MemberBodies::read: a member has no pose");
-    poses[static_cast<size_t>(r)] = std::move(*p);
-  }
   parallel_for(rows, 0, [&](std::int64_t r, int) {
     auto row = out.row(r);
     const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-    Eigen::Map<mesh::Points>(row.data(), n, 3) = match::unpose(rig, body, poses[static_cast<size_t>(r)], template_.rest_positions);
+    Eigen::Map<mesh::Points>(row.data(), n, 3) = match::unpose(rig, body, *poses[static_cast<size_t>(r)], template_.rest_positions);
   });
 }
 

@@ -27,7 +27,8 @@ class MemberBodies : public model::BodySource {
   /// For unposed members: estimates the pose of each member that has none stored, and stores
   /// those of stored fits on `writer` (one transaction a block), so that the next model need not
   /// estimate them again. Returns how many were estimated. Call before the first read.
-  int prepare_poses(store::Connection& writer);
+  /// `progress`: on a terminal.
+  int prepare_poses(store::Connection& writer, bool progress = false);
 
   Eigen::Index count() const override;
   Eigen::Index dimension() const override { return 3 * static_cast<Eigen::Index>(template_.rest_positions.rows()); }

@@ -126,7 +126,7 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
                             ? MemberBodies(writer, members.template_id, members.fit_ids, unposed)
                             : MemberBodies(writer, members.template_id, std::move(members.payloads), std::move(members.raw),
                                            members.fit_ids, unposed);
-  out.poses_estimated = bodies.prepare_poses(writer);
+  out.poses_estimated = bodies.prepare_poses(writer, spec.progress);
   model::PcaOptions o = spec.pca_options();
   // With under 4 bodies there is nothing to leave out: the PCA's own rule (and its errors) apply.
   if (!spec.components && !spec.variance && bodies.count() >= 4) {

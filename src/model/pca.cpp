@@ -1,6 +1,7 @@
 #include "model/pca.h"
 
 #include "common/errors.h"
+#include "common/progress.h"
 #include "common/table.h"
 #include "model/randomized_pca.h"
 
@@ -41,7 +42,15 @@ PcaResult principal_components(const BodySource& bodies, const PcaOptions& o, bo
   PcaResult out;
   out.method = resolve_pca_method(bodies.count(), bodies.dimension(), o);
   if (out.method == PcaMethod::gram) {
-    BodyMatrix all = read_all(bodies);
+    // Read a block at a time into the one matrix the exact method needs, so that the read,
+    // most of its time, shows progress.
+    BodyMatrix all(bodies.count(), bodies.dimension());
+    Progress shown("PCA (exact): reading the bodies", static_cast<long>(bodies.count()), o.progress);
+    for_each_block(bodies, 256, [&](Eigen::Index first, const BodyMatrix& block) {
+      all.middleRows(first, block.rows()) = block;
+      for (Eigen::Index r = 0; r < block.rows(); ++r) shown.tick();
+    });
+    shown.finish();
     out.model = build_model_in_place(all, o, want_weights ? &out.training_weights : nullptr);
     return out;
   }

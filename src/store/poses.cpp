@@ -1,5 +1,7 @@
 #include "store/poses.h"
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 #include <Eigen/Geometry>
@@ -59,6 +61,37 @@ std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t 
     p.joints[static_cast<size_t>(j)] = Eigen::Vector3d(js.real(1), js.real(2), js.real(3));
   }
   return p;
+}
+
+std::vector<std::optional<match::BodyPose>> load_fit_poses(const Connection& db, const std::int64_t* ids, std::size_t count,
+                                                           const match::BodyRig& rig) {
+  std::vector<std::optional<match::BodyPose>> out(count);
+  const std::string list = nlohmann::json(std::vector<std::int64_t>(ids, ids + count)).dump();
+  Statement st = db.prepare(
+      "SELECT j.key, p.rotation_x, p.rotation_y, p.rotation_z, p.translation_x, p.translation_y, p.translation_z, p.residual_m "
+      "FROM json_each(?) j JOIN fit_poses p ON p.fit_id = j.value");
+  st.bind(1, list);
+  while (st.step()) {
+    match::BodyPose p;
+    p.rotation = match::rotation_of(Eigen::Vector3d(st.real(1), st.real(2), st.real(3)));
+    p.translation = Eigen::Vector3d(st.real(4), st.real(5), st.real(6));
+    p.residual_m = st.real(7);
+    p.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
+    out[static_cast<size_t>(st.int64(0))] = std::move(p);
+  }
+  Statement js = db.prepare("SELECT j.key, r.joint, r.x, r.y, r.z FROM json_each(?) j JOIN fit_joint_rotations r ON r.fit_id = j.value");
+  js.bind(1, list);
+  while (js.step()) {
+    const auto at = static_cast<size_t>(js.int64(0));
+    if (!out[at]) continue;  // rotations of a fit whose pose row is gone: it has no pose
+    const std::string name = js.text(1);
+    const int j = rig.joint_index(name);
+    if (j <= 0)
+      throw Error(ErrorKind::database, db.path().string() + ": fit " + std::to_string(ids[at]) + "'s pose turns joint '" + name +
+                                           "', which the template's rig does not have");
+    out[at]->joints[static_cast<size_t>(j)] = Eigen::Vector3d(js.real(2), js.real(3), js.real(4));
+  }
+  return out;
 }
 
 std::vector<std::int64_t> fits_without_pose(const Connection& db, const std::vector<std::int64_t>& fit_ids) {

@@ -20,6 +20,11 @@ void save_rest_pose(Connection& db, std::int64_t fit_id);
 /// \throw Error(database) naming the fit when a stored joint is not the rig's.
 std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig);
 
+/// The stored poses of `count` fits (ids[0..count)), in their order, with two statements for
+/// them all (what unposing a block of model members reads). nullopt where a fit has none.
+std::vector<std::optional<match::BodyPose>> load_fit_poses(const Connection& db, const std::int64_t* ids, std::size_t count,
+                                                           const match::BodyRig& rig);
+
 /// Of these fits, those with no stored pose (in the order given).
 std::vector<std::int64_t> fits_without_pose(const Connection& db, const std::vector<std::int64_t>& fit_ids);
 
