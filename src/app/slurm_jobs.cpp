@@ -160,7 +160,7 @@ std::string submit_script(const SlurmJobOptions& o, const SlurmJobFiles& f) {
 std::string job_id(const ProcessResult& r, const std::filesystem::path& script) {
   std::string out = r.output;
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  const std::string id = out.substr(0, out.find(';'));
+  std::string id = out.substr(0, out.find(';'));
   if (r.exit_code != 0 || id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
     throw_usage("sbatch refused " + script.string() + " (exit " + std::to_string(r.exit_code) + "): " + out);
   return id;
