@@ -1,10 +1,11 @@
 // The scale of a national survey (issue 17), through the real program: a model of 60
 // MakeHuman women, `populate` of N synthesized women from it (default 10,000), then on all of
 // them `model build -k 50` (automatic: randomized and streamed past 2000 bodies), a stored-
-// column aggregate, `avg(stature(mesh))` (decoding every fit) and `db check`. Each command
+// column aggregate, a stored-measurement aggregate, `avg(stature(mesh))` (decoding every fit),
+// `db check` and `db merge` (a cluster run's merge job). Each command
 // runs as a child process; its wall time and peak memory (from wait4) are printed.
 // Also: the randomized method against the exact one on the first 2000 (--compare).
-// Usage: bench_survey [--count N] [--dir DIR] [--keep] [--compare]
+// Usage: bench_survey [--count N] [--dir DIR] [--keep] [--compare] [--no-build (skip the model build)]
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -61,14 +62,15 @@ void report(const char* what, const Run& r) {
 int main(int argc, char** argv) {
   long count = 10000;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("bodyspace-bench-survey-" + std::to_string(::getpid()));
-  bool keep = false, compare = false;
+  bool keep = false, compare = false, build = true;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--count") && a + 1 < argc) count = std::atol(argv[++a]);
     else if (!std::strcmp(argv[a], "--dir") && a + 1 < argc) dir = argv[++a];
     else if (!std::strcmp(argv[a], "--keep")) keep = true;
     else if (!std::strcmp(argv[a], "--compare")) compare = true;
+    else if (!std::strcmp(argv[a], "--no-build")) build = false;
     else {
-      std::fprintf(stderr, "usage: bench_survey [--count N] [--dir DIR] [--keep] [--compare]\n");
+      std::fprintf(stderr, "usage: bench_survey [--count N] [--dir DIR] [--keep] [--compare] [--no-build]\n");
       return 2;
     }
   }
@@ -83,13 +85,25 @@ int main(int argc, char** argv) {
   report("model build women -k 30 (setup)", run(program, {"-q", "model", "build", d, "women", "-k", "30", "--features", "height,weight"}, log));
   const std::string n = std::to_string(count);
   report(("populate " + n + " people").c_str(), run(program, {"-q", "populate", d, "--model", "women", "--count", n, "--seed", "1"}, log));
-  report(("model build -k 50 of " + std::to_string(count + 60) + " bodies (automatic)").c_str(),
-         run(program, {"-q", "model", "build", d, "survey", "-k", "50", "--features", "height,weight"}, log));
+  if (build)
+    report(("model build -k 50 of " + std::to_string(count + 60) + " bodies (automatic)").c_str(),
+           run(program, {"-q", "model", "build", d, "survey", "-k", "50", "--features", "height,weight"}, log));
   report("query: count and mean height_m by sex (stored columns)",
          run(program, {"query", d, "SELECT sex, count(*), avg(height_m), avg(weight_kg) FROM bodies GROUP BY sex", "--format", "csv"}, log));
+  report("query: girths by sex of a stature band (stored measurements)",
+         run(program, {"query", d,
+                       "SELECT sex, count(*), avg(chest_girth_m), avg(waist_girth_m), avg(hip_girth_m) FROM bodies "
+                       "WHERE stature_m BETWEEN 1.55 AND 1.75 GROUP BY sex",
+                       "--format", "csv"},
+             log));
   report("query: avg(stature(mesh)) over all (decoding every fit)",
          run(program, {"query", d, "SELECT count(*), avg(stature(mesh)) FROM bodies", "--format", "csv", "--max-seconds", "0"}, log));
   report("db check", run(program, {"db", "check", d}, log));
+  // What a cluster run's merge job does, for every fit of the survey.
+  const std::string merged = (dir / "merged.bodydb").string();
+  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(merged + s);
+  report("db merge of the whole survey into a new file", run(program, {"-q", "db", "merge", merged, d}, log));
+  for (const char* s : {"", "-wal", "-shm"}) std::filesystem::remove(merged + s);
   if (compare) {
     report("model build -k 50 of the first 2000, exact (--pca gram)",
            run(program, {"-q", "model", "build", d, "exact2000", "-k", "50", "--pca", "gram", "--where", "subject_id <= 2000", "--features", ""}, log));
