@@ -205,6 +205,9 @@ if(BODYSPACE_BUILD_TESTS)
   if(BODYSPACE_TEST_SLURM)
     add_test(NAME "slurm: a 4-task array fits 8 scans, merged equal to one machine's import; a cancelled task resumes without duplicates"
              COMMAND bash "${CMAKE_SOURCE_DIR}/tests/slurm/slurm_import_test.sh" "$<TARGET_FILE:bodyspace>")
+    # Started first (a fresh build has no timings yet), so that its minute overlaps the rest.
+    set_tests_properties("slurm: a 4-task array fits 8 scans, merged equal to one machine's import; a cancelled task resumes without duplicates"
+                         PROPERTIES COST 1000)
   endif()
 endif()
 

@@ -341,20 +341,31 @@ void attach_model(CLI::App& app, Context& ctx) {
   ev->add_option("--max-components", max_k)->capture_default_str();
   ev->add_option("--samples", samples, "Random samples for specificity")->capture_default_str();
   ev->add_option("--seed", seed)->capture_default_str();
+  static int evaluated = 500;
+  ev->add_option("--bodies", evaluated, "Evaluate on an even sample of this many members at most (leave-one-out costs grow as m^4)")
+      ->check(CLI::Range(3, 100000))
+      ->capture_default_str();
   ev->add_option("--out,-o", out, "CSV file")->required();
   ev->add_option("--plot", plot,
                  "Also draw the three curves against k as PNG (compactness, generalisation mm, specificity mm)");
   ev->callback([] {
     store::Connection db = store::open_database(path, true);
     const store::StoredModel m = store::load_model(db, name);
-    // The members as the model saw them (unposed when it was built so).
-    app::MemberBodies members(db, m.template_id, m.members, app::options_unposed(m.options_json));
+    // The members as the model saw them (unposed when it was built so), an even sample of
+    // them past --bodies, read block by block into the Gram matrix.
+    std::vector<std::int64_t> chosen = m.members;
+    if (chosen.size() > static_cast<size_t>(evaluated)) {
+      chosen.clear();
+      for (size_t i = 0; i < static_cast<size_t>(evaluated); ++i) chosen.push_back(m.members[i * m.members.size() / static_cast<size_t>(evaluated)]);
+      std::cout << "evaluating an even sample of " << chosen.size() << " of the model's " << m.members.size() << " members\n";
+    }
+    app::MemberBodies members(db, m.template_id, chosen, app::options_unposed(m.options_json));
     members.prepare_poses(db);
     model::EvaluationOptions o;
     o.max_components = max_k;
     o.samples = samples;
     o.seed = seed;
-    const model::Evaluation e = model::evaluate_model(model::read_all(members), o);
+    const model::Evaluation e = model::evaluate_model(members, o);
     write_file_atomic(out, model::evaluation_csv(e));
     if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
     std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness "

@@ -40,6 +40,11 @@ void for_each_block(const BodySource& source, Eigen::Index block_rows,
 /// Every row in one matrix (what the exact Gram method needs).
 BodyMatrix read_all(const BodySource& source);
 
+/// The m x m Gram matrix of the centred bodies, (x_i - mean) . (x_j - mean), from blocks of
+/// `block_rows` bodies: only it and two blocks are held, never m x 3n. Each block is read
+/// about m / (2 block_rows) + 1 times. What the evaluation needs, for a model of any size.
+Eigen::MatrixXd centred_gram(const BodySource& source, Eigen::Index block_rows = 256);
+
 /// The rows a block of bodies should have so that it takes about `bytes` (at least 1 row).
 Eigen::Index block_rows_for(const BodySource& source, std::size_t bytes);
 

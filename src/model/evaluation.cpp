@@ -19,17 +19,18 @@ void mean_sd(const std::vector<double>& v, double& mean, double& sd) {
   for (double x : v) ss += (x - mean) * (x - mean);
   sd = v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0;
 }
-}  // namespace
 
-Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& o) {
-  const auto m = bodies.rows();
-  const double n = static_cast<double>(bodies.cols()) / 3.0;
+void check_sizes(Eigen::Index m, const EvaluationOptions& o) {
   if (m < 3) throw_usage("evaluating a model needs at least 3 bodies, got " + std::to_string(m));
+  if (o.max_components < 1 || o.max_components >= m - 1)
+    throw_usage("evaluation up to " + std::to_string(o.max_components) + " components needs more than " +
+                std::to_string(o.max_components + 1) + " bodies");
+}
+
+// Everything from the centred Gram matrix G of m bodies of n vertices.
+Evaluation evaluate_gram(const Eigen::MatrixXd& G, double n, const EvaluationOptions& o) {
+  const auto m = G.rows();
   const int K = o.max_components;
-  if (K < 1 || K >= m - 1)
-    throw_usage("evaluation up to " + std::to_string(K) + " components needs more than " + std::to_string(K + 1) + " bodies");
-  Eigen::VectorXd mu;
-  const Eigen::MatrixXd G = centred_gram(bodies, mu);  // any common offset cancels below
   Evaluation e;
   // Full model: eigenpairs of G.
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> full(G);
@@ -98,6 +99,18 @@ Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& o) 
     e.specificity_sd_mm.push_back(sd);
   }
   return e;
+}
+}  // namespace
+
+Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& o) {
+  check_sizes(bodies.rows(), o);
+  Eigen::VectorXd mu;
+  return evaluate_gram(centred_gram(bodies, mu), static_cast<double>(bodies.cols()) / 3.0, o);
+}
+
+Evaluation evaluate_model(const BodySource& bodies, const EvaluationOptions& o) {
+  check_sizes(bodies.count(), o);
+  return evaluate_gram(centred_gram(bodies), static_cast<double>(bodies.dimension()) / 3.0, o);
 }
 
 std::string evaluation_csv(const Evaluation& e) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "model/body_source.h"
 #include "model/shape_model.h"
 
 namespace bodyspace::model {
@@ -33,6 +34,11 @@ struct Evaluation {
 
 /// \throw Error(usage) with fewer than 3 bodies or max_components >= bodies - 1.
 Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& options = {});
+/// The same, streamed: the bodies are read in blocks (model/body_source.h) into the Gram
+/// matrix, so m x m doubles are held, not m x 3n. The leave-one-out costs m eigen
+/// decompositions of (m - 1) x (m - 1), so evaluate a few hundred bodies (an even sample of a
+/// large model's members), not 100,000.
+Evaluation evaluate_model(const BodySource& bodies, const EvaluationOptions& options = {});
 
 /// k,compactness,generalisation_mm,generalisation_sd_mm,specificity_mm,specificity_sd_mm
 std::string evaluation_csv(const Evaluation& e);

@@ -9,13 +9,10 @@
 
 #include "common/blas_threads.h"
 #include "common/errors.h"
+#include "model/blas.h"
 #include "common/progress.h"
 #include "common/random.h"
 
-extern "C" {
-void dgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k, const double* alpha, const double* a,
-            const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
-}
 
 namespace bodyspace::model {
 namespace {

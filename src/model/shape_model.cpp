@@ -8,14 +8,8 @@
 #include <Spectra/SymEigsSolver.h>
 
 #include "common/errors.h"
+#include "model/blas.h"
 
-extern "C" {
-// BLAS (OpenBLAS at run time on Debian through the alternatives system): C = alpha A A^T + beta C.
-void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
-            const int* lda, const double* beta, double* c, const int* ldc);
-void dgemm_(const char* ta, const char* tb, const int* m, const int* n, const int* k, const double* alpha, const double* a,
-            const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc);
-}
 
 namespace bodyspace::model {
 

@@ -72,6 +72,13 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   CHECK(ev.code == 0);
   CHECK(read_file(dir / "ev.csv").rfind("k,compactness,generalisation_mm", 0) == 0);
   CHECK(std::filesystem::file_size(dir / "ev.png") > 1000);
+  CHECK_THAT(ev.output, !Contains("even sample"));
+  // A large model is evaluated on an even sample of its members, and says so.
+  const auto sampled = test::run_cli("model evaluate " + db + " all --max-components 3 --samples 20 --bodies 6 --out " +
+                                     (dir / "ev6.csv").string());
+  CHECK(sampled.code == 0);
+  CHECK_THAT(sampled.output, Contains("evaluating an even sample of 6 of the model's 12 members"));
+  CHECK(read_file(dir / "ev6.csv") != read_file(dir / "ev.csv"));
   CHECK(test::run_cli("model drop " + db + " all").code == 0);
   CHECK_THAT(test::run_cli("model show " + db + " all").output, Contains("no model named 'all'"));
 }

@@ -8,6 +8,7 @@
 #include "match/scan_search.h"
 #include "transfer/joint_regressor.h"
 #include "helpers.h"
+#include "model/body_source.h"
 #include "model/evaluation.h"
 #include "model/features.h"
 #include "model/shape_model.h"
@@ -159,6 +160,18 @@ TEST_CASE("the Gram-matrix evaluation agrees with explicit leave-one-out models"
   }
   CHECK(e.compactness.back() <= 1.0);
   CHECK_THROWS_AS(model::evaluate_model(few.topRows(2), o), Error);
+  // Streamed from blocks of 3 bodies (blocks that do not divide the 8): the same Gram matrix,
+  // so the same figures.
+  const model::MatrixBodies source(few);
+  Eigen::VectorXd mean;
+  const Eigen::MatrixXd exact = model::centred_gram(few, mean), streamed = model::centred_gram(source, 3);
+  CHECK((streamed - exact).cwiseAbs().maxCoeff() <= 1e-9 * exact.cwiseAbs().maxCoeff());
+  const model::Evaluation s = model::evaluate_model(source, o);
+  for (size_t k = 0; k < 3; ++k) {
+    CHECK(s.compactness[k] == Approx(e.compactness[k]).epsilon(1e-9));
+    CHECK(s.generalisation_mm[k] == Approx(e.generalisation_mm[k]).epsilon(1e-9));
+    CHECK(s.specificity_mm[k] == Approx(e.specificity_mm[k]).epsilon(1e-6));
+  }
 }
 
 TEST_CASE("a marker-only fit of the articulated model beats the mean body by far", "[model][fit][data]") {
