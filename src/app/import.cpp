@@ -169,12 +169,12 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   auto need_model = [&](const std::string& name) {
     if (name.empty() || models.count(name)) return;
     StoredModel m = load_model(o.models_from ? *o.models_from : db, name);
-    // From another database, the template is the same when its name and triangles are.
-    const bool same_template = o.models_from ? [&] {
+    bool same_template = m.template_id == tmpl.id;
+    if (o.models_from) {
+      // From another database, the template is the same when its name and triangles are.
       const TemplateRecord theirs = load_template(*o.models_from, m.template_id);
-      return theirs.name == tmpl.name && theirs.connectivity_hash == tmpl.connectivity_hash;
-    }()
-                                             : m.template_id == tmpl.id;
+      same_template = theirs.name == tmpl.name && theirs.connectivity_hash == tmpl.connectivity_hash;
+    }
     if (!same_template) throw_usage("model '" + name + "' is of another template than the import's ('" + tmpl.name + "')");
     models.emplace(name, std::move(m));
   };

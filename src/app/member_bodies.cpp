@@ -37,9 +37,10 @@ Eigen::Index MemberBodies::count() const {
 }
 
 std::string MemberBodies::what(Eigen::Index i, const std::string& subject) const {
-  if (payloads_.empty())
-    return db_.path().string() + ": fit " + std::to_string(fit_ids_[static_cast<size_t>(i)]) +
-           (subject.empty() ? "" : " of subject '" + subject + "'");
+  if (payloads_.empty()) {
+    const std::int64_t id = fit_ids_[static_cast<size_t>(i)];
+    return db_.path().string() + ": " + (subject.empty() ? "fit " + std::to_string(id) : store::fit_label(id, subject));
+  }
   return "the mesh of row " + std::to_string(i + 1);
 }
 

@@ -47,7 +47,7 @@ std::string BodyContext::stored_fit_named(std::string_view payload) const {
     store::Statement st = db_.prepare(
         "SELECT f.id, s.external_id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE length(f.positions) = ? AND f.positions = ? LIMIT 1");
     st.bind(1, static_cast<std::int64_t>(payload.size())).bind_blob(2, payload);
-    if (st.step()) return " (fit " + std::to_string(st.int64(0)) + " of subject '" + st.text(1) + "')";
+    if (st.step()) return " (" + store::fit_label(st.int64(0), st.text(1)) + ")";
   } catch (const Error&) {
     // Naming the fit is a courtesy; the error itself stands.
   }

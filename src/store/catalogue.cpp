@@ -212,11 +212,15 @@ const BodyCodec& CodecCache::codec(std::int64_t template_id) {
   return *it->second.second;
 }
 
+std::string fit_label(std::int64_t fit_id, const std::string& subject) {
+  return "fit " + std::to_string(fit_id) + " of subject '" + subject + "'";
+}
+
 mesh::Points load_fit_positions(const Connection& db, CodecCache& codecs, std::int64_t fit_id) {
   Statement st = db.prepare("SELECT f.template_id, f.positions, f.codec, s.external_id FROM fits f JOIN subjects s ON s.id = f.subject_id WHERE f.id = ?");
   st.bind(1, fit_id);
   if (!st.step()) throw Error(ErrorKind::database, db.path().string() + ": fit " + std::to_string(fit_id) + ": no such fit");
-  const std::string what = db.path().string() + ": fit " + std::to_string(fit_id) + " of subject '" + st.text(3) + "'";
+  const std::string what = db.path().string() + ": " + fit_label(fit_id, st.text(3));
   if (st.text(2) != "bsd1-template") throw Error(ErrorKind::database, what + ": unknown codec '" + st.text(2) + "'");
   return codecs.codec(st.int64(0)).decode(st.blob(1), what);
 }

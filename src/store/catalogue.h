@@ -96,6 +96,9 @@ class CodecCache {
   std::map<std::int64_t, std::pair<TemplateRecord, std::unique_ptr<BodyCodec>>> cache_;
 };
 
+/// How every message names a stored fit: "fit 12 of subject 'S0003'" (the subject's external id).
+std::string fit_label(std::int64_t fit_id, const std::string& subject);
+
 /// A fit's positions (template vertex order, metres).
 /// \throw Error(database) naming the fit when there is none or its blob is corrupt.
 mesh::Points load_fit_positions(const Connection& db, CodecCache& codecs, std::int64_t fit_id);

@@ -7,7 +7,7 @@
 
 namespace bodyspace::store {
 
-std::string DamagedFit::description() const { return "fit " + std::to_string(fit_id) + " of subject '" + subject + "': " + reason; }
+std::string DamagedFit::description() const { return fit_label(fit_id, subject) + ": " + reason; }
 
 std::vector<DamagedFit> find_damaged_fits(const Connection& db, const std::vector<std::int64_t>& fit_ids) {
   // One statement over the ids bound as a JSON array, read in the order given.

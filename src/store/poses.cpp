@@ -41,26 +41,7 @@ void save_rest_pose(Connection& db, std::int64_t fit_id) {
 }
 
 std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig) {
-  Statement st = db.prepare(
-      "SELECT rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, residual_m FROM fit_poses WHERE fit_id = ?");
-  st.bind(1, fit_id);
-  if (!st.step()) return std::nullopt;
-  match::BodyPose p;
-  p.rotation = match::rotation_of(Eigen::Vector3d(st.real(0), st.real(1), st.real(2)));
-  p.translation = Eigen::Vector3d(st.real(3), st.real(4), st.real(5));
-  p.residual_m = st.real(6);
-  p.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
-  Statement js = db.prepare("SELECT joint, x, y, z FROM fit_joint_rotations WHERE fit_id = ?");
-  js.bind(1, fit_id);
-  while (js.step()) {
-    const std::string name = js.text(0);
-    const int j = rig.joint_index(name);
-    if (j <= 0)
-      throw Error(ErrorKind::database, db.path().string() + ": fit " + std::to_string(fit_id) + "'s pose turns joint '" + name +
-                                           "', which the template's rig does not have");
-    p.joints[static_cast<size_t>(j)] = Eigen::Vector3d(js.real(1), js.real(2), js.real(3));
-  }
-  return p;
+  return load_fit_poses(db, &fit_id, 1, rig).front();
 }
 
 std::vector<std::optional<match::BodyPose>> load_fit_poses(const Connection& db, const std::int64_t* ids, std::size_t count,
