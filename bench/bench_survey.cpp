@@ -98,6 +98,10 @@ int main(int argc, char** argv) {
              log));
   report("query: avg(stature(mesh)) over all (decoding every fit)",
          run(program, {"query", d, "SELECT count(*), avg(stature(mesh)) FROM bodies", "--format", "csv", "--max-seconds", "0"}, log));
+  report("  the same, decoded in the query's thread only",
+         run(program, {"query", d, "SELECT count(*), avg(stature(mesh)) FROM bodies", "--format", "csv", "--max-seconds", "0",
+                       "--decode-threads", "0"},
+             log));
   report("db check", run(program, {"db", "check", d}, log));
   // What a cluster run's merge job does, for every fit of the survey.
   const std::string merged = (dir / "merged.bodydb").string();

@@ -2,14 +2,17 @@
 // body of the template's vertex count or give a bodyspace::Error, never a crash.
 // Seeds: fuzz/tools/make_body_codec_seeds.cpp writes valid blobs of the same grid.
 //
-// The header holds a checksum of the Draco buffer, so nearly every mutation stops at the
+// The header holds a checksum of the Draco bytes, so nearly every mutation stops at the
 // checksum test. Each input is therefore decoded twice: as it is, and with the checksum
-// recomputed, which takes the mutated buffer on into Draco and the prediction traversal.
+// recomputed (CRC-32 for the BSD2 layout, FNV-1a for BSD1, by the magic), which takes the
+// mutated bytes on into Draco and the prediction traversal. Seeds of both layouts.
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <string_view>
+
+#include <zlib.h>
 
 #include "common/errors.h"
 #include "grid_codec.h"
@@ -40,7 +43,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   decode(bytes);
   if (size >= kHeaderSize) {
     std::string fixed(bytes);
-    const std::uint32_t sum = fnv1a32(fixed.data() + kHeaderSize, fixed.size() - kHeaderSize);
+    const char* rest = fixed.data() + kHeaderSize;
+    const std::size_t rest_size = fixed.size() - kHeaderSize;
+    const std::uint32_t sum = fixed.compare(0, 4, "BSD1") == 0
+                                  ? fnv1a32(rest, rest_size)
+                                  : static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(rest), static_cast<uInt>(rest_size)));
     std::memcpy(fixed.data() + kChecksumOffset, &sum, sizeof sum);
     decode(fixed);
   }

@@ -21,14 +21,16 @@ const mesh::Points& BodyContext::positions(std::string_view value, const std::st
     std::memcpy(scratch_.data(), payload.data(), payload.size());
     return scratch_;
   }
-  // The codec's header (the first 32 bytes) holds the grid and a checksum of the body.
-  std::string key = std::to_string(h.template_id) + ":" + std::to_string(payload.size()) + ":";
-  key.append(payload.substr(0, std::min<std::size_t>(32, payload.size())));
+  std::string key = stored_body_key(h.template_id, payload);
   for (const auto& d : decoded_)
     if (d.key == key) return d.positions;
   Decoded& slot = decoded_[next_slot_];
   next_slot_ = (next_slot_ + 1) % decoded_.size();
   slot.key.clear();
+  if (ahead_.take(key, slot.positions)) {
+    slot.key = std::move(key);
+    return slot.positions;
+  }
   try {
     codec(h.template_id).decode(payload, slot.positions, what);
   } catch (const Error& e) {
@@ -37,6 +39,13 @@ const mesh::Points& BodyContext::positions(std::string_view value, const std::st
   }
   slot.key = std::move(key);
   return slot.positions;
+}
+
+std::string BodyContext::stored_body_key(std::int64_t template_id, std::string_view payload) {
+  // The codec's header (the first 32 bytes) holds the grid and a checksum of the body.
+  std::string key = std::to_string(template_id) + ":" + std::to_string(payload.size()) + ":";
+  key.append(payload.substr(0, std::min<std::size_t>(32, payload.size())));
+  return key;
 }
 
 std::string BodyContext::stored_fit_named(std::string_view payload) const {

@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "mesh/mesh.h"
+#include "query/decode_ahead.h"
 #include "query/mesh_value.h"
 #include "store/catalogue.h"
 #include "store/models.h"
@@ -19,7 +20,8 @@ namespace bodyspace::query {
 
 class BodyContext {
  public:
-  explicit BodyContext(const store::Connection& db) : db_(db), codecs_(db) {}
+  explicit BodyContext(const store::Connection& db, int decode_workers = DecodeAhead::default_workers())
+      : db_(db), codecs_(db), ahead_(decode_workers) {}
 
   /// Where relative file names in statements are found (default: the working folder).
   std::filesystem::path base_dir = ".";
@@ -48,6 +50,13 @@ class BodyContext {
   /// The reference stays valid until the next call.
   const mesh::Points& positions(std::string_view value, const std::string& what, MeshHeader* header = nullptr);
 
+  /// How a stored fit's body is named in the decoded cache and in DecodeAhead: the template,
+  /// the length, and the codec's header (which holds a checksum of the rest).
+  static std::string stored_body_key(std::int64_t template_id, std::string_view payload);
+  /// Fits queued to be decoded on other cores (by the bodies table), taken by positions().
+  DecodeAhead& decode_ahead() { return ahead_; }
+  const DecodeAhead& decode_ahead() const { return ahead_; }
+
   /// \throw Error(usage) naming the model (and those there are) when there is none.
   const store::StoredModel& model(const std::string& name);
   /// Forgets loaded models (after CREATE or DROP MODEL).
@@ -73,6 +82,7 @@ class BodyContext {
   std::array<Decoded, 4> decoded_;
   std::size_t next_slot_ = 0;
   mesh::Points scratch_;
+  DecodeAhead ahead_;  // last: its workers stop before the codecs they use go
 };
 
 }  // namespace bodyspace::query

@@ -39,7 +39,7 @@ std::string Session::schema(const std::string& name) const {
   while (st.step()) out += st.text(0) + ";\n";
   if (name.empty() || name == "bodies")
     out += "-- in bodyspace query, bodies also has a mesh column (the body, for the body functions):\n"
-           "-- CREATE TEMP VIEW bodies AS SELECT b.*, <the fit's body> AS mesh FROM main.bodies b ...;\n";
+           "-- temp.bodies, a virtual table over main.bodies (its columns, then mesh BLOB) that decodes fits ahead;\n";
   return out;
 }
 

@@ -25,6 +25,7 @@ struct SessionOptions {
   double max_seconds = 300;              ///< per statement (0: none)
   std::int64_t max_rows = 0;             ///< per statement's result (0: none)
   std::int64_t max_synthesize = 1000000; ///< bodies one synthesize() call may make
+  int decode_threads = -1;               ///< threads decoding fits ahead of a query (-1: one fewer than the cores)
 };
 
 /// One cell of a result row; text and blob views are valid during ResultSink::row.

@@ -14,6 +14,7 @@
 #include "app/model_building.h"
 #include "common/errors.h"
 #include "common/table.h"
+#include "query/bodies_table.h"
 #include "query/body_context.h"
 #include "query/functions.h"
 #include "query/model_tables.h"
@@ -107,7 +108,9 @@ struct Session::Impl {
   std::unique_ptr<Sandbox> sandbox;  // installed once the session's own objects are made
 
   Impl(const std::filesystem::path& path, SessionOptions o)
-      : options(std::move(o)), db(store::open_database(path, false)), context(db) {
+      : options(std::move(o)),
+        db(store::open_database(path, false)),
+        context(db, options.decode_threads < 0 ? DecodeAhead::default_workers() : options.decode_threads) {
     context.base_dir = options.base_dir;
     context.max_synthesize = options.max_synthesize;
     context.cancelled = [this] { return sandbox->past_deadline(); };
@@ -116,33 +119,13 @@ struct Session::Impl {
     sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
     sqlite3_db_config(h, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
     register_functions(h, context);
-    sqlite3_create_function_v2(h, "_stored_mesh", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_INNOCUOUS, this,
-                               &stored_mesh, nullptr, nullptr, nullptr);
     tables = make_model_tables(context);
     for (auto& t : tables) register_table_function(h, *t);
-    // `bodies` with a `mesh` column (the stored blob, decoded only where a function reads it):
-    // a temporary view of this connection, so that the file stays an ordinary database.
-    db.exec(
-        "CREATE TEMP VIEW bodies AS SELECT b.*, _stored_mesh(b.template_id, f.positions) AS mesh "
-        "FROM main.bodies b JOIN main.fits f ON f.id = b.fit_id",
-        "adding the mesh column");
+    // `bodies` with a `mesh` column: a virtual table of this connection (temp.bodies), so that
+    // the file stays an ordinary database, and so that fits are decoded ahead on the other
+    // cores (bodies_table.h).
+    create_bodies_table(h, context);
     sandbox = std::make_unique<Sandbox>(h, options.max_seconds);
-  }
-
-  static void stored_mesh(sqlite3_context* ctx, int, sqlite3_value** argv) {
-    auto* self = static_cast<Impl*>(sqlite3_user_data(ctx));
-    try {
-      const std::int64_t tmpl = sqlite3_value_int64(argv[0]);
-      const auto n = static_cast<std::uint32_t>(self->context.template_record(tmpl).rest_positions.rows());
-      const auto bytes = static_cast<std::size_t>(sqlite3_value_bytes(argv[1]));
-      char* out = static_cast<char*>(sqlite3_malloc64(kMeshHeaderBytes + bytes));
-      if (!out) return sqlite3_result_error_nomem(ctx);
-      write_mesh_header({MeshEncoding::stored_fit, tmpl, n}, out);
-      if (bytes) std::memcpy(out + kMeshHeaderBytes, sqlite3_value_blob(argv[1]), bytes);
-      sqlite3_result_blob64(ctx, out, kMeshHeaderBytes + bytes, sqlite3_free);
-    } catch (const std::exception& e) {
-      sqlite3_result_error(ctx, e.what(), -1);
-    }
   }
 
   void start_clock() { sandbox->start_statement(); }
@@ -233,8 +216,24 @@ struct Session::Impl {
     while (step(plan.handle(), src, at)) {
       const int id = sqlite3_column_int(plan.handle(), 0), parent = sqlite3_column_int(plan.handle(), 1);
       depth[id] = depth.count(parent) ? depth[parent] + 1 : 1;
-      rows.push_back(std::string(static_cast<std::size_t>(2 * depth[id]), ' ') +
-                     reinterpret_cast<const char*>(sqlite3_column_text(plan.handle(), 3)));
+      const std::string indent(static_cast<std::size_t>(2 * depth[id]), ' ');
+      const std::string detail = reinterpret_cast<const char*>(sqlite3_column_text(plan.handle(), 3));
+      rows.push_back(indent + detail);
+      // A scan of the bodies table: what it runs over main.bodies, and SQLite's plan of that.
+      const std::string inner = bodies_table_statement(db.handle(), detail);
+      if (inner.empty()) continue;
+      const bool ahead = inner.find("(SELECT positions") != std::string::npos;
+      rows.push_back(indent + "  bodies reads" + (ahead ? " (and decodes fits ahead)" : "") + ": " + inner);
+      sqlite3_stmt* inner_raw = nullptr;
+      if (sqlite3_prepare_v2(db.handle(), ("EXPLAIN QUERY PLAN " + inner).c_str(), -1, &inner_raw, nullptr) != SQLITE_OK) continue;
+      Stmt inner_plan(db, inner_raw);
+      std::map<int, int> inner_depth;
+      while (step(inner_plan.handle(), src, at)) {
+        const int i = sqlite3_column_int(inner_raw, 0), p = sqlite3_column_int(inner_raw, 1);
+        inner_depth[i] = inner_depth.count(p) ? inner_depth[p] + 1 : 1;
+        rows.push_back(indent + std::string(static_cast<std::size_t>(2 + 2 * inner_depth[i]), ' ') +
+                       reinterpret_cast<const char*>(sqlite3_column_text(inner_raw, 3)));
+      }
     }
     return rows;
   }

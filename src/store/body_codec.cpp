@@ -4,26 +4,63 @@
 #include <cstring>
 #include <limits>
 
+#include <zlib.h>
+
 #include <draco/compression/decode.h>
-#include <draco/compression/encode.h>
-#include <draco/point_cloud/point_cloud_builder.h>
+#include <draco/compression/entropy/symbol_decoding.h>
+#include <draco/compression/entropy/symbol_encoding.h>
+#include <draco/core/decoder_buffer.h>
+#include <draco/core/encoder_buffer.h>
+#include <draco/core/options.h>
 
 #include "common/errors.h"
 #include "mesh/topology.h"
 
 namespace bodyspace::store {
 namespace {
-constexpr char kMagic[4] = {'B', 'S', 'D', '1'};
+// Two layouts share the header. BSD2 (written since issue 17) holds the residuals as Draco's
+// entropy-coded symbol stream. BSD1 (read, no longer written) held them as a Draco point
+// cloud with one integer attribute: the same rANS coding, behind a container whose decoder
+// copied every value one at a time into an attribute buffer, which cost as much as the
+// entropy decoding itself.
+// Two layouts share the header.
+// - BSD2 (written since issue 17): each vertex is predicted by the rounded mean of its two
+//   latest-visited neighbours, and the residuals are Draco's entropy-coded symbol stream,
+//   checksummed with CRC-32.
+// - BSD1 (read, no longer written): each vertex was predicted by the mean of all its visited
+//   neighbours, and the residuals were a Draco point cloud with one integer attribute,
+//   checksummed with FNV-1a. Draco's point-cloud decoder copies every value one at a time
+//   into an attribute buffer, and the division by a varying count is a long chain that the
+//   next vertex waits on: together twice the cost of the entropy decoding. The two latest
+//   neighbours predict as well (21.2 KB a body against 22.2 KB) with an add and a shift.
+constexpr char kMagic[4] = {'B', 'S', 'D', '2'};
+constexpr char kMagicPointCloud[4] = {'B', 'S', 'D', '1'};
+// The bitstream version the symbol stream is read as: Draco's own when BSD2 was defined.
+constexpr std::uint16_t kSymbolStreamVersion = DRACO_BITSTREAM_VERSION(2, 2);
 
-// The header before Draco's buffer: magic, vertex count, grid step, grid origin, and a
-// checksum of the buffer (Draco decodes some truncated buffers without complaint).
+// The header before Draco's bytes: magic, vertex count, grid step, grid origin, and a
+// checksum of those bytes (Draco decodes some truncated buffers without complaint).
 struct Header {
   char magic[4];
   std::uint32_t vertices;
   double step;
   float origin[3];
-  std::uint32_t checksum;  // FNV-1a 32 of the Draco buffer
+  std::uint32_t checksum;  // of the bytes after the header: CRC-32 (BSD2), FNV-1a 32 (BSD1)
 };
+static_assert(sizeof(Header) == 32);
+
+bool is_point_cloud_layout(const Header& h) { return std::memcmp(h.magic, kMagicPointCloud, 4) == 0; }
+
+std::uint32_t crc32_of(const char* data, size_t size) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  // zlib takes a 32-bit length; a body is some tens of kilobytes, but stay general.
+  while (size > 0) {
+    const auto chunk = static_cast<uInt>(std::min<size_t>(size, 1u << 30));
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+    data += chunk, size -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
 
 std::uint32_t fnv1a32(const char* data, size_t size) {
   std::uint32_t h = 2166136261u;
@@ -33,7 +70,12 @@ std::uint32_t fnv1a32(const char* data, size_t size) {
   }
   return h;
 }
-static_assert(sizeof(Header) == 32);
+
+// Residuals to and from Draco's unsigned symbols: 0, -1, 1, -2, ... as 0, 1, 2, 3, ...
+inline std::uint32_t fold(std::int32_t r) {
+  return r < 0 ? (static_cast<std::uint32_t>(-(r + 1)) << 1) | 1u : static_cast<std::uint32_t>(r) << 1;
+}
+inline std::int64_t unfold(std::uint32_t s) { return (s & 1u) ? -std::int64_t{s >> 1} - 1 : std::int64_t{s >> 1}; }
 
 [[noreturn]] void corrupt(const std::string& what, const std::string& why) {
   throw Error(ErrorKind::database, what + ": the stored body cannot be decoded: " + why);
@@ -67,10 +109,10 @@ inline std::int64_t floor_div(std::int64_t a, std::int64_t b, double inverse_b) 
   return q;
 }
 
-// Rounded mean of the already-visited neighbours' grid values (0 when none). `inverse[c]` is
-// 1 / (2c). The sums stay far inside floor_div's range: a body's grid values are a few
-// thousand steps, and decode refuses any outside int32.
-inline void predict(const std::int32_t* q, const int* parents, int count, const double* inverse, std::int32_t pred[3]) {
+// BSD1's prediction: the rounded mean of all the already-visited neighbours' grid values (0
+// when none). `q` and `parents` are by visiting position. `inverse[c]` is 1 / (2c). The sums
+// stay far inside floor_div's range: decode refuses any grid value outside int32.
+inline void predict_from_all(const std::int32_t* q, const int* parents, int count, const double* inverse, std::int32_t pred[3]) {
   if (count == 0) {
     pred[0] = pred[1] = pred[2] = 0;
     return;
@@ -82,6 +124,36 @@ inline void predict(const std::int32_t* q, const int* parents, int count, const 
   }
   // Floor division, the same on both sides for negative sums.
   for (int c = 0; c < 3; ++c) pred[c] = static_cast<std::int32_t>(floor_div(2 * s[c] + count, 2 * count, inverse[count]));
+}
+
+// BSD2's prediction: the rounded mean of two grid values, floor((a + b + 1) / 2); `two` names
+// their positions in `q`. A vertex with one visited neighbour names it twice (the mean is
+// that value); one with none names the zero after the last grid value.
+inline void predict_from_two(const std::int32_t* q, const int* two, std::int32_t pred[3]) {
+  const std::int32_t* a = q + 3 * static_cast<std::ptrdiff_t>(two[0]);
+  const std::int32_t* b = q + 3 * static_cast<std::ptrdiff_t>(two[1]);
+  for (int c = 0; c < 3; ++c) pred[c] = static_cast<std::int32_t>((std::int64_t{a[c]} + b[c] + 1) >> 1);  // >> floors
+}
+
+// Adds each residual to its prediction, in visiting order, and places the vertex: `xyz` gets
+// reference + origin + step * grid value, row-major by vertex (one pass, so the grid values
+// are read back while still in cache). A residual that takes a value out of int32 is damage
+// (an overflow otherwise; found by fuzz_body_codec): a body's grid values are a few thousand
+// steps.
+template <class Predict>
+void rebuild(const std::uint32_t* symbols, std::int32_t* q, const std::vector<int>& order, Predict predict, const Header& h,
+             const double* reference, double* xyz, const std::string& what) {
+  for (size_t k = 0; k < order.size(); ++k) {
+    std::int32_t pred[3];
+    predict(k, pred);
+    const auto v = 3 * static_cast<size_t>(order[k]);
+    for (size_t c = 0; c < 3; ++c) {
+      const std::int64_t value = std::int64_t{pred[c]} + unfold(symbols[3 * k + c]);
+      if (value != static_cast<std::int32_t>(value)) corrupt(what, "a residual is out of range");
+      q[3 * k + c] = static_cast<std::int32_t>(value);
+      xyz[v + c] = reference[v + c] + h.origin[c] + h.step * static_cast<double>(value);
+    }
+  }
 }
 }  // namespace
 
@@ -112,17 +184,27 @@ BodyCodec::BodyCodec(const mesh::Points& reference, const mesh::Triangles& trian
         }
     }
   }
+  // Each vertex's already-visited neighbours, by position: all of them (BSD1), and the two
+  // latest (BSD2).
+  latest_.assign(2 * static_cast<size_t>(n), n);  // n: the zero after the last grid value
   parent_offsets_.assign(1, 0);
+  int most = 0;
   for (size_t i = 0; i < order_.size(); ++i) {
     const int v = order_[i];
+    const size_t first = parents_.size();
     for (int k = adj.offsets[static_cast<size_t>(v)]; k < adj.offsets[static_cast<size_t>(v) + 1]; ++k) {
-      const int w = adj.neighbors[static_cast<size_t>(k)];
-      if (position[static_cast<size_t>(w)] < static_cast<int>(i)) parents_.push_back(w);
+      const int p = position[static_cast<size_t>(adj.neighbors[static_cast<size_t>(k)])];
+      if (p < static_cast<int>(i)) parents_.push_back(p);
     }
     parent_offsets_.push_back(static_cast<int>(parents_.size()));
+    std::vector<int> visited(parents_.begin() + static_cast<std::ptrdiff_t>(first), parents_.end());
+    most = std::max(most, static_cast<int>(visited.size()));
+    std::sort(visited.begin(), visited.end());
+    if (!visited.empty()) {
+      latest_[2 * i] = visited.back();
+      latest_[2 * i + 1] = visited.size() > 1 ? visited[visited.size() - 2] : visited.back();
+    }
   }
-  int most = 0;
-  for (size_t k = 0; k + 1 < parent_offsets_.size(); ++k) most = std::max(most, parent_offsets_[k + 1] - parent_offsets_[k]);
   inverse_twice_.assign(static_cast<size_t>(most) + 1, 0.0);
   for (int c = 1; c <= most; ++c) inverse_twice_[static_cast<size_t>(c)] = 1.0 / (2.0 * c);
 }
@@ -133,6 +215,7 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
     throw_input("a body of " + std::to_string(positions.rows()) + " vertices does not fit a template of " + std::to_string(n));
   if (!positions.allFinite()) throw_input("a body with a coordinate that is not a finite number cannot be stored");
   if (!(o.max_error_m > 0)) throw_usage("the codec's maximum error must be > 0");
+  if (o.speed < 0 || o.speed > 10) throw_usage("the codec's speed must be 0 .. 10");
   const mesh::Points d = positions - reference_;
   Header h{};
   std::memcpy(h.magic, kMagic, 4);
@@ -146,32 +229,29 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
     range = std::max(range, d.col(c).maxCoeff() - h.origin[c]);
   }
   if (range / h.step > 1e9) throw_input("a body spans too far from the template to be stored at this precision");
-  std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
-  for (Eigen::Index i = 0; i < n; ++i)
+  // Grid values by visiting position, as decode rebuilds them, then the zero that a vertex
+  // without visited neighbours is predicted from.
+  std::vector<std::int32_t> q(static_cast<size_t>(3 * n + 3), 0);
+  for (size_t k = 0; k < order_.size(); ++k)
     for (int c = 0; c < 3; ++c)
-      q[static_cast<size_t>(3 * i + c)] = static_cast<std::int32_t>(std::lround((d(i, c) - h.origin[c]) / h.step));
-  std::vector<std::int32_t> residual(static_cast<size_t>(3 * n));
+      q[3 * k + static_cast<size_t>(c)] = static_cast<std::int32_t>(std::lround((d(order_[k], c) - h.origin[c]) / h.step));
+  std::vector<std::uint32_t> symbols(static_cast<size_t>(3 * n));
   for (size_t k = 0; k < order_.size(); ++k) {
     std::int32_t pred[3];
-    predict(q.data(), parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], inverse_twice_.data(), pred);
-    const int v = order_[k];
-    for (int c = 0; c < 3; ++c) residual[3 * k + c] = q[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] - pred[c];
+    predict_from_two(q.data(), latest_.data() + 2 * k, pred);
+    for (size_t c = 0; c < 3; ++c) symbols[3 * k + c] = fold(q[3 * k + c] - pred[c]);
   }
-  draco::PointCloudBuilder builder;
-  builder.Start(static_cast<draco::PointIndex::ValueType>(n));
-  const int att = builder.AddAttribute(draco::GeometryAttribute::GENERIC, 3, draco::DT_INT32);
-  builder.SetAttributeValuesForAllPoints(att, residual.data(), 3 * sizeof(std::int32_t));
-  const std::unique_ptr<draco::PointCloud> cloud = builder.Finalize(false);  // keep every point, in order
-  if (!cloud) throw_internal("Draco could not build the point cloud");
-  draco::Encoder encoder;
-  encoder.SetEncodingMethod(draco::POINT_CLOUD_SEQUENTIAL_ENCODING);
-  encoder.SetSpeedOptions(o.speed, o.speed);
-  if (!encoder.SetAttributePredictionScheme(draco::GeometryAttribute::GENERIC, draco::PREDICTION_NONE).ok())
-    throw_internal("Draco refused PREDICTION_NONE");
+  // Draco's tagged scheme (rANS-coded bit lengths, then the bits): its decoder is the faster
+  // of the two (210 against 280 us a body), and its tables do not grow with the largest
+  // residual, where the raw scheme's alphabet would (a vector of 2^31 entries for a body at
+  // the edge of the grid's range).
+  draco::Options symbol_options;
+  draco::SetSymbolEncodingMethod(&symbol_options, draco::SYMBOL_CODING_TAGGED);
+  draco::SetSymbolEncodingCompressionLevel(&symbol_options, 10 - o.speed);  // as Draco's attribute coder maps speed
   draco::EncoderBuffer buffer;
-  const draco::Status status = encoder.EncodePointCloudToBuffer(*cloud, &buffer);
-  if (!status.ok()) throw_internal(std::string("Draco could not encode a body: ") + status.error_msg());
-  h.checksum = fnv1a32(buffer.data(), buffer.size());
+  if (!draco::EncodeSymbols(symbols.data(), static_cast<int>(symbols.size()), 3, &symbol_options, &buffer))
+    throw_internal("Draco could not entropy-code a body");
+  h.checksum = crc32_of(buffer.data(), buffer.size());
   EncodedBody out;
   out.bytes.resize(sizeof(Header) + buffer.size());
   std::memcpy(out.bytes.data(), &h, sizeof(Header));
@@ -189,52 +269,60 @@ std::string BodyCodec::damage(std::string_view bytes) const {
   if (bytes.size() < sizeof(Header)) return "only " + std::to_string(bytes.size()) + " bytes";
   Header h;
   std::memcpy(&h, bytes.data(), sizeof(Header));
-  if (std::memcmp(h.magic, kMagic, 4) != 0) return "not a bodyspace body (bad magic)";
+  const bool point_cloud = is_point_cloud_layout(h);
+  if (!point_cloud && std::memcmp(h.magic, kMagic, 4) != 0) return "not a bodyspace body (bad magic)";
   if (static_cast<Eigen::Index>(h.vertices) != n) return std::to_string(h.vertices) + " vertices, the template has " + std::to_string(n);
   if (!(h.step > 0) || !std::isfinite(h.step)) return "bad grid step";
-  if (fnv1a32(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header)) != h.checksum) return "checksum mismatch (truncated or damaged)";
-  return draco_header_problem(bytes.substr(sizeof(Header)), n);
+  const char* payload = bytes.data() + sizeof(Header);
+  const size_t size = bytes.size() - sizeof(Header);
+  if ((point_cloud ? fnv1a32(payload, size) : crc32_of(payload, size)) != h.checksum) return "checksum mismatch (truncated or damaged)";
+  return point_cloud ? draco_header_problem(bytes.substr(sizeof(Header)), n) : std::string();
 }
 
 void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::string& what) const {
   const auto n = reference_.rows();
+  const auto values = static_cast<size_t>(3 * n);
   if (const std::string why = damage(bytes); !why.empty()) corrupt(what, why);
   Header h;
   std::memcpy(&h, bytes.data(), sizeof(Header));
+  // Scratch per thread, kept between calls: decoding is the hot path of every query over
+  // meshes, and a query decodes on several threads at once.
+  thread_local std::vector<std::uint32_t> symbols;
+  thread_local std::vector<std::int32_t> q;
+  symbols.resize(values);
+  q.resize(values + 3);
+  q[values] = q[values + 1] = q[values + 2] = 0;  // what a vertex with no visited neighbour is predicted from
+  out.resize(n, 3);  // row-major, as mesh::Points is
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
-  draco::Decoder decoder;
-  auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
-  if (!decoded.ok()) corrupt(what, decoded.status().error_msg());
-  const std::unique_ptr<draco::PointCloud> cloud = std::move(decoded).value();
-  if (static_cast<Eigen::Index>(cloud->num_points()) != n)
-    corrupt(what, std::to_string(cloud->num_points()) + " points, the template has " + std::to_string(n));
-  const draco::PointAttribute* att = cloud->GetNamedAttribute(draco::GeometryAttribute::GENERIC);
-  if (!att || att->num_components() != 3 || att->data_type() != draco::DT_INT32) corrupt(what, "no 3-component integer attribute");
-  std::vector<std::int32_t> q(static_cast<size_t>(3 * n));
-  if (att->byte_stride() != 3 * static_cast<std::int64_t>(sizeof(std::int32_t))) corrupt(what, "unexpected attribute layout");
-  // Read straight from Draco's buffer (ConvertValue per point cost a sixth of the decode time),
-  // all at once when its points map one to one onto its values, as a sequential cloud's do.
-  const std::uint8_t* values = att->is_mapping_identity() ? att->GetAddress(draco::AttributeValueIndex(0)) : nullptr;
-  for (size_t k = 0; k < order_.size(); ++k) {
-    std::int32_t r[3];
-    std::memcpy(r, values ? values + 12 * k : att->GetAddressOfMappedIndex(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))),
-                sizeof r);
-    std::int32_t pred[3];
-    predict(q.data(), parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], inverse_twice_.data(), pred);
-    const int v = order_[k];
-    for (int c = 0; c < 3; ++c) {
-      // A residual that takes the value out of int32 is damage (an overflow otherwise; found
-      // by fuzz_body_codec): a body's grid values are a few thousand steps.
-      const std::int64_t value = std::int64_t{pred[c]} + r[c];
-      if (value != static_cast<std::int32_t>(value)) corrupt(what, "a residual is out of range");
-      q[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] = static_cast<std::int32_t>(value);
+  if (!is_point_cloud_layout(h)) {
+    buffer.set_bitstream_version(kSymbolStreamVersion);
+    if (!draco::DecodeSymbols(static_cast<std::uint32_t>(values), 3, &buffer, symbols.data())) corrupt(what, "Draco could not decode the residuals");
+    rebuild(symbols.data(), q.data(), order_, [&](size_t k, std::int32_t pred[3]) { predict_from_two(q.data(), latest_.data() + 2 * k, pred); }, h,
+            reference_.data(), out.data(), what);
+  } else {
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
+    if (!decoded.ok()) corrupt(what, decoded.status().error_msg());
+    const std::unique_ptr<draco::PointCloud> cloud = std::move(decoded).value();
+    if (static_cast<Eigen::Index>(cloud->num_points()) != n)
+      corrupt(what, std::to_string(cloud->num_points()) + " points, the template has " + std::to_string(n));
+    const draco::PointAttribute* att = cloud->GetNamedAttribute(draco::GeometryAttribute::GENERIC);
+    if (!att || att->num_components() != 3 || att->data_type() != draco::DT_INT32) corrupt(what, "no 3-component integer attribute");
+    if (att->byte_stride() != 3 * static_cast<std::int64_t>(sizeof(std::int32_t))) corrupt(what, "unexpected attribute layout");
+    // Straight from Draco's buffer, all at once when its points map one to one onto its
+    // values, as a sequential cloud's do.
+    const std::uint8_t* stored = att->is_mapping_identity() ? att->GetAddress(draco::AttributeValueIndex(0)) : nullptr;
+    for (size_t k = 0; k < order_.size(); ++k) {
+      std::int32_t r[3];
+      std::memcpy(r, stored ? stored + 12 * k : att->GetAddressOfMappedIndex(draco::PointIndex(static_cast<draco::PointIndex::ValueType>(k))),
+                  sizeof r);
+      for (size_t c = 0; c < 3; ++c) symbols[3 * k + c] = fold(r[c]);
     }
+    rebuild(symbols.data(), q.data(), order_, [&](size_t k, std::int32_t pred[3]) {
+      predict_from_all(q.data(), parents_.data() + parent_offsets_[k], parent_offsets_[k + 1] - parent_offsets_[k], inverse_twice_.data(), pred);
+    }, h, reference_.data(), out.data(), what);
   }
-  out.resize(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c)
-      out(i, c) = reference_(i, c) + h.origin[c] + h.step * static_cast<double>(q[static_cast<size_t>(3 * i + c)]);
 }
 
 mesh::Points BodyCodec::decode(std::string_view bytes, const std::string& what) const {

@@ -9,12 +9,17 @@
 //     a model's mean): a few centimetres where positions span two metres;
 //  2. displacements are quantised on a uniform grid whose step is twice the allowed error;
 //  3. vertices are visited in one fixed breadth-first order over the template's edges, and
-//     each is predicted by the mean of its already-visited neighbours (displacement fields
-//     of bodies are smooth, so the residuals are a few grid steps);
-//  4. the integer residuals go to Draco as a 3-component integer attribute (point-cloud
-//     sequential encoding, no further prediction), which codes them with rANS.
+//     each is predicted by the rounded mean of its two latest-visited neighbours
+//     (displacement fields of bodies are smooth, so the residuals are a few grid steps);
+//  4. the integer residuals are coded by Draco's symbol coder (the rANS coding its attribute
+//     encoders use, tagged scheme), checksummed with CRC-32.
 // Decoding runs the same traversal. Everything depends only on the template's triangles, so
-// nothing per body but a 32-byte header (grid, checksum) is stored besides Draco's buffer.
+// nothing per body but a 32-byte header (grid, checksum) is stored besides Draco's bytes.
+//
+// That layout is BSD2 (issue 17: 2.6x faster to decode). Blobs of the first layout, BSD1
+// (all visited neighbours averaged, the residuals in a Draco point cloud), still decode; the
+// header's magic says which a blob is. The fits table's codec name, 'bsd1-template', names
+// the family both belong to (displacements from the template, in its vertex order).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -31,13 +36,13 @@ struct CodecOptions {
 };
 
 struct EncodedBody {
-  std::string bytes;           ///< header + Draco buffer
+  std::string bytes;           ///< header + Draco's bytes
   int quantization_bits = 0;   ///< bits the grid needs over the displacements' range
   double max_error_m = 0;      ///< measured by decoding: the largest |decoded - original| coordinate
 };
 
 /// One per reference shape (and its template's triangles); encodes and decodes any number
-/// of bodies. Not thread-safe for decoding into its scratch; make one per thread.
+/// of bodies, from any number of threads at once (its scratch is per thread).
 class BodyCodec {
  public:
   /// \throw Error(input) when the triangles name vertices outside the reference.
@@ -52,7 +57,7 @@ class BodyCodec {
   EncodedBody encode(const mesh::Points& positions, const CodecOptions& options = {}, mesh::Points* decoded = nullptr) const;
 
   /// What can be checked without decoding (header, vertex count, grid, the checksum over
-  /// Draco's buffer, Draco's header), for the price of hashing the bytes: what is wrong with
+  /// Draco's bytes, and for BSD1 Draco's header), for the price of a CRC: what is wrong with
   /// them, or empty. A damaged blob's bytes fail here.
   std::string damage(std::string_view bytes) const;
 
@@ -64,9 +69,10 @@ class BodyCodec {
  private:
   mesh::Points reference_;
   std::vector<int> order_;              // visiting order
-  std::vector<int> parent_offsets_;     // per position in order_: its already-visited neighbours
+  std::vector<int> latest_;             // BSD2: per position, its two latest-visited neighbours' positions
+  std::vector<int> parent_offsets_;     // BSD1: per position, all its already-visited neighbours' positions
   std::vector<int> parents_;
-  std::vector<double> inverse_twice_;   // 1 / (2c) for each count of parents c
+  std::vector<double> inverse_twice_;   // BSD1: 1 / (2c) for each count of parents c
 };
 
 }  // namespace bodyspace::store

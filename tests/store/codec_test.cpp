@@ -1,5 +1,11 @@
 #include <catch2/catch.hpp>
 
+#include <cstring>
+
+#include <draco/compression/entropy/symbol_encoding.h>
+#include <draco/core/encoder_buffer.h>
+#include <zlib.h>
+
 #include "../../fuzz/grid_codec.h"
 #include "body/population.h"
 #include "common/errors.h"
@@ -92,6 +98,44 @@ TEST_CASE("hostile fit blobs and Draco files found by fuzzing are refused, not o
   // A .drc whose positions are booleans (Draco's conversion loads any byte as a bool).
   CHECK_THROWS_WITH(mesh::parse_drc(read_file(seeds / "drc" / "found_bool_positions.drc"), "bool.drc"),
                     Contains("bool.drc") && Contains("positions must be 32-bit floats"));
-  // The valid seeds still decode.
-  CHECK(grid.decode(read_file(seeds / "body_codec" / "grid_8.blob"), "seed").rows() == 144);
+  // Residuals that overflow int32, in the BSD2 layout: a valid blob's symbols replaced by
+  // Draco's coding of one huge residual (checksum recomputed, as a hostile writer would).
+  std::string hostile = read_file(seeds / "body_codec" / "grid_8.blob");
+  // Every residual +2^30 - 1 (folded): the third vertex's value passes 2^31.
+  std::vector<std::uint32_t> symbols(3 * 144, 0x7ffffffeu);
+  draco::EncoderBuffer coded;
+  draco::Options options;
+  draco::SetSymbolEncodingMethod(&options, draco::SYMBOL_CODING_TAGGED);
+  REQUIRE(draco::EncodeSymbols(symbols.data(), static_cast<int>(symbols.size()), 3, &options, &coded));
+  hostile.resize(32);
+  hostile.append(coded.data(), coded.size());
+  const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(coded.data()), static_cast<uInt>(coded.size())));
+  std::memcpy(hostile.data() + 28, &crc, 4);
+  CHECK_THROWS_WITH(grid.decode(hostile, "fit 5"), Contains("fit 5") && Contains("a residual is out of range"));
+}
+
+TEST_CASE("fits stored in the first layout (BSD1) still decode, and new ones are written in BSD2", "[store][codec]") {
+  // The seeds of fuzz/seeds/body_codec/ as make_body_codec_seeds wrote them: bsd1_grid_N by
+  // the codec before issue 17, grid_N by today's, from the same bumps.
+  const std::filesystem::path seeds = std::filesystem::path(BODYSPACE_SOURCE_DIR) / "fuzz" / "seeds" / "body_codec";
+  const auto& grid = fuzz::grid_codec();
+  int index = 0;
+  for (double amplitude : {0.0, 0.003, 0.05})
+    for (double max_error : {1e-4, 1e-3})
+      for (int speed : {0, 10}) {
+        mesh::Points body = grid.reference();
+        for (int i = 0; i < body.rows(); ++i) body(i, 2) = amplitude * std::sin(40 * body(i, 0)) * std::cos(30 * body(i, 1));
+        const std::string name = "grid_" + std::to_string(index++) + ".blob";
+        const std::string old_bytes = read_file(seeds / ("bsd1_" + name)), new_bytes = read_file(seeds / name);
+        CHECK(old_bytes.compare(0, 4, "BSD1") == 0);
+        CHECK(new_bytes.compare(0, 4, "BSD2") == 0);
+        CHECK(grid.damage(old_bytes).empty());
+        CHECK((grid.decode(old_bytes, name) - body).cwiseAbs().maxCoeff() <= max_error);
+        CHECK((grid.decode(new_bytes, name) - body).cwiseAbs().maxCoeff() <= max_error);
+        // Today's encoder writes what the seed holds: the layout is stable.
+        store::CodecOptions options;
+        options.max_error_m = max_error;
+        options.speed = speed;
+        CHECK(grid.encode(body, options).bytes == new_bytes);
+      }
 }
