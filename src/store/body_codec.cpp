@@ -7,7 +7,6 @@
 #include <zlib.h>
 
 #include <draco/compression/decode.h>
-#include <draco/compression/entropy/symbol_decoding.h>
 #include <draco/compression/entropy/symbol_encoding.h>
 #include <draco/core/decoder_buffer.h>
 #include <draco/core/encoder_buffer.h>
@@ -15,6 +14,7 @@
 
 #include "common/errors.h"
 #include "mesh/topology.h"
+#include "store/tagged_symbols.h"
 
 namespace bodyspace::store {
 namespace {
@@ -228,7 +228,12 @@ EncodedBody BodyCodec::encode(const mesh::Points& positions, const CodecOptions&
     h.origin[c] = static_cast<float>(d.col(c).minCoeff());
     range = std::max(range, d.col(c).maxCoeff() - h.origin[c]);
   }
-  if (range / h.step > 1e9) throw_input("a body spans too far from the template to be stored at this precision");
+  // Bounded by Draco's encoder, which counts symbols in a table as long as the largest one
+  // (32 GB for a 2^31 residual): 2^24 steps (3.3 m at 0.1 mm) keep it under 256 MB, far past
+  // any body's displacement from its template.
+  if (range / h.step > (1 << 24))
+    throw_input("a body spans more than 16.7 million grid steps from the template (" + std::to_string(range) +
+                " m): too far to be stored at this precision");
   // Grid values by visiting position, as decode rebuilds them, then the zero that a vertex
   // without visited neighbours is predicted from.
   std::vector<std::int32_t> q(static_cast<size_t>(3 * n + 3), 0);
@@ -297,7 +302,7 @@ void BodyCodec::decode(std::string_view bytes, mesh::Points& out, const std::str
   buffer.Init(bytes.data() + sizeof(Header), bytes.size() - sizeof(Header));
   if (!is_point_cloud_layout(h)) {
     buffer.set_bitstream_version(kSymbolStreamVersion);
-    if (!draco::DecodeSymbols(static_cast<std::uint32_t>(values), 3, &buffer, symbols.data())) corrupt(what, "Draco could not decode the residuals");
+    if (!decode_tagged_symbols(buffer, static_cast<std::uint32_t>(values), 3, symbols.data())) corrupt(what, "Draco could not decode the residuals");
     rebuild(symbols.data(), q.data(), order_, [&](size_t k, std::int32_t pred[3]) { predict_from_two(q.data(), latest_.data() + 2 * k, pred); }, h,
             reference_.data(), out.data(), what);
   } else {

@@ -1,11 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <cstring>
-
-#include <draco/compression/entropy/symbol_encoding.h>
-#include <draco/core/encoder_buffer.h>
-#include <zlib.h>
-
 #include "../../fuzz/grid_codec.h"
 #include "body/population.h"
 #include "common/errors.h"
@@ -92,26 +86,13 @@ TEST_CASE("hostile fit blobs and Draco files found by fuzzing are refused, not o
   // A Draco buffer declaring 796,590,224 points: Draco reserved gigabytes for it.
   CHECK_THROWS_WITH(grid.decode(read_file(seeds / "body_codec" / "found_huge_point_count.blob"), "fit 3"),
                     Contains("fit 3") && Contains("declares 796590224 points, the template has 144"));
-  // Residuals that overflow int32 on adding the prediction.
+  // Residuals that overflow int32 on adding the prediction (BSD1; the check is the one both
+  // layouts share).
   CHECK_THROWS_WITH(grid.decode(read_file(seeds / "body_codec" / "found_residual_overflow.blob"), "fit 4"),
                     Contains("fit 4") && Contains("a residual is out of range"));
   // A .drc whose positions are booleans (Draco's conversion loads any byte as a bool).
   CHECK_THROWS_WITH(mesh::parse_drc(read_file(seeds / "drc" / "found_bool_positions.drc"), "bool.drc"),
                     Contains("bool.drc") && Contains("positions must be 32-bit floats"));
-  // Residuals that overflow int32, in the BSD2 layout: a valid blob's symbols replaced by
-  // Draco's coding of one huge residual (checksum recomputed, as a hostile writer would).
-  std::string hostile = read_file(seeds / "body_codec" / "grid_8.blob");
-  // Every residual +2^30 - 1 (folded): the third vertex's value passes 2^31.
-  std::vector<std::uint32_t> symbols(3 * 144, 0x7ffffffeu);
-  draco::EncoderBuffer coded;
-  draco::Options options;
-  draco::SetSymbolEncodingMethod(&options, draco::SYMBOL_CODING_TAGGED);
-  REQUIRE(draco::EncodeSymbols(symbols.data(), static_cast<int>(symbols.size()), 3, &options, &coded));
-  hostile.resize(32);
-  hostile.append(coded.data(), coded.size());
-  const auto crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(coded.data()), static_cast<uInt>(coded.size())));
-  std::memcpy(hostile.data() + 28, &crc, 4);
-  CHECK_THROWS_WITH(grid.decode(hostile, "fit 5"), Contains("fit 5") && Contains("a residual is out of range"));
 }
 
 TEST_CASE("fits stored in the first layout (BSD1) still decode, and new ones are written in BSD2", "[store][codec]") {
