@@ -75,7 +75,7 @@ std::uint32_t fnv1a32(const char* data, size_t size) {
 inline std::uint32_t fold(std::int32_t r) {
   return r < 0 ? (static_cast<std::uint32_t>(-(r + 1)) << 1) | 1u : static_cast<std::uint32_t>(r) << 1;
 }
-inline std::int64_t unfold(std::uint32_t s) { return (s & 1u) ? -std::int64_t{s >> 1} - 1 : std::int64_t{s >> 1}; }
+inline std::int64_t unfold(std::uint32_t s) { return std::int64_t{s >> 1} ^ -std::int64_t{s & 1u}; }  // without a branch
 
 [[noreturn]] void corrupt(const std::string& what, const std::string& why) {
   throw Error(ErrorKind::database, what + ": the stored body cannot be decoded: " + why);
@@ -143,17 +143,19 @@ inline void predict_from_two(const std::int32_t* q, const int* two, std::int32_t
 template <class Predict>
 void rebuild(const std::uint32_t* symbols, std::int32_t* q, const std::vector<int>& order, Predict predict, const Header& h,
              const double* reference, double* xyz, const std::string& what) {
+  bool out_of_range = false;  // checked once at the end: no branch in the loop's chain
   for (size_t k = 0; k < order.size(); ++k) {
     std::int32_t pred[3];
     predict(k, pred);
     const auto v = 3 * static_cast<size_t>(order[k]);
     for (size_t c = 0; c < 3; ++c) {
       const std::int64_t value = std::int64_t{pred[c]} + unfold(symbols[3 * k + c]);
-      if (value != static_cast<std::int32_t>(value)) corrupt(what, "a residual is out of range");
+      out_of_range |= value != static_cast<std::int32_t>(value);
       q[3 * k + c] = static_cast<std::int32_t>(value);
       xyz[v + c] = reference[v + c] + h.origin[c] + h.step * static_cast<double>(value);
     }
   }
+  if (out_of_range) corrupt(what, "a residual is out of range");
 }
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "store/tagged_symbols.h"
 
+#include <cstring>
+
 #include <draco/compression/config/compression_shared.h>
 #include <draco/compression/entropy/rans_symbol_decoder.h>
 #include <draco/core/decoder_buffer.h>
@@ -24,10 +26,21 @@ bool decode_tagged_symbols(draco::DecoderBuffer& buffer, std::uint32_t count, in
     const std::uint32_t length = tags.DecodeSymbol();
     if (length > 32) return false;  // Draco's reader refuses more than 32 bits
     for (int j = 0; j < components; ++j) {
-      // Past the end Draco's reader gives zeros, and so does this.
-      while (held <= 56) {
-        bits |= static_cast<std::uint64_t>(next < end ? *next++ : 0) << held;
-        held += 8;
+      if (end - next >= 8) {
+        // Whole bytes up to 56 or more bits held, without a loop whose count depends on the
+        // data (a branch mispredicted about once a value): eight bytes are loaded, as many
+        // as fit are kept, and the pointer moves by those.
+        std::uint64_t word;
+        std::memcpy(&word, next, 8);  // little-endian, as Draco writes
+        bits |= word << held;
+        next += (63 - held) >> 3;
+        held |= 56;
+      } else {
+        // Near the end, byte by byte; past it Draco's reader gives zeros, and so does this.
+        while (held <= 56) {
+          bits |= static_cast<std::uint64_t>(next < end ? *next++ : 0) << held;
+          held += 8;
+        }
       }
       out[i + static_cast<std::uint32_t>(j)] = static_cast<std::uint32_t>(bits & ((std::uint64_t{1} << length) - 1));
       bits >>= length;

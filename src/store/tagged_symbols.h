@@ -2,7 +2,7 @@
 // decoded with Draco's own rANS decoder for the tags but a bit reader that takes each value's
 // bits at once. Draco's DecoderBuffer reads raw bits one at a time (BitDecoder::GetBits loops
 // over the bits), which made the raw bits most of a stored body's decoding: 200 us of the
-// 330 us a 13,380-vertex body took. The stream and the results are Draco's: the tests compare
+// 330 us a 13,380-vertex body took (with this reader and a branch-free traversal, 150 us). The stream and the results are Draco's: the tests compare
 // this reader with draco::DecodeSymbols on valid and on damaged streams.
 #pragma once
 #include <cstdint>
