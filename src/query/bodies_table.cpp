@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <deque>
 #include <memory>
 #include <vector>
@@ -317,7 +316,7 @@ int column(sqlite3_vtab_cursor* cur, sqlite3_context* ctx, int i) {
       char* out = static_cast<char*>(sqlite3_malloc64(kMeshHeaderBytes + row.payload->size()));
       if (!out) return SQLITE_NOMEM;
       write_mesh_header({MeshEncoding::stored_fit, row.template_id, n}, out);
-      if (!row.payload->empty()) std::memcpy(out + kMeshHeaderBytes, row.payload->data(), row.payload->size());
+      std::copy(row.payload->begin(), row.payload->end(), out + kMeshHeaderBytes);
       sqlite3_result_blob64(ctx, out, kMeshHeaderBytes + row.payload->size(), sqlite3_free);
     } catch (const std::exception& e) {
       sqlite3_result_error(ctx, e.what(), -1);

@@ -50,7 +50,7 @@ bool DecodeAhead::decode(const store::BodyCodec& codec, const std::string& paylo
   }
 }
 
-void DecodeAhead::run(std::shared_ptr<Job> job, std::unique_lock<std::mutex>& lock) {
+void DecodeAhead::run(const std::shared_ptr<Job>& job, std::unique_lock<std::mutex>& lock) {
   job->state = State::decoding;
   lock.unlock();
   mesh::Points positions;  // outside the lock; the job's fields are read under it
@@ -104,7 +104,8 @@ bool DecodeAhead::take(const std::string& key, mesh::Points& out) {
         changed_.wait(lock, [&] { return job->state != State::decoding; });
         break;
       }
-      run(*other, lock);
+      const std::shared_ptr<Job> next = *other;  // a copy: the queue may change while it is decoded
+      run(next, lock);
     }
   }
   jobs_.erase(std::find(jobs_.begin(), jobs_.end(), job));

@@ -62,8 +62,9 @@ class DecodeAhead {
     mesh::Points positions;
   };
   void work();
-  // Decodes `job` (queued) with the lock released meanwhile; wakes those waiting.
-  void run(std::shared_ptr<Job> job, std::unique_lock<std::mutex>& lock);
+  // Decodes `job` (queued; the caller holds it) with the lock released meanwhile; wakes
+  // those waiting.
+  void run(const std::shared_ptr<Job>& job, std::unique_lock<std::mutex>& lock);
   static bool decode(const store::BodyCodec& codec, const std::string& payload, mesh::Points& out);
 
   const int workers_;
