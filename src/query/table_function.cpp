@@ -78,8 +78,11 @@ int best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     return fail(vtab, t->function->name() + "() needs at least " + std::to_string(t->function->required()) + " arguments, " +
                           std::to_string(given) + " given: " + t->function->signature());
   info->idxNum = given;
-  info->estimatedCost = 1000;
-  info->estimatedRows = 1000;
+  // A call makes its rows (a fit, synthesis, an edit): costly to run, and few rows. So SQLite
+  // puts it outside a join, run once, rather than inside, run again for every row of the
+  // other side (`FROM bodies b, fit_scan(...)` fitted the scan once per body).
+  info->estimatedCost = 1e6;
+  info->estimatedRows = 10;
   return SQLITE_OK;
 }
 
