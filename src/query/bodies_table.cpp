@@ -66,25 +66,34 @@ std::string sql_name(const std::string& name) {
   return q + "\"";
 }
 
+// The columns of the database's bodies view, and their declared types ("" for none).
+bool view_columns(sqlite3* db, std::vector<std::string>& names, std::vector<std::string>* types) {
+  sqlite3_stmt* st = nullptr;
+  const bool ok = sqlite3_prepare_v2(db, "SELECT * FROM main.bodies LIMIT 0", -1, &st, nullptr) == SQLITE_OK;
+  for (int i = 0; ok && i < sqlite3_column_count(st); ++i) {
+    names.emplace_back(sqlite3_column_name(st, i));
+    const char* type = sqlite3_column_decltype(st, i);
+    if (types) types->emplace_back(type ? type : "");
+  }
+  sqlite3_finalize(st);
+  return ok;
+}
+
 int connect(sqlite3* db, void* aux, int, const char* const*, sqlite3_vtab** out, char** error) {
   auto t = std::make_unique<Table>();
   t->db = db;
   t->context = static_cast<BodyContext*>(aux);
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(db, "SELECT * FROM main.bodies LIMIT 0", -1, &st, nullptr) != SQLITE_OK) {
+  std::vector<std::string> types;
+  if (!view_columns(db, t->columns, &types)) {
     *error = sqlite3_mprintf("bodies: %s", sqlite3_errmsg(db));
-    sqlite3_finalize(st);
     return SQLITE_ERROR;
   }
   // The view's columns with their declared types, so that comparisons apply the same
   // affinities to the table's columns as to the view's.
   std::string decl = "CREATE TABLE x(";
-  for (int i = 0; i < sqlite3_column_count(st); ++i) {
-    t->columns.emplace_back(sqlite3_column_name(st, i));
-    const char* type = sqlite3_column_decltype(st, i);
-    decl += sql_name(t->columns.back()) + (type ? std::string(" ") + type : std::string()) + ", ";
-  }
-  sqlite3_finalize(st);
+  for (std::size_t i = 0; i < t->columns.size(); ++i)
+    decl += sql_name(t->columns[i]) + (types[i].empty() ? std::string() : " " + types[i]) + ", ";
+  sqlite3_stmt* st = nullptr;
   decl += "mesh BLOB)";
   if (sqlite3_prepare_v2(db, "SELECT max(rowid) FROM main.subjects", -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
     t->rows = std::max(1.0, sqlite3_column_double(st, 0));
@@ -371,11 +380,8 @@ std::string bodies_table_statement(sqlite3* db, const std::string& detail) {
   const std::size_t colon = detail.find(':', at + marker.size());
   const std::size_t bar = colon == std::string::npos ? colon : detail.find('|', colon);
   if (bar == std::string::npos || detail.find_first_not_of("0123456789abcdef", colon + 1) != bar) return "";
-  sqlite3_stmt* st = nullptr;
   std::vector<std::string> columns;
-  if (sqlite3_prepare_v2(db, "SELECT * FROM main.bodies LIMIT 0", -1, &st, nullptr) == SQLITE_OK)
-    for (int i = 0; i < sqlite3_column_count(st); ++i) columns.emplace_back(sqlite3_column_name(st, i));
-  sqlite3_finalize(st);
+  view_columns(db, columns, nullptr);
   const int idx_num = std::atoi(detail.c_str() + at + marker.size());
   return inner_sql(columns, idx_num, detail.c_str() + colon + 1, nullptr);
 }

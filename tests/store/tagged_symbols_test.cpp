@@ -21,25 +21,19 @@ struct Decoded {
   std::vector<std::uint32_t> values;
 };
 
-Decoded by_draco(const std::string& bytes, std::uint32_t count, int components) {
+// Draco's own decoder, or this project's reader.
+Decoded decoded(bool by_draco, const std::string& bytes, std::uint32_t count, int components) {
   draco::DecoderBuffer buffer;
   buffer.Init(bytes.data(), bytes.size());
   buffer.set_bitstream_version(kVersion);
   Decoded d;
   d.values.assign(count, 0);
-  d.ok = draco::DecodeSymbols(count, components, &buffer, d.values.data());
+  d.ok = by_draco ? draco::DecodeSymbols(count, components, &buffer, d.values.data())
+                  : store::decode_tagged_symbols(buffer, count, components, d.values.data());
   return d;
 }
-
-Decoded by_reader(const std::string& bytes, std::uint32_t count, int components) {
-  draco::DecoderBuffer buffer;
-  buffer.Init(bytes.data(), bytes.size());
-  buffer.set_bitstream_version(kVersion);
-  Decoded d;
-  d.values.assign(count, 0);
-  d.ok = store::decode_tagged_symbols(buffer, count, components, d.values.data());
-  return d;
-}
+Decoded by_draco(const std::string& bytes, std::uint32_t count, int components) { return decoded(true, bytes, count, components); }
+Decoded by_reader(const std::string& bytes, std::uint32_t count, int components) { return decoded(false, bytes, count, components); }
 
 std::string tagged(const std::vector<std::uint32_t>& values, int components) {
   draco::Options options;
