@@ -92,6 +92,8 @@ bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp" land
                      "${CMAKE_SOURCE_DIR}/data/landmark_rules.csv")
 bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp" joint_regressor_csv
                      "${CMAKE_SOURCE_DIR}/data/joint_regressor.csv")
+bodyspace_embed_text("${CMAKE_BINARY_DIR}/generated/measurements_json.cpp" measurements_json
+                     "${CMAKE_SOURCE_DIR}/data/measurements.json")
 
 # The database migrations, compiled in (in name order) so that a binary always carries the
 # schema it writes.
@@ -111,7 +113,7 @@ configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY
 # the headers of its own folder and of the modules before it only, through a folder of links
 # in the build tree (build/layers/<module>/), not the whole of src/. An include against the
 # order is "No such file" (tests/layers/ checks that it is).
-set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer match store app query render)
+set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer anthropometry match store app query render)
 # What each module links: the modules it uses and the packages behind it.
 set(BODYSPACE_LINK_common PRIVATE PNG::PNG)
 set(BODYSPACE_LINK_mesh PUBLIC bodyspace_common PRIVATE OpenMeshCore OpenMeshTools draco::draco)
@@ -121,14 +123,16 @@ set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann
 set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
+set(BODYSPACE_LINK_anthropometry PUBLIC bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
-set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model bodyspace_match PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco ZLIB::ZLIB)
+set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model bodyspace_match bodyspace_anthropometry PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco ZLIB::ZLIB)
 set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_query PUBLIC bodyspace_app PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
 set(BODYSPACE_LINK_render PUBLIC bodyspace_model PRIVATE PNG::PNG)
 # Sources generated into the build tree, by module.
 set(BODYSPACE_GENERATED_body "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")
 set(BODYSPACE_GENERATED_transfer "${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp")
+set(BODYSPACE_GENERATED_anthropometry "${CMAKE_BINARY_DIR}/generated/measurements_json.cpp")
 set(BODYSPACE_GENERATED_store "${CMAKE_BINARY_DIR}/generated/migrations.cpp")
 
 set(below "")

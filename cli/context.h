@@ -38,6 +38,7 @@ void attach_mesh(CLI::App& sub, Context& ctx);
 void attach_render(CLI::App& sub, Context& ctx);
 void attach_scan_sim(CLI::App& sub, Context& ctx);
 void attach_score(CLI::App& sub, Context& ctx);
+void attach_measure(CLI::App& sub, Context& ctx);
 void attach_fit(CLI::App& sub, Context& ctx);
 void attach_db(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);

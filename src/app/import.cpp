@@ -4,14 +4,13 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "body/measurement_columns.h"
+#include "anthropometry/stored_measurements.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "mesh/mesh_file.h"
-#include "mesh/topology.h"
 #include "scan/markers.h"
 #include "app/model_actions.h"
 #include "match/body_pose.h"
@@ -30,7 +29,7 @@ struct Prepared {
   std::string error;
   mesh::Points positions;
   EncodedBody encoded;                 ///< the positions as stored
-  std::vector<double> measurements;    ///< taken on the stored body (body::measurement_columns)
+  std::vector<double> measurements;    ///< taken on the stored body (anthropometry::measurement_columns)
   std::string method = "imported";
   std::string metrics = "{}";
   std::optional<ScanRecord> scan;
@@ -42,13 +41,13 @@ struct Prepared {
 struct Storing {
   const BodyCodec& codec;
   const CodecOptions& options;
-  const std::vector<std::vector<int>>& boundary;
+  const anthropometry::StoredMeasurements& measuring;
 };
 void finish(const TemplateRecord& tmpl, const Storing& storing, Prepared& out) {
   if (tmpl.rig) out.pose = match::estimate_pose(*tmpl.rig, tmpl.rest_positions, tmpl.triangles, out.positions);
   mesh::Points stored;
   out.encoded = storing.codec.encode(out.positions, storing.options, &stored);
-  out.measurements = body::take_measurements(stored, tmpl.triangles, storing.boundary, tmpl.landmarks);
+  out.measurements = storing.measuring.take(stored);
 }
 
 // `registration`: the worker's own, built at its first scan (the template's edges, coarse
@@ -142,8 +141,8 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     tx.commit();
   }
   const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
-  const std::vector<std::vector<int>> boundary = mesh::boundary_loops(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()));
-  const Storing storing{codec, o.codec, boundary};
+  const anthropometry::StoredMeasurements measuring(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()), tmpl.landmarks);
+  const Storing storing{codec, o.codec, measuring};
   ImportSummary summary;
   const size_t n = manifest.rows.size();
   auto fail = [&](const ManifestRow& row, const std::string& why) {

@@ -2,11 +2,10 @@
 
 #include "app/member_bodies.h"
 #include "app/sound_fits.h"
-#include "body/measurement_columns.h"
+#include "anthropometry/stored_measurements.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "common/stopwatch.h"
-#include "mesh/topology.h"
 #include "store/measurements.h"
 
 namespace bodyspace::app {
@@ -25,7 +24,7 @@ MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
   for (const auto& group : todo) {
     const MemberBodies fits(db, group.template_id, group.fit_ids, false);
     const store::TemplateRecord& t = fits.template_record();
-    const std::vector<std::vector<int>> boundary = mesh::boundary_loops(t.triangles, static_cast<int>(t.rest_positions.rows()));
+    const anthropometry::StoredMeasurements measuring(t.triangles, static_cast<int>(t.rest_positions.rows()), t.landmarks);
     const Eigen::Index n = t.rest_positions.rows();
     model::BodyMatrix block;
     std::vector<std::vector<double>> values;
@@ -36,7 +35,7 @@ MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
       parallel_for(rows, 0, [&](std::int64_t r, int) {
         const auto row = block.row(r);
         const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-        values[static_cast<std::size_t>(r)] = body::take_measurements(body, t.triangles, boundary, t.landmarks);
+        values[static_cast<std::size_t>(r)] = measuring.take(body);
       });
       store::Transaction tx(db);
       for (Eigen::Index r = 0; r < rows; ++r)

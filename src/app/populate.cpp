@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/model_building.h"
-#include "body/measurement_columns.h"
+#include "anthropometry/stored_measurements.h"
 #include "body/measurements.h"
 #include "common/errors.h"
 #include "common/file_util.h"
@@ -15,7 +15,6 @@
 #include "common/random.h"
 #include "common/stopwatch.h"
 #include "common/text.h"
-#include "mesh/topology.h"
 #include "model/features.h"
 #include "model/synthesis.h"
 #include "store/body_codec.h"
@@ -153,7 +152,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
   PopulateSummary out;
   out.skipped = existing;
   const Eigen::Index n = t.rest_positions.rows();
-  const std::vector<std::vector<int>> boundary = mesh::boundary_loops(t.triangles, static_cast<int>(n));
+  const anthropometry::StoredMeasurements measuring(t.triangles, static_cast<int>(n), t.landmarks);
   Progress progress("populate", count, o.progress);
   model::BodyMatrix bodies;
   Eigen::MatrixXd w;
@@ -165,14 +164,16 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
     store::Transaction tx(db);
     long made = 0;
     std::string first_id, last_id;
+    static const std::size_t stature_column = anthropometry::measurement_column_index("stature_m"),
+                             area_column = anthropometry::measurement_column_index("surface_area_m2");
     for (long r = 0; r < rows; ++r) {
       const long i = first + r;
       if (exists[static_cast<std::size_t>(i)]) continue;
       const std::vector<double>& me = measured[static_cast<std::size_t>(r)];
       store::SubjectRecord s;
       s.external_id = id_of(i);
-      s.height_m = me[0];                                        // stature_m
-      s.weight_kg = body::mosteller_weight_kg(me[1], me[0]);     // from surface_area_m2
+      s.height_m = me[stature_column];
+      s.weight_kg = body::mosteller_weight_kg(me[area_column], me[stature_column]);
       s.age_years = members_age;
       s.sex = o.sex ? *o.sex : members_sex.value_or('F');
       nlohmann::json attributes = {{"synthesized", {{"model", m.name}, {"seed", o.seed}, {"index", i + 1}}}};
@@ -246,7 +247,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
       // Measured as stored (as a query decodes it), and stored with its measurements.
       mesh::Points stored;
       encoded[static_cast<std::size_t>(r)] = codec.encode(body, {}, &stored);
-      measured[static_cast<std::size_t>(r)] = body::take_measurements(stored, t.triangles, boundary, t.landmarks);
+      measured[static_cast<std::size_t>(r)] = measuring.take(stored);
     });
     try {
       store_block(first, rows);

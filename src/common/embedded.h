@@ -9,4 +9,6 @@ std::string_view landmarks_csv();
 std::string_view landmark_rules_csv();
 /// data/joint_regressor.csv: joints as weighted template vertices (joint,vertex,weight).
 std::string_view joint_regressor_csv();
+/// data/measurements.json: the measurement set (anthropometry/definitions.h).
+std::string_view measurements_json();
 }  // namespace bodyspace::embedded

@@ -72,6 +72,20 @@ const std::vector<std::vector<int>>& BodyContext::boundary_loops(std::int64_t te
   return it->second;
 }
 
+const anthropometry::Measurer& BodyContext::measurer(std::int64_t template_id) {
+  auto it = measurers_.find(template_id);
+  if (it == measurers_.end()) {
+    const auto& t = template_record(template_id);
+    const int expected = transfer::default_joint_regressor().vertex_count;
+    if (t.rest_positions.rows() != expected)
+      throw_usage("template " + std::to_string(t.id) + " ('" + t.name + "') has " + std::to_string(t.rest_positions.rows()) +
+                  " vertices: the measurement set is defined on the MakeHuman template's topology (" + std::to_string(expected) +
+                  " vertices)");
+    it = measurers_.emplace(template_id, std::make_unique<anthropometry::Measurer>(anthropometry::makehuman_measurer(t.triangles, t.landmarks))).first;
+  }
+  return *it->second;
+}
+
 const Eigen::VectorXd& BodyContext::model_weights(const std::string& name, std::int64_t template_id, const mesh::Points& body) {
   const std::string hash = store::fnv1a64_hex(
       std::string_view(reinterpret_cast<const char*>(body.data()), static_cast<std::size_t>(body.size()) * sizeof(double)));

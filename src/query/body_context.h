@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "anthropometry/measurer.h"
 #include "mesh/mesh.h"
 #include "query/decode_ahead.h"
 #include "query/mesh_value.h"
@@ -46,6 +47,11 @@ class BodyContext {
   /// The template's boundary loops (holes at eyes and mouth, capped by volume()), found once.
   const std::vector<std::vector<int>>& boundary_loops(std::int64_t template_id);
 
+  /// The measurement set's measurer for the template's bodies (built once).
+  /// \throw Error(usage) naming the template when it is not of the MakeHuman topology the
+  /// set is defined on.
+  const anthropometry::Measurer& measurer(std::int64_t template_id);
+
   /// The positions of a mesh value; `what` names it in errors ("stature(): argument 1").
   /// The reference stays valid until the next call.
   const mesh::Points& positions(std::string_view value, const std::string& what, MeshHeader* header = nullptr);
@@ -73,6 +79,7 @@ class BodyContext {
   store::CodecCache codecs_;
   std::map<std::string, std::unique_ptr<store::StoredModel>> models_;
   std::map<std::int64_t, std::vector<std::vector<int>>> loops_;
+  std::map<std::int64_t, std::unique_ptr<anthropometry::Measurer>> measurers_;
   std::map<std::pair<std::string, std::string>, Eigen::VectorXd> weights_;  // (model, body hash) -> weights
   // The last stored fits decoded, keyed by their codec header (which holds a checksum).
   struct Decoded {

@@ -6,7 +6,6 @@
 
 #include <sqlite3.h>
 
-#include "body/circumference.h"
 #include "body/measurements.h"
 #include "common/errors.h"
 #include "mesh/geometry.h"
@@ -89,6 +88,20 @@ struct Registration {
   Body body;
 };
 
+// The measurement named by argument 2, on the mesh of argument 1; a failure names the fit.
+double measured(const Call& c) {
+  const std::string name = c.text(1);
+  const auto& m = c.context().measurer(c.template_id(0));
+  anthropometry::find_definition(m.definitions(), name);  // an unknown name before any decoding
+  const auto& p = c.positions(0);
+  try {
+    return m.measure(p, name);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::data) throw;
+    throw Error(ErrorKind::data, c.arg_name(0) + c.context().stored_fit_named(c.mesh(0)) + ": " + e.message());
+  }
+}
+
 const std::vector<Registration>& registrations() {
   static const std::vector<Registration> all = {
       {"stature", 1, true,
@@ -113,12 +126,10 @@ const std::vector<Registration>& registrations() {
          const auto& p = c.positions(0);
          c.result(body::mosteller_weight_kg(mesh::surface_area(p, t.triangles), p.col(1).maxCoeff() - p.col(1).minCoeff()));
        }},
-      {"circumference", 2, true,
-       [](const Call& c) {
-         const std::string girth = c.text(1);
-         const auto& t = c.template_of(0);
-         c.result(body::circumference(c.positions(0), t.triangles, t.landmarks, girth));
-       }},
+      // measure(mesh, 'waist_girth'): one of the measurement set; circumference() is the name
+      // of the first girths, kept (its 'waist', 'hip', ... are the set's aliases).
+      {"measure", 2, true, [](const Call& c) { c.result(measured(c)); }},
+      {"circumference", 2, true, [](const Call& c) { c.result(measured(c)); }},
       {"distance", 2, true,
        [](const Call& c) {
          if (c.template_id(0) != c.template_id(1)) throw_usage("distance(): the two meshes belong to different templates");
@@ -229,7 +240,7 @@ void mean_final(sqlite3_context* ctx) {
 }  // namespace
 
 void register_functions(sqlite3* db, BodyContext& context) {
-  constexpr std::size_t kCount = 10;
+  constexpr std::size_t kCount = 11;
   if (registrations().size() != kCount) throw_internal("register_functions: the list and the count differ");
   register_all(db, context, std::make_index_sequence<kCount>{});
   sqlite3_create_function_v2(db, "_named_args", -1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr, &named_args, nullptr, nullptr, nullptr);

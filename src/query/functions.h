@@ -1,5 +1,5 @@
 // The query language's scalar and aggregate functions on bodies, registered on a connection:
-// stature, surface_area, volume, weight_estimate, circumference, distance, morph,
+// stature, surface_area, volume, weight_estimate, measure (circumference), distance, morph,
 // pca_weight, vertex_count, mean_mesh; cbrt; and _named_args, the carrier of `name => value`.
 #pragma once
 

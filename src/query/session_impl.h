@@ -17,6 +17,7 @@
 #include "query/bodies_table.h"
 #include "query/body_context.h"
 #include "query/functions.h"
+#include "query/measurement_tables.h"
 #include "query/model_tables.h"
 #include "query/plan.h"
 #include "query/sandbox.h"
@@ -120,6 +121,7 @@ struct Session::Impl {
     sqlite3_db_config(h, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
     register_functions(h, context);
     tables = make_model_tables(context);
+    tables.push_back(make_measurements_table(context));
     for (auto& t : tables) register_table_function(h, *t);
     // `bodies` with a `mesh` column: a virtual table of this connection (temp.bodies), so that
     // the file stays an ordinary database, and so that fits are decoded ahead on the other

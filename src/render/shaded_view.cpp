@@ -23,10 +23,31 @@ Axes axes_for(View v) {
   return {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
 }
 
+// Lines two pixels wide, shown where they lie on or in front of the skin (within 1.5 cm: a
+// tape on the body's far side is hidden, one on the near side is not lost in the shading).
+template <typename ToScreen>
+void draw_overlays(Image& img, const std::vector<float>& depth, const std::vector<Overlay>& overlays, ToScreen to_screen) {
+  for (const Overlay& line : overlays)
+    for (std::size_t i = 1; i < line.points.size(); ++i) {
+      const Eigen::Vector3d a = to_screen(line.points[i - 1]), b = to_screen(line.points[i]);
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).head<2>().norm() * 2)));
+      for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(k) / steps);
+        for (int dy = 0; dy < 2; ++dy)
+          for (int dx = 0; dx < 2; ++dx) {
+            const int x = static_cast<int>(q(0)) + dx, y = static_cast<int>(q(1)) + dy;
+            if (x < 0 || y < 0 || x >= img.width() || y >= img.height()) continue;
+            if (!line.on_top && q(2) < depth[static_cast<size_t>(y) * static_cast<size_t>(img.width()) + static_cast<size_t>(x)] - 0.015) continue;
+            img.at(x, y) = line.color;
+          }
+      }
+    }
+}
+
 }  // namespace
 
 Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangles& triangles, const ViewOptions& o,
-                    const std::vector<mesh::Colors>& colors) {
+                    const std::vector<mesh::Colors>& colors, const std::vector<std::vector<Overlay>>& overlays) {
   if (bodies.empty()) throw_usage("nothing to render");
   if (o.views.empty()) throw_usage("no view to render");
   for (const auto& b : bodies)
@@ -40,6 +61,7 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
   struct BodyPanel {
     const mesh::Points* body;
     const mesh::Colors* colors;
+    const std::vector<Overlay>* overlays;
     View view;
     double centre;  // horizontal centre in model units
     int width;      // pixels
@@ -54,7 +76,7 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
       const Eigen::VectorXd xs = b * a.right;
       const double lo = xs.minCoeff(), hi = xs.maxCoeff();
       const int w = static_cast<int>(std::ceil((hi - lo) * scale)) + 20;
-      panels.push_back({&b, c, v, 0.5 * (lo + hi), w});
+      panels.push_back({&b, c, bi < overlays.size() ? &overlays[bi] : nullptr, v, 0.5 * (lo + hi), w});
       total_width += w;
     }
   Image img(std::max(total_width, 1), o.height, o.background);
@@ -116,6 +138,10 @@ Image render_bodies(const std::vector<mesh::Points>& bodies, const mesh::Triangl
           }
         }
     }
+    if (p.overlays) draw_overlays(img, depth, *p.overlays, [&](const Eigen::Vector3d& v) {
+      return Eigen::Vector3d(x0 + 0.5 * p.width + (v.dot(a.right) - p.centre) * scale, o.height - 0.05 * o.height - (v(1) - floor_y) * scale,
+                             v.dot(a.toward));
+    });
     x0 += p.width;
   }
   return img;

@@ -4,13 +4,13 @@
 #include <map>
 #include <string>
 
-#include "body/measurement_columns.h"
+#include "anthropometry/stored_measurements.h"
 #include "common/errors.h"
 
 namespace bodyspace::store {
 
 void save_measurements(Connection& db, std::int64_t fit_id, const std::vector<double>& values) {
-  const auto& columns = body::measurement_columns();
+  const auto& columns = anthropometry::measurement_columns();
   if (values.size() != columns.size()) throw_internal("save_measurements: " + std::to_string(values.size()) + " values");
   // The column names are the program's own (measurement_columns), never a user's.
   std::string names = "fit_id", marks = "?";
@@ -38,7 +38,7 @@ std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all) {
 
 std::string measurement_column_list() {
   std::string list;
-  for (const auto& c : body::measurement_columns()) list += (list.empty() ? "" : ", ") + c.column;
+  for (const auto& c : anthropometry::measurement_columns()) list += (list.empty() ? "" : ", ") + c.column;
   return list;
 }
 

@@ -1,5 +1,5 @@
 // Fits' stored measurements (migration 0004): one row a fit, one column a measurement of
-// body::measurement_columns().
+// anthropometry::measurement_columns().
 #pragma once
 #include <cstdint>
 #include <string>

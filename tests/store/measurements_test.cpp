@@ -3,7 +3,9 @@
 // again by `db measure`, copied by merge, and filled by `db migrate` for an older database.
 #include <catch2/catch.hpp>
 
-#include "body/measurement_columns.h"
+#include <algorithm>
+
+#include "anthropometry/stored_measurements.h"
 #include "helpers.h"
 #include "store/database.h"
 
@@ -27,10 +29,14 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   {
     store::Connection c = store::open_database(db, false);
     store::Statement st = c.prepare("SELECT name FROM pragma_table_info('fit_measurements') WHERE name NOT IN ('fit_id', 'measured_at') ORDER BY cid");
-    std::vector<std::string> columns;
+    std::vector<std::string> columns, program;
     while (st.step()) columns.push_back(st.text(0));
-    REQUIRE(columns.size() == body::measurement_columns().size());
-    for (std::size_t i = 0; i < columns.size(); ++i) CHECK(columns[i] == body::measurement_columns()[i].column);
+    for (const auto& column : anthropometry::measurement_columns()) program.push_back(column.column);
+    std::sort(columns.begin(), columns.end());
+    std::sort(program.begin(), program.end());
+    CHECK(columns == program);
+    // And the bodies view shows every one.
+    for (const auto& name : program) CHECK(c.scalar("SELECT count(*) FROM pragma_table_info('bodies') WHERE name = '" + name + "'") == 1);
   }
   // Every fit measured at import, on the body as stored: the same values as the functions give.
   CHECK(test::scalar_text(db, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL AND waist_girth_m IS NOT NULL AND calf_girth_m IS NOT NULL") == "10");
@@ -76,7 +82,7 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   CHECK_THAT(old.output, Contains("bodyspace db migrate"));
   const auto migrated = test::run_cli("-q db migrate " + db);
   CHECK(migrated.code == 0);
-  CHECK_THAT(migrated.output, Contains("applied 1 migration(s)") && Contains("measured 10 fits"));
+  CHECK_THAT(migrated.output, Contains("applied 2 migration(s)") && Contains("measured 10 fits"));
   CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
 

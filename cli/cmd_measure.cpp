@@ -1,0 +1,91 @@
+// bodyspace measure BODY... [--only NAME,...] [--csv|--json] [--pictures DIR] [--sheet PNG] [--list]
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "anthropometry/measurer.h"
+#include "app/measure_files.h"
+#include "common/errors.h"
+#include "common/table.h"
+#include "context.h"
+#include "render/measurement_picture.h"
+
+namespace bodyspace::cli {
+
+void attach_measure(CLI::App& sub, Context& ctx) {
+  static std::vector<std::string> files, only;
+  static bool csv = false, json = false, list = false;
+  static std::string pictures, sheet;
+  sub.add_option("BODY", files, "Bodies in the template's topology (.ply/.obj/.drc: fits, synthesized bodies)");
+  sub.add_option("--only", only, "Take only these measurements (names or aliases)")->delimiter(',');
+  sub.add_flag("--csv", csv, "One CSV row a body, metres");
+  sub.add_flag("--json", json, "JSON: one object a body, metres");
+  sub.add_flag("--list", list, "List the measurement set: names, kinds, standards, definitions");
+  sub.add_option("--pictures", pictures, "Also draw each measurement's path on the first body: DIR/<name>.png");
+  sub.add_option("--sheet", sheet, "Also draw every measurement of the set on the first body, numbered, in one PNG");
+  sub.callback([&ctx] {
+    if (csv && json) throw_usage("--csv and --json: choose one");
+    const auto& t = ctx.model().body_template();
+    const anthropometry::Measurer measurer = anthropometry::makehuman_measurer(t.mesh.triangles, t.landmarks);
+    if (list) {
+      TextTable table({"name", "kind", "standard", "how it is taken"});
+      for (const auto& d : measurer.definitions())
+        table.add_row({d.name, std::string(anthropometry::to_string(d.kind)), d.standard, d.description});
+      std::cout << table.render();
+      if (files.empty()) return;
+    }
+    if (files.empty()) throw_usage("no bodies to measure (give BODY files, or --list for the set)");
+    const app::MeasuredFiles m = app::measure_files(files, measurer, only);
+    if (!pictures.empty()) {
+      std::filesystem::create_directories(pictures);
+      const mesh::Points body = app::read_template_body(files.front(), measurer);
+      for (const auto& name : m.names) {
+        const auto path = std::filesystem::path(pictures) / (name + ".png");
+        write_png(render::measurement_picture(body, t.mesh.triangles, anthropometry::find_definition(measurer.definitions(), name),
+                                              measurer.trace(body, name)),
+                  path.string());
+      }
+      if (!json && !csv) std::cout << "wrote " << m.names.size() << " pictures to " << pictures << "\n";
+    }
+    if (!sheet.empty()) {
+      const mesh::Points body = app::read_template_body(files.front(), measurer);
+      std::vector<anthropometry::Traced> traced;
+      for (const auto& d : measurer.definitions()) traced.push_back(measurer.trace(body, d.name));
+      write_png(render::measurement_sheet(body, t.mesh.triangles, measurer.definitions(), traced), sheet);
+      if (!json && !csv) std::cout << "wrote " << sheet << "\n";
+    }
+    if (json) {
+      nlohmann::json out = nlohmann::json::array();
+      for (std::size_t b = 0; b < m.files.size(); ++b) {
+        nlohmann::json values = nlohmann::json::object();
+        for (std::size_t i = 0; i < m.names.size(); ++i)
+          values[m.names[i]] = std::isfinite(m.values[b][i]) ? nlohmann::json(m.values[b][i]) : nlohmann::json(nullptr);
+        out.push_back({{"body", m.files[b]}, {"unit", "m"}, {"measurements", values}});
+      }
+      std::cout << out.dump(2) << "\n";
+    } else if (csv) {
+      std::cout << "body";
+      for (const auto& n : m.names) std::cout << "," << n << "_m";
+      std::cout << "\n";
+      for (std::size_t b = 0; b < m.files.size(); ++b) {
+        std::cout << m.files[b];  // a path with a comma would need quoting
+        for (double v : m.values[b]) std::cout << "," << (std::isfinite(v) ? fixed(v, 4) : "");
+        std::cout << "\n";
+      }
+    } else {
+      std::vector<std::string> header = {"measurement (cm)"};
+      for (const auto& f : m.files) header.push_back(std::filesystem::path(f).filename().string());
+      TextTable table(header);
+      for (std::size_t i = 0; i < m.names.size(); ++i) {
+        std::vector<std::string> row = {m.names[i]};
+        for (const auto& v : m.values) row.push_back(std::isfinite(v[i]) ? fixed(100 * v[i], 1) : "-");
+        table.add_row(row);
+      }
+      std::cout << table.render();
+    }
+  });
+}
+
+}  // namespace bodyspace::cli

@@ -1,0 +1,191 @@
+#include "anthropometry/plane_slice.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace bodyspace::anthropometry {
+namespace {
+
+// Bins this wide along the normal: a MakeHuman triangle spans 1-2 cm, so a cut reads a few
+// hundred triangles of the 26,756.
+constexpr double kBinWidth = 0.005;
+
+double cross(const Point2& o, const Point2& a, const Point2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// One triangle's segment of the cut: its two crossed edges and where the plane crosses them.
+struct Segment {
+  std::uint64_t edge[2];
+  Point2 at[2];
+  int next[2] = {-1, -1};  // the segment sharing edge[k], or -1 at a hole's rim
+};
+
+}  // namespace
+
+PlaneFrame PlaneFrame::horizontal() { return {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()}; }
+
+PlaneFrame PlaneFrame::along(const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d n = direction.normalized();
+  // u: +x with its part along the normal removed (or +z when the normal is nearly x).
+  Eigen::Vector3d u = Eigen::Vector3d::UnitX() - n.x() * n;
+  if (u.norm() < 0.3) u = Eigen::Vector3d::UnitZ() - n.z() * n;
+  u.normalize();
+  return {n, u, n.cross(u)};
+}
+
+PlaneSlicer::PlaneSlicer(const mesh::Points& positions, const mesh::Triangles& triangles, const PlaneFrame& frame)
+    : positions_(positions), triangles_(triangles), frame_(frame), height_(positions * frame.normal) {
+  if (height_.size() == 0) return;
+  lowest_ = height_.minCoeff();
+  highest_ = height_.maxCoeff();
+  bin_width_ = kBinWidth;
+  const int bins = static_cast<int>((highest_ - lowest_) / bin_width_) + 1;
+  auto bin_of = [&](double h) { return std::clamp(static_cast<int>((h - lowest_) / bin_width_), 0, bins - 1); };
+  // Counting sort of the triangles into every bin their span touches.
+  std::vector<int> count(static_cast<std::size_t>(bins) + 1, 0);
+  const Eigen::Index n = triangles.rows();
+  std::vector<int> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
+  for (Eigen::Index t = 0; t < n; ++t) {
+    const double a = height_(triangles(t, 0)), b = height_(triangles(t, 1)), c = height_(triangles(t, 2));
+    lo[static_cast<std::size_t>(t)] = bin_of(std::min({a, b, c}));
+    hi[static_cast<std::size_t>(t)] = bin_of(std::max({a, b, c}));
+    for (int k = lo[static_cast<std::size_t>(t)]; k <= hi[static_cast<std::size_t>(t)]; ++k) ++count[static_cast<std::size_t>(k) + 1];
+  }
+  for (int b = 0; b < bins; ++b) count[static_cast<std::size_t>(b) + 1] += count[static_cast<std::size_t>(b)];
+  bin_start_ = count;
+  bin_triangles_.resize(static_cast<std::size_t>(count.back()));
+  for (Eigen::Index t = 0; t < n; ++t)
+    for (int k = lo[static_cast<std::size_t>(t)]; k <= hi[static_cast<std::size_t>(t)]; ++k)
+      bin_triangles_[static_cast<std::size_t>(count[static_cast<std::size_t>(k)]++)] = static_cast<int>(t);
+}
+
+std::vector<Loop> PlaneSlicer::loops(double level) const {
+  std::vector<Loop> out;
+  if (bin_start_.empty() || level < lowest_ || level > highest_) return out;
+  const int bins = static_cast<int>(bin_start_.size()) - 1;
+  const int bin = std::clamp(static_cast<int>((level - lowest_) / bin_width_), 0, bins - 1);
+  std::vector<Segment> segments;
+  for (int i = bin_start_[static_cast<std::size_t>(bin)]; i < bin_start_[static_cast<std::size_t>(bin) + 1]; ++i) {
+    const int t = bin_triangles_[static_cast<std::size_t>(i)];
+    Segment s;
+    int found = 0;
+    for (int e = 0; e < 3; ++e) {
+      const int a = triangles_(t, e), b = triangles_(t, (e + 1) % 3);
+      // A vertex exactly on the plane counts as above it: no degenerate segments.
+      if ((height_(a) >= level) == (height_(b) >= level)) continue;
+      if (found < 2) {
+        const double f = (level - height_(a)) / (height_(b) - height_(a));
+        const Eigen::Vector3d p = positions_.row(a).transpose() + f * (positions_.row(b) - positions_.row(a)).transpose();
+        s.edge[found] = edge_key(a, b);
+        s.at[found] = frame_.project(p);
+      }
+      ++found;
+    }
+    if (found == 2) segments.push_back(s);
+  }
+  // Link the segments through their shared edges (each edge has at most two triangles).
+  std::vector<std::pair<std::uint64_t, int>> ends;
+  ends.reserve(2 * segments.size());
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (int k = 0; k < 2; ++k) ends.emplace_back(segments[i].edge[k], static_cast<int>(2 * i) + k);
+  std::sort(ends.begin(), ends.end());
+  for (std::size_t i = 0; i + 1 < ends.size(); ++i)
+    if (ends[i].first == ends[i + 1].first) {
+      const int a = ends[i].second, b = ends[i + 1].second;
+      segments[static_cast<std::size_t>(a / 2)].next[a % 2] = b / 2;
+      segments[static_cast<std::size_t>(b / 2)].next[b % 2] = a / 2;
+      ++i;
+    }
+  std::vector<char> used(segments.size(), 0);
+  auto walk = [&](int start, int enter) {
+    Loop loop;
+    int cur = start;
+    std::uint64_t via = segments[static_cast<std::size_t>(start)].edge[enter];
+    loop.push_back(segments[static_cast<std::size_t>(start)].at[enter]);
+    while (cur >= 0 && !used[static_cast<std::size_t>(cur)]) {
+      used[static_cast<std::size_t>(cur)] = 1;
+      const Segment& s = segments[static_cast<std::size_t>(cur)];
+      const int out_end = s.edge[0] == via ? 1 : 0;
+      via = s.edge[out_end];
+      cur = s.next[out_end];
+      // A vertex on the plane gives each of its crossed edges the same point: keep one.
+      if (cur != start && s.at[out_end] != loop.back()) loop.push_back(s.at[out_end]);
+    }
+    if (loop.size() >= 3) out.push_back(std::move(loop));
+  };
+  // Open chains first, from their free ends, so that none is split in two.
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (int k = 0; k < 2; ++k)
+      if (!used[i] && segments[i].next[k] < 0) walk(static_cast<int>(i), k);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    if (!used[i]) walk(static_cast<int>(i), 0);
+  return out;
+}
+
+bool encloses(const Loop& loop, const Point2& q) {
+  bool in = false;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+    const Point2 &a = loop[i], &b = loop[j];
+    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) in = !in;
+  }
+  return in;
+}
+
+double area(const Loop& loop) {
+  double a = 0;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) a += loop[j].x() * loop[i].y() - loop[i].x() * loop[j].y();
+  return std::abs(a) / 2;
+}
+
+const Loop* loop_around(const std::vector<Loop>& loops, const Point2& anchor) {
+  const Loop* chosen = nullptr;
+  double chosen_area = std::numeric_limits<double>::infinity();
+  for (const Loop& loop : loops)
+    if (encloses(loop, anchor))
+      if (const double a = area(loop); a < chosen_area) chosen = &loop, chosen_area = a;
+  if (chosen) return chosen;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Loop& loop : loops)
+    for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+      const Point2 d = loop[i] - loop[j];
+      const double len2 = d.squaredNorm();
+      const double s = len2 > 0 ? std::clamp((anchor - loop[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
+      if (const double dist = (loop[j] + s * d - anchor).norm(); dist < nearest) nearest = dist, chosen = &loop;
+    }
+  return chosen;
+}
+
+Loop convex_hull(Loop pts) {
+  std::sort(pts.begin(), pts.end(), [](const Point2& a, const Point2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (pts.size() < 3) return pts;
+  Loop hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {  // Andrew's monotone chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+double contour_length(const Loop& loop) {
+  double length = 0;
+  for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) length += (loop[i] - loop[j]).norm();
+  return length;
+}
+
+double tape_length(const Loop& loop) { return contour_length(convex_hull(loop)); }
+
+}  // namespace bodyspace::anthropometry

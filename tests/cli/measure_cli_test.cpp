@@ -1,0 +1,66 @@
+// bodyspace measure: the set on body files as a table, CSV or JSON, the set itself listed,
+// pictures of each measurement's path, and clear refusals (unknown names, other topologies,
+// files that do not read).
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "anthropometry/definitions.h"
+#include "common/file_util.h"
+#include "helpers.h"
+#include "mesh/ply_io.h"
+
+using namespace bodyspace;
+using Catch::Matchers::Contains;
+
+TEST_CASE("bodyspace measure: bodies as a table, CSV and JSON, the set listed, pictures drawn", "[cli][data][anthropometry]") {
+  test::TempDir dir;
+  test::write_drawn_body(dir.path(), "a", 41);
+  test::write_drawn_body(dir.path(), "b", 42);
+  const std::string a = (dir / "bodies/a.ply").string(), b = (dir / "bodies/b.ply").string();
+  const auto table = test::run_cli("measure " + a + " " + b);
+  REQUIRE(table.code == 0);
+  CHECK_THAT(table.output, Contains("measurement (cm)") && Contains("a.ply") && Contains("b.ply") && Contains("waist_girth") &&
+                               Contains("crotch_length"));
+  const auto csv = test::run_cli("measure " + a + " " + b + " --csv --only waist,hip_girth,stature");
+  REQUIRE(csv.code == 0);
+  CHECK_THAT(csv.output, Contains("body,stature_m,waist_girth_m,hip_girth_m\n" + a + ","));
+  const auto json = test::run_cli("measure " + a + " --json");
+  REQUIRE(json.code == 0);
+  const auto j = nlohmann::json::parse(json.output);
+  REQUIRE(j.size() == 1);
+  CHECK(j[0]["body"] == a);
+  CHECK(j[0]["measurements"].size() == anthropometry::default_definitions().size());
+  CHECK(j[0]["measurements"]["stature"].get<double>() > 1.3);
+  const auto list = test::run_cli("measure --list");
+  REQUIRE(list.code == 0);
+  CHECK_THAT(list.output, Contains("ISO 8559-1: waist girth") && Contains("across_back") && Contains("narrowest girth"));
+  const auto pictures = test::run_cli("measure " + a + " --only waist,arm_length --pictures " + (dir / "pics").string());
+  REQUIRE(pictures.code == 0);
+  CHECK(std::filesystem::file_size(dir / "pics/waist_girth.png") > 5000);
+  CHECK(std::filesystem::exists(dir / "pics/arm_length.png"));
+  CHECK_FALSE(std::filesystem::exists(dir / "pics/stature.png"));
+}
+
+TEST_CASE("bodyspace measure refuses unknown measurements, other topologies and unreadable files", "[cli][data][anthropometry]") {
+  test::TempDir dir;
+  test::write_drawn_body(dir.path(), "a", 43);
+  const std::string a = (dir / "bodies/a.ply").string();
+  const auto unknown = test::run_cli("measure " + a + " --only waist,collar");
+  CHECK(unknown.code == 2);
+  CHECK_THAT(unknown.output, Contains("no measurement named 'collar'"));
+  const std::string cube = (dir / "cube.ply").string();
+  mesh::write_ply(test::unit_cube(), cube);
+  const auto other = test::run_cli("measure " + a + " " + cube);
+  CHECK(other.code != 0);
+  CHECK_THAT(other.output, Contains(cube + ": a mesh of another topology (8 vertices, 12 triangles)") && Contains("13380 vertices"));
+  test::write_text(dir / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
+  const auto broken = test::run_cli("measure " + (dir / "broken.ply").string());
+  CHECK(broken.code != 0);
+  CHECK_THAT(broken.output, Contains("broken.ply"));
+  const auto none = test::run_cli("measure");
+  CHECK(none.code == 2);
+  CHECK_THAT(none.output, Contains("no bodies to measure"));
+}
