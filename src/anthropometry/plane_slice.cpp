@@ -48,7 +48,8 @@ PlaneSlicer::PlaneSlicer(const mesh::Points& positions, const mesh::Triangles& t
   highest_ = height_.maxCoeff();
   bin_width_ = kBinWidth;
   const int bins = static_cast<int>((highest_ - lowest_) / bin_width_) + 1;
-  auto bin_of = [&](double h) { return std::clamp(static_cast<int>((h - lowest_) / bin_width_), 0, bins - 1); };
+  const double per_bin = 1 / bin_width_;
+  auto bin_of = [&](double h) { return std::min(static_cast<int>((h - lowest_) * per_bin), bins - 1); };  // h >= lowest_
   // Counting sort of the triangles into every bin their span touches.
   std::vector<int> count(static_cast<std::size_t>(bins) + 1, 0);
   const Eigen::Index n = triangles.rows();
@@ -72,7 +73,8 @@ std::vector<Loop> PlaneSlicer::loops(double level) const {
   if (bin_start_.empty() || level < lowest_ || level > highest_) return out;
   const int bins = static_cast<int>(bin_start_.size()) - 1;
   const int bin = std::clamp(static_cast<int>((level - lowest_) / bin_width_), 0, bins - 1);
-  std::vector<Segment> segments;
+  thread_local std::vector<Segment> segments;  // scratch: a cut runs hundreds of times a body
+  segments.clear();
   for (int i = bin_start_[static_cast<std::size_t>(bin)]; i < bin_start_[static_cast<std::size_t>(bin) + 1]; ++i) {
     const int t = bin_triangles_[static_cast<std::size_t>(i)];
     Segment s;
@@ -91,18 +93,29 @@ std::vector<Loop> PlaneSlicer::loops(double level) const {
     }
     if (found == 2) segments.push_back(s);
   }
-  // Link the segments through their shared edges (each edge has at most two triangles).
-  std::vector<std::pair<std::uint64_t, int>> ends;
-  ends.reserve(2 * segments.size());
+  // Link the segments through their shared edges (each edge has at most two triangles), by
+  // an open-addressing table of the edges seen once: a cut makes a few hundred segments, and
+  // sorting their ends cost more than the rest of the cut together.
+  std::size_t capacity = 64;
+  while (capacity < 4 * segments.size()) capacity *= 2;
+  thread_local std::vector<std::uint64_t> keys;
+  thread_local std::vector<int> owner;
+  keys.assign(capacity, ~std::uint64_t{0});
+  owner.resize(capacity);
   for (std::size_t i = 0; i < segments.size(); ++i)
-    for (int k = 0; k < 2; ++k) ends.emplace_back(segments[i].edge[k], static_cast<int>(2 * i) + k);
-  std::sort(ends.begin(), ends.end());
-  for (std::size_t i = 0; i + 1 < ends.size(); ++i)
-    if (ends[i].first == ends[i + 1].first) {
-      const int a = ends[i].second, b = ends[i + 1].second;
-      segments[static_cast<std::size_t>(a / 2)].next[a % 2] = b / 2;
-      segments[static_cast<std::size_t>(b / 2)].next[b % 2] = a / 2;
-      ++i;
+    for (int k = 0; k < 2; ++k) {
+      const std::uint64_t key = segments[i].edge[k];
+      std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> 40 & (capacity - 1);
+      while (keys[slot] != ~std::uint64_t{0} && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
+      const int end = static_cast<int>(2 * i) + k;
+      if (keys[slot] == key) {  // the edge's other triangle
+        const int other = owner[slot];
+        segments[i].next[k] = other / 2;
+        segments[static_cast<std::size_t>(other / 2)].next[other % 2] = static_cast<int>(i);
+      } else {
+        keys[slot] = key;
+        owner[slot] = end;
+      }
     }
   std::vector<char> used(segments.size(), 0);
   auto walk = [&](int start, int enter) {
