@@ -9,7 +9,14 @@
 // Seeds and settings are not those of any test or of the definitions' tuning (bench_fit's
 // 500+ and the template), so the figures are not fitted to them.
 //
-// usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE]
+// - synthesis (--synthesis N): made to measure. A model of N fits (seeds 9000+, the
+//   database's own kind of bodies, not the generator's truth) with the features stature,
+//   chest, waist, hip and inside leg, measured on the fits; requests are the true measurements
+//   of 40 other people (seeds 9500+) inside the training fits' 5-95 % range on every feature;
+//   each request is made as the average person with them and as 3 people drawn around it,
+//   each measured again and moved by the feature map until it has them (app/measured_features.h,
+//   what synthesize() does); reported: R^2 per feature, the error per request, the share within 1 cm.
+// usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]
 // (--cache keeps the fits in DIR and reuses them: for trying changes to the definitions)
 #include <algorithm>
 #include <chrono>
@@ -21,12 +28,16 @@
 #include <vector>
 
 #include "anthropometry/measurer.h"
+#include "app/measured_features.h"
 #include "body/data_dir.h"
 #include "body/population.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "mesh/mesh_file.h"
 #include "mesh/ply_io.h"
+#include "model/features.h"
+#include "model/shape_model.h"
+#include "model/synthesis.h"
 #include "scan/virtual_scanner.h"
 
 using namespace bodyspace;
@@ -77,6 +88,96 @@ void report(const char* title, const anthropometry::Measurer& m, const std::vect
   }
 }
 
+mesh::Points drawn_person(body::MakeHuman& model, std::uint64_t seed, bool male) {
+  body::PopulationOptions po;
+  po.seed = seed;
+  po.sex = male ? body::SexChoice::male : body::SexChoice::female;
+  po.pose_deg = 5;
+  body::Person person = body::draw_person(po, 0);
+  return body::realise_person(model, person);
+}
+
+void run_synthesis(body::MakeHuman& model, fit::Registration& registration, const anthropometry::Measurer& measurer, int count) {
+  const std::vector<std::string> names = {"stature", "chest_girth", "waist_girth", "hip_girth", "crotch_height"};
+  model::BodyMatrix fits(count, 3 * model.body_template().vertex_count());
+  Eigen::MatrixXd features(count, static_cast<Eigen::Index>(names.size()));
+  for (int i = 0; i < count; ++i) {
+    const mesh::Points truth = drawn_person(model, 9000 + static_cast<std::uint64_t>(i), i % 2);
+    const mesh::Points fit = fit_scan(model, registration, truth, 9000 + 100000 + static_cast<std::uint64_t>(i));
+    fits.row(i) = model::as_row(fit);
+    const auto v = measurer.measure_some(fit, names);
+    for (std::size_t j = 0; j < names.size(); ++j) features(i, static_cast<Eigen::Index>(j)) = v[j];
+    std::fprintf(stderr, "training fit %d/%d\n", i + 1, count);
+  }
+  model::PcaOptions po;
+  po.components = std::min(30, count - 1);
+  Eigen::MatrixXd training;
+  model::BodyMatrix copy = fits;
+  const model::ShapeModel m = model::build_model_in_place(copy, po, &training);
+  std::vector<std::string> columns;
+  for (const auto& n : names) columns.push_back(n + "_m");
+  const model::FeatureMap f = model::fit_feature_map(training, features, columns);
+  const auto which = app::measured_features(f);
+  // The training fits' 5-95 % range of each feature.
+  Eigen::VectorXd lo(features.cols()), hi(features.cols());
+  for (Eigen::Index j = 0; j < features.cols(); ++j) {
+    std::vector<double> c(features.col(j).data(), features.col(j).data() + features.rows());
+    std::sort(c.begin(), c.end());
+    lo(j) = c[static_cast<std::size_t>(0.05 * static_cast<double>(c.size() - 1))];
+    hi(j) = c[static_cast<std::size_t>(0.95 * static_cast<double>(c.size() - 1))];
+  }
+  std::printf("\nsynthesis: a model of %d fits, %d components; features and their R^2 (predicted from the weights):", count, m.component_count());
+  for (std::size_t j = 0; j < names.size(); ++j) std::printf(" %s %.3f", names[j].c_str(), f.r2(static_cast<Eigen::Index>(j)));
+  std::printf("\n%-12s %-6s %s\n", "request", "body", "error per feature, mm (stature chest waist hip inside-leg); rounds; before the loop");
+  int requests = 0, bodies = 0, within = 0, within_before = 0, rounds = 0, skipped = 0;
+  std::vector<double> worst_per_feature(names.size(), 0), sum_per_feature(names.size(), 0);
+  for (int r = 0; r < 40; ++r) {
+    const mesh::Points truth = drawn_person(model, 9500 + static_cast<std::uint64_t>(r), r % 2);
+    const auto asked_values = measurer.measure_some(truth, names);
+    Eigen::VectorXd asked(static_cast<Eigen::Index>(names.size()));
+    bool inside = true;
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      asked(static_cast<Eigen::Index>(j)) = asked_values[j];
+      inside = inside && asked_values[j] >= lo(static_cast<Eigen::Index>(j)) && asked_values[j] <= hi(static_cast<Eigen::Index>(j));
+    }
+    if (!inside) {
+      ++skipped;
+      continue;
+    }
+    ++requests;
+    model::SynthesisOptions so;
+    so.seed = 77 + static_cast<std::uint64_t>(r);
+    model::WeightSampler sampler(m, f, asked, so);
+    for (int b = 0; b < 4; ++b) {
+      Eigen::VectorXd w = model::weights_for(f, asked);
+      if (b > 0) {
+        w.resize(sampler.components());
+        sampler.next(w);
+      }
+      const auto before = measurer.measure_some(m.body(w), names);
+      const app::Conformed c = app::conform_to_measurements(m, f, measurer, which, asked, w);
+      double worst = 0, worst_before = 0;
+      std::printf("%-12d %-6s", r, b == 0 ? "mean" : "drawn");
+      for (std::size_t j = 0; j < names.size(); ++j) {
+        const double e = std::abs(c.missed[j]);
+        worst = std::max(worst, e), worst_before = std::max(worst_before, std::abs(before[j] - asked(static_cast<Eigen::Index>(j))));
+        worst_per_feature[j] = std::max(worst_per_feature[j], e), sum_per_feature[j] += e;
+        std::printf(" %5.1f", 1000 * e);
+      }
+      std::printf("; %d; worst before %.1f\n", c.rounds, 1000 * worst_before);
+      ++bodies, rounds += c.rounds, within += worst <= 0.01, within_before += worst_before <= 0.01;
+    }
+  }
+  std::printf("synthesis: %d requests inside the 5-95 %% range (%d outside it skipped), %d bodies: %.1f %% within 1 cm on every feature "
+              "(%.1f %% before the measure-again loop), %.1f rounds a body\n",
+              requests, skipped, bodies, 100.0 * within / std::max(1, bodies), 100.0 * within_before / std::max(1, bodies),
+              static_cast<double>(rounds) / std::max(1, bodies));
+  std::printf("synthesis: error per feature, mean / worst (mm):");
+  for (std::size_t j = 0; j < names.size(); ++j)
+    std::printf(" %s %.2f / %.2f", names[j].c_str(), 1000 * sum_per_feature[j] / std::max(1, bodies), 1000 * worst_per_feature[j]);
+  std::printf("\n");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,6 +185,7 @@ int main(int argc, char** argv) {
   bool repeat = true;
   const char* csv = nullptr;
   const char* schedule = nullptr;
+  int synthesis = 0;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--cases") == 0 && a + 1 < argc) cases = std::atoi(argv[++a]);
     else if (std::strcmp(argv[a], "--posed") == 0 && a + 1 < argc) posed = std::atoi(argv[++a]);
@@ -91,8 +193,9 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[a], "--csv") == 0 && a + 1 < argc) csv = argv[++a];
     else if (std::strcmp(argv[a], "--cache") == 0 && a + 1 < argc) cache_dir = argv[++a];
     else if (std::strcmp(argv[a], "--schedule") == 0 && a + 1 < argc) schedule = argv[++a];
+    else if (std::strcmp(argv[a], "--synthesis") == 0 && a + 1 < argc) synthesis = std::atoi(argv[++a]);
     else {
-      std::fprintf(stderr, "usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE]\n");
+      std::fprintf(stderr, "usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]\n");
       return 2;
     }
   }
@@ -158,7 +261,8 @@ int main(int argc, char** argv) {
   };
   if (cases > 0) run("near-rest", cases, 7000, 5, repeat);
   if (posed > 0) run("posed", posed, 8000, 15, false);
-  std::printf("\nmeasuring: %.1f ms a body (all %zu measurements, one core)\n", 1000 * measure_seconds / std::max(1, measured), k);
+  if (synthesis > 0) run_synthesis(model, registration, measurer, synthesis);
+  if (measured > 0) std::printf("\nmeasuring: %.1f ms a body (all %zu measurements, one core)\n", 1000 * measure_seconds / measured, k);
   if (out) std::fclose(out);
   return 0;
 }

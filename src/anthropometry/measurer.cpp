@@ -559,6 +559,16 @@ Traced Measurer::trace(const mesh::Points& positions, std::string_view name) con
   return b.take(d);
 }
 
+std::vector<double> Measurer::measure_some(const mesh::Points& positions, const std::vector<std::string>& names) const {
+  std::vector<const MeasurementDefinition*> defs;
+  for (const auto& n : names) defs.push_back(&find_definition(definitions_, n));
+  check_body(*this, positions);
+  BodyMeasuring b(*this, positions);
+  std::vector<double> out;
+  for (const auto* d : defs) out.push_back(b.take(*d).value);
+  return out;
+}
+
 Measurer makehuman_measurer(const mesh::Triangles& triangles, const std::vector<body::Landmark>& landmarks) {
   return Measurer(triangles, landmarks, transfer::default_joint_regressor());
 }

@@ -46,6 +46,9 @@ class Measurer {
   double measure(const mesh::Points& positions, std::string_view name) const;
   /// The same, with its path on the body.
   Traced trace(const mesh::Points& positions, std::string_view name) const;
+  /// Several by name, sharing the body's cuts (what measure_all shares), in the order asked.
+  /// \throw as measure().
+  std::vector<double> measure_some(const mesh::Points& positions, const std::vector<std::string>& names) const;
 
   // For the per-body work (measurer.cpp).
   const mesh::Triangles& triangles() const { return triangles_; }

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "app/export.h"
+#include "app/measured_features.h"
 #include "app/model_building.h"
 #include "common/errors.h"
 #include "common/file_util.h"
@@ -76,7 +77,15 @@ mesh::Mesh person_with_features(const Connection& db, const StoredModel& m,
       throw_usage("give a value for the feature '" + f.names[i] + "' of model '" + m.name + "'");
     x(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
   }
-  return model_mesh(db, m, m.model.body(model::weights_for(f, x)));
+  Eigen::VectorXd w = model::weights_for(f, x);
+  const auto which = measured_features(f);
+  const store::TemplateRecord t = load_template(db, m.template_id);
+  if (!which.empty() && t.rest_positions.rows() == transfer::default_joint_regressor().vertex_count) {
+    // Measurements requested: the body is measured again until it has them (measured_features.h).
+    const anthropometry::Measurer measurer = anthropometry::makehuman_measurer(t.triangles, t.landmarks);
+    w = made_to_measure(db, m, measurer, which, x, "the features").weights;
+  }
+  return template_mesh(t, m.model.body(w));
 }
 
 EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,

@@ -1,13 +1,17 @@
 #include "query/functions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <vector>
 
 #include <sqlite3.h>
 
+#include "app/sizing.h"
 #include "body/measurements.h"
 #include "common/errors.h"
+#include "common/table.h"
 #include "mesh/geometry.h"
 #include "query/body_context.h"
 #include "query/sql_values.h"
@@ -237,6 +241,41 @@ void mean_final(sqlite3_context* ctx) {
   s->sum = nullptr;
 }
 
+// percentile(x, p): the p-th percentile (0..100) of a group's values, linearly interpolated
+// between the nearest ranks (as a sizing survey reports P5, P50, P95); NULLs are left out.
+struct PercentileState {
+  std::vector<double>* values;
+  double p;
+};
+
+void percentile_step(sqlite3_context* ctx, int, sqlite3_value** argv) {
+  auto* s = static_cast<PercentileState*>(sqlite3_aggregate_context(ctx, sizeof(PercentileState)));
+  if (!s) {
+    sqlite3_result_error_nomem(ctx);
+    return;
+  }
+  const Call call("percentile", ctx, 2, argv);
+  guarded(ctx, call, [&](const Call& c) {
+    const double p = c.number(1);
+    if (!(p >= 0 && p <= 100)) throw_usage("percentile(): argument 2 must be a percentage from 0 to 100, not " + fixed(p, 1));
+    if (!s->values) s->values = new std::vector<double>(), s->p = p;
+    if (p != s->p) throw_usage("percentile(): argument 2 must be the same for the whole group");
+    if (!c.is_null(0)) s->values->push_back(c.number(0));
+  });
+}
+
+void percentile_final(sqlite3_context* ctx) {
+  auto* s = static_cast<PercentileState*>(sqlite3_aggregate_context(ctx, 0));
+  if (!s || !s->values || s->values->empty()) {
+    sqlite3_result_null(ctx);
+    if (s) delete s->values, s->values = nullptr;
+    return;
+  }
+  sqlite3_result_double(ctx, app::percentile_of(*s->values, s->p));
+  delete s->values;
+  s->values = nullptr;
+}
+
 }  // namespace
 
 void register_functions(sqlite3* db, BodyContext& context) {
@@ -245,6 +284,8 @@ void register_functions(sqlite3* db, BodyContext& context) {
   register_all(db, context, std::make_index_sequence<kCount>{});
   sqlite3_create_function_v2(db, "_named_args", -1, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr, &named_args, nullptr, nullptr, nullptr);
   sqlite3_create_function_v2(db, "mean_mesh", 1, SQLITE_UTF8, &context, nullptr, &mean_step, &mean_final, nullptr);
+  sqlite3_create_function_v2(db, "percentile", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC, &context, nullptr, &percentile_step, &percentile_final,
+                             nullptr);
 }
 
 }  // namespace bodyspace::query

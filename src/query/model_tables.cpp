@@ -1,6 +1,7 @@
 #include "query/model_tables.h"
 
 #include <cmath>
+#include <functional>
 
 #include <sqlite3.h>
 
@@ -11,6 +12,8 @@
 #include "query/body_context.h"
 #include "query/feature_values.h"
 #include "app/export.h"
+#include "app/measured_features.h"
+#include "common/parallel.h"
 #include "app/model_actions.h"
 
 namespace bodyspace::query {
@@ -56,8 +59,10 @@ class ModelTable : public TableFunction {
 // ---- synthesize(model, count [, seed] [, truncate => s] [, <feature column> => value ...])
 class Synthesis : public RowSource {
  public:
-  Synthesis(const store::StoredModel& m, std::int64_t count, model::WeightSampler sampler)
-      : m_(m), count_(count), sampler_(std::move(sampler)) {}
+  // `conform`, when given, makes each drawn body to measure (app/measured_features.h).
+  using Conform = std::function<Eigen::VectorXd(const Eigen::VectorXd&)>;
+  Synthesis(const store::StoredModel& m, std::int64_t count, model::WeightSampler sampler, Conform conform = {})
+      : m_(m), count_(count), sampler_(std::move(sampler)), conform_(std::move(conform)) {}
   bool next() override {
     if (++index_ > count_) return false;
     const Eigen::Index in_block = (index_ - 1) % kBlock;
@@ -69,6 +74,8 @@ class Synthesis : public RowSource {
         sampler_.next(w);
         weights_.row(i) = w.transpose();
       }
+      if (conform_)  // each body measured again and moved, on every core
+        parallel_for(rows, 0, [&](std::int64_t i, int) { weights_.row(i) = conform_(weights_.row(i).transpose()).transpose(); });
       model::synthesize_into(m_.model, weights_, bodies_);
     }
     row_ = in_block;
@@ -85,6 +92,7 @@ class Synthesis : public RowSource {
   const store::StoredModel& m_;
   std::int64_t count_, index_ = 0;
   model::WeightSampler sampler_;
+  Conform conform_;
   Eigen::MatrixXd weights_;
   model::BodyMatrix bodies_;
   Eigen::Index row_ = 0;
@@ -121,7 +129,21 @@ class SynthesizeTable : public ModelTable {
     }
     if (features.empty()) return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), model::WeightSampler(m.model, o));
     const Eigen::VectorXd f = features_at(c_.db(), m, features, name());
-    return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), model::WeightSampler(m.model, *m.features, f, o));
+    model::WeightSampler sampler(m.model, *m.features, f, o);
+    const auto which = app::measured_features(*m.features);
+    if (which.empty()) return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), std::move(sampler));
+    // Measurements requested: each body is measured again until it has them. The average
+    // person with them first: if even it cannot be made, the request is outside the model.
+    const anthropometry::Measurer& measurer = c_.measurer(m.template_id);
+    const app::Conformed mean = app::made_to_measure(c_.db(), m, measurer, which, f, "synthesize()");
+    const model::FeatureMap& map = *m.features;
+    auto conform = [&m, &map, &measurer, which, f, fallback = mean.weights](const Eigen::VectorXd& w) {
+      const app::Conformed c = app::conform_to_measurements(m.model, map, measurer, which, f, w);
+      // A person drawn far out among those of these features may not come within reach:
+      // then the average person with them, which does.
+      return c.worst_miss() <= app::kMeasuredReach_m ? c.weights : fallback;
+    };
+    return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), std::move(sampler), conform);
   }
 };
 

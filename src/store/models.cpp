@@ -26,8 +26,15 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   if (fit_ids.empty()) throw_usage("the selection holds no bodies");
   // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
   std::string sql = "SELECT f.id, s.external_id, f.template_id";
-  for (const auto& name : features) sql += ", " + feature_sql(db, model::feature_column(name), "s");
-  sql += " FROM json_each(?) j JOIN fits f ON f.id = j.value JOIN subjects s ON s.id = f.subject_id ORDER BY j.key";
+  for (const auto& name : features) {
+    // A stored measurement of the fit (stature_m, waist_girth_m, ...), or a subject's column.
+    const std::string column = model::feature_column(name);
+    const bool measured = db.scalar("SELECT count(*) FROM pragma_table_info('fit_measurements') WHERE name = '" + column +
+                                    "' AND name NOT IN ('fit_id', 'measured_at')") > 0;
+    sql += ", " + (measured ? "m." + column : feature_sql(db, column, "s"));
+  }
+  sql += " FROM json_each(?) j JOIN fits f ON f.id = j.value JOIN subjects s ON s.id = f.subject_id"
+         " LEFT JOIN fit_measurements m ON m.fit_id = f.id ORDER BY j.key";
   Statement st = db.prepare(sql);
   st.bind(1, nlohmann::json(fit_ids).dump());
   Selection out;

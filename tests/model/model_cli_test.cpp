@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <sstream>
+
 #include "body/population.h"
 #include "common/file_util.h"
 #include "helpers.h"
@@ -59,6 +61,26 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   REQUIRE(at != std::string::npos);
   CHECK(std::stod(tall.output.substr(at + 8)) == Approx(1.8).margin(0.015));
   CHECK(test::run_cli("model synthesize " + db + " all --features height=1.8 --out x.ply").code != 0);  // weight missing
+  // Features that are stored measurements: the body made is measured again until it has them.
+  REQUIRE(test::run_cli("-q model build " + db + " measured -k 8 --features stature_m,waist_girth_m,hip_girth_m").code == 0);
+  const std::string made = (dir / "made.ply").string();
+  REQUIRE(test::run_cli("model synthesize " + db + " measured --features stature_m=1.72,waist_girth_m=0.80,hip_girth_m=1.0 --out " + made).code == 0);
+  {
+    const std::string csv = test::run_cli("measure " + made + " --only stature,waist,hip --csv").output;
+    const auto row = csv.find(made + ",");
+    REQUIRE(row != std::string::npos);
+    std::istringstream values(csv.substr(row + made.size() + 1));
+    double stature = 0, waist = 0, hip = 0;
+    char comma = 0;
+    values >> stature >> comma >> waist >> comma >> hip;
+    CHECK(stature == Approx(1.72).margin(0.002));
+    CHECK(waist == Approx(0.80).margin(0.002));
+    CHECK(hip == Approx(1.0).margin(0.002));
+  }
+  const auto far = test::run_cli("model synthesize " + db + " measured --features stature_m=1.72,waist_girth_m=0.3,hip_girth_m=1.0 --out x.ply");
+  CHECK(far.code == 2);
+  CHECK_THAT(far.output, Contains("the features: outside what model 'measured' can reach: waist_girth_m => 0.300 is") &&
+                             Contains("cm below the members' least"));
   const auto edit = test::run_cli("model edit " + db + " all --subject mh4_0002 --delta height=0.05 --out " + (dir / "e.ply").string());
   CHECK(edit.code == 0);
   // Markers the template does not know.

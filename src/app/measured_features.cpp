@@ -1,0 +1,86 @@
+#include "app/measured_features.h"
+
+#include <cmath>
+
+#include "anthropometry/definitions.h"
+#include "common/errors.h"
+#include "common/table.h"
+
+#include <nlohmann/json.hpp>
+
+namespace bodyspace::app {
+
+std::vector<MeasuredFeature> measured_features(const model::FeatureMap& f) {
+  std::vector<MeasuredFeature> out;
+  for (std::size_t i = 0; i < f.names.size(); ++i)
+    for (const auto& d : anthropometry::default_definitions())
+      if (f.names[i] == d.name + "_m") out.push_back({i, d.name});
+  return out;
+}
+
+double Conformed::worst_miss() const {
+  double worst = 0;
+  for (double e : missed) worst = std::max(worst, std::isfinite(e) ? std::abs(e) : INFINITY);
+  return worst;
+}
+
+Conformed conform_to_measurements(const model::ShapeModel& m, const model::FeatureMap& f, const anthropometry::Measurer& measurer,
+                                  const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, Eigen::VectorXd weights,
+                                  int rounds, double tolerance_m) {
+  std::vector<std::string> names;
+  for (const auto& w : which) names.push_back(w.measurement);
+  Conformed c;
+  const Eigen::Index k = std::min<Eigen::Index>(weights.size(), f.map.rows());
+  for (c.rounds = 0;; ++c.rounds) {
+    c.measured = measurer.measure_some(m.body(weights), names);
+    c.missed.assign(which.size(), 0);
+    Eigen::VectorXd delta = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(f.names.size()));
+    for (std::size_t i = 0; i < which.size(); ++i) {
+      c.missed[i] = features(static_cast<Eigen::Index>(which[i].feature)) - c.measured[i];
+      delta(static_cast<Eigen::Index>(which[i].feature)) = c.missed[i];
+    }
+    if (c.worst_miss() <= tolerance_m || c.rounds == rounds || !std::isfinite(c.worst_miss())) break;
+    weights.head(k) += model::delta_weights(f, delta).head(k);
+  }
+  c.weights = std::move(weights);
+  return c;
+}
+
+Conformed made_to_measure(const store::Connection& db, const store::StoredModel& m, const anthropometry::Measurer& measurer,
+                          const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, const std::string& who) {
+  const model::FeatureMap& f = *m.features;
+  Conformed c = conform_to_measurements(m.model, f, measurer, which, features, model::weights_for(f, features));
+  // How far out along its components the made body lies.
+  Eigen::Index worst_component = 0;
+  double worst_sigma = 0;
+  for (Eigen::Index i = 0; i < std::min(c.weights.size(), m.model.variances.size()); ++i)
+    if (const double z = std::abs(c.weights(i)) / std::sqrt(m.model.variances(i)); z > worst_sigma) worst_sigma = z, worst_component = i;
+  // The members' range of each measurement, from the stored columns (the program's names).
+  nlohmann::json ids = nlohmann::json::array();
+  for (std::int64_t id : m.members) ids.push_back(id);
+  std::string why;
+  for (std::size_t i = 0; i < which.size(); ++i) {
+    const std::string& column = f.names[which[i].feature];
+    store::Statement st = db.prepare("SELECT min(" + column + "), max(" + column + ") FROM fit_measurements WHERE fit_id IN (SELECT value FROM json_each(?))");
+    st.bind(1, ids.dump());
+    const double asked = features(static_cast<Eigen::Index>(which[i].feature));
+    std::string part;
+    if (st.step() && !st.is_null(0)) {
+      // A little beyond the members is still their population; far beyond, a linear model
+      // would go on making bodies, but of no one it has seen.
+      const double lo = st.real(0), hi = st.real(1), slack = kRangeSlack * (hi - lo);
+      if (asked < lo - slack) part = fixed(asked, 3) + " is " + fixed(100 * (lo - asked), 1) + " cm below the members' least (" + fixed(lo, 3) + ")";
+      if (asked > hi + slack) part = fixed(asked, 3) + " is " + fixed(100 * (asked - hi), 1) + " cm above the members' greatest (" + fixed(hi, 3) + ")";
+    }
+    if (part.empty() && !(std::abs(c.missed[i]) <= kMeasuredReach_m))
+      part = fixed(asked, 3) + ": the closest body has " + fixed(c.measured[i], 3);
+    if (!part.empty()) why += (why.empty() ? "" : "; ") + column + " => " + part;
+  }
+  if (why.empty() && worst_sigma <= kMaxSigma) return c;
+  if (worst_sigma > kMaxSigma)
+    why += (why.empty() ? "" : "; ") + std::string("with the other features as given, its body would lie ") + fixed(worst_sigma, 1) +
+           " standard deviations out along component " + std::to_string(worst_component + 1) + " (more than " + fixed(kMaxSigma, 0) + ")";
+  throw_usage(who + ": outside what model '" + m.name + "' can reach: " + why);
+}
+
+}  // namespace bodyspace::app
