@@ -15,8 +15,10 @@ namespace bodyspace::anthropometry {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Levels are searched on a grid this fine, then refined by golden sections to a tenth of it.
+// Levels are searched on a grid this fine, then refined by golden sections to a twentieth
+// of it (a girth at its extreme hardly changes over a millimetre of level).
 constexpr double kSearchStep = 0.004;
+constexpr int kGoldenSections = 8;
 
 PlaneFrame sagittal() { return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}; }
 PlaneFrame coronal() { return {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}; }
@@ -54,7 +56,7 @@ std::optional<double> maximise(double lo, double hi, F f) {
   double a = lo + std::max(0, best - 1) * step, b = lo + std::min(n, best + 1) * step;
   const double g = (std::sqrt(5.0) - 1) / 2;
   double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
-  for (int it = 0; it < 12; ++it) {
+  for (int it = 0; it < kGoldenSections; ++it) {
     if (!(f1 >= f2)) {  // NaN at x1 moves the search away from it
       a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = f(x2);
     } else {
@@ -151,7 +153,7 @@ class BodyMeasuring {
   Eigen::Vector3d point(const std::string& e) {
     if (const auto it = points_.find(e); it != points_.end()) return it->second;
     if (!visiting_.insert(e).second) throw Error(ErrorKind::data, "point '" + e + "' depends on itself");
-    const Eigen::Vector3d q = find_point(e);
+    Eigen::Vector3d q = find_point(e);
     visiting_.erase(e);
     points_[e] = q;
     return q;
@@ -200,6 +202,7 @@ class BodyMeasuring {
 
   std::vector<Eigen::Vector3d> axis_points(const std::vector<PointRef>& part) {
     std::vector<Eigen::Vector3d> out;
+    out.reserve(part.size());
     for (const PointRef& r : part) out.push_back(point(r.expression));
     return out;
   }
@@ -333,7 +336,8 @@ class BodyMeasuring {
     const int step = to > from ? 1 : -1;
     for (int i = from; i != to; i += step) {
       const Point2& a = arc[static_cast<std::size_t>(i)];
-      const Point2& b = arc[static_cast<std::size_t>(i + step)];
+      const int j = i + step;
+      const Point2& b = arc[static_cast<std::size_t>(j)];
       if ((a.x() - target) * (b.x() - target) <= 0 && a.x() != b.x()) return f.lift(a + (target - a.x()) / (b.x() - a.x()) * (b - a), x);
     }
     throw Error(ErrorKind::data, std::string("the ") + (front ? "front" : "back") + " of the neck shows no turn");
@@ -561,10 +565,12 @@ Traced Measurer::trace(const mesh::Points& positions, std::string_view name) con
 
 std::vector<double> Measurer::measure_some(const mesh::Points& positions, const std::vector<std::string>& names) const {
   std::vector<const MeasurementDefinition*> defs;
+  defs.reserve(names.size());
   for (const auto& n : names) defs.push_back(&find_definition(definitions_, n));
   check_body(*this, positions);
   BodyMeasuring b(*this, positions);
   std::vector<double> out;
+  out.reserve(defs.size());
   for (const auto* d : defs) out.push_back(b.take(*d).value);
   return out;
 }

@@ -46,37 +46,47 @@ PlaneSlicer::PlaneSlicer(const mesh::Points& positions, const mesh::Triangles& t
   if (height_.size() == 0) return;
   lowest_ = height_.minCoeff();
   highest_ = height_.maxCoeff();
-  bin_width_ = kBinWidth;
+}
+
+void PlaneSlicer::bin() const {
+  const mesh::Triangles& triangles = triangles_;
+  bin_width_ = std::max(kBinWidth, (highest_ - lowest_) / 60000);  // a bin's index fits 16 bits
   const int bins = static_cast<int>((highest_ - lowest_) / bin_width_) + 1;
   const double per_bin = 1 / bin_width_;
   auto bin_of = [&](double h) { return std::min(static_cast<int>((h - lowest_) * per_bin), bins - 1); };  // h >= lowest_
-  // Counting sort of the triangles into every bin their span touches.
+  // Counting sort of the triangles into every bin their span touches (a first pass counts,
+  // a second places; each triangle's bins are kept between them).
   std::vector<int> count(static_cast<std::size_t>(bins) + 1, 0);
   const Eigen::Index n = triangles.rows();
-  std::vector<int> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
+  std::vector<std::uint16_t> lo(static_cast<std::size_t>(n)), hi(static_cast<std::size_t>(n));
+  // Each vertex's bin once; a triangle's bins are then the span of its three.
+  thread_local std::vector<std::uint16_t> vertex_bin;
+  vertex_bin.resize(static_cast<std::size_t>(height_.size()));
+  for (Eigen::Index v = 0; v < height_.size(); ++v) vertex_bin[static_cast<std::size_t>(v)] = static_cast<std::uint16_t>(bin_of(height_(v)));
+  const int* tri = triangles.data();
   for (Eigen::Index t = 0; t < n; ++t) {
-    const double a = height_(triangles(t, 0)), b = height_(triangles(t, 1)), c = height_(triangles(t, 2));
-    lo[static_cast<std::size_t>(t)] = bin_of(std::min({a, b, c}));
-    hi[static_cast<std::size_t>(t)] = bin_of(std::max({a, b, c}));
-    for (int k = lo[static_cast<std::size_t>(t)]; k <= hi[static_cast<std::size_t>(t)]; ++k) ++count[static_cast<std::size_t>(k) + 1];
+    const int a = vertex_bin[static_cast<std::size_t>(tri[3 * t])], b = vertex_bin[static_cast<std::size_t>(tri[3 * t + 1])],
+              c = vertex_bin[static_cast<std::size_t>(tri[3 * t + 2])];
+    const int first = std::min(a, std::min(b, c)), last = std::max(a, std::max(b, c));
+    lo[static_cast<std::size_t>(t)] = static_cast<std::uint16_t>(first);
+    hi[static_cast<std::size_t>(t)] = static_cast<std::uint16_t>(last);
+    for (int k = first; k <= last; ++k) ++count[static_cast<std::size_t>(k) + 1];
   }
   for (int b = 0; b < bins; ++b) count[static_cast<std::size_t>(b) + 1] += count[static_cast<std::size_t>(b)];
   bin_start_ = count;
   bin_triangles_.resize(static_cast<std::size_t>(count.back()));
+  int* place = count.data();
   for (Eigen::Index t = 0; t < n; ++t)
     for (int k = lo[static_cast<std::size_t>(t)]; k <= hi[static_cast<std::size_t>(t)]; ++k)
-      bin_triangles_[static_cast<std::size_t>(count[static_cast<std::size_t>(k)]++)] = static_cast<int>(t);
+      bin_triangles_[static_cast<std::size_t>(place[k]++)] = static_cast<int>(t);
 }
 
 std::vector<Loop> PlaneSlicer::loops(double level) const {
   std::vector<Loop> out;
-  if (bin_start_.empty() || level < lowest_ || level > highest_) return out;
-  const int bins = static_cast<int>(bin_start_.size()) - 1;
-  const int bin = std::clamp(static_cast<int>((level - lowest_) / bin_width_), 0, bins - 1);
+  if (height_.size() == 0 || level < lowest_ || level > highest_) return out;
   thread_local std::vector<Segment> segments;  // scratch: a cut runs hundreds of times a body
   segments.clear();
-  for (int i = bin_start_[static_cast<std::size_t>(bin)]; i < bin_start_[static_cast<std::size_t>(bin) + 1]; ++i) {
-    const int t = bin_triangles_[static_cast<std::size_t>(i)];
+  auto cross = [&](int t) {
     Segment s;
     int found = 0;
     for (int e = 0; e < 3; ++e) {
@@ -92,6 +102,18 @@ std::vector<Loop> PlaneSlicer::loops(double level) const {
       ++found;
     }
     if (found == 2) segments.push_back(s);
+  };
+  // The first cuts of a frame read every triangle; binning them pays from the third on (the
+  // midline's and the shoulders' frames are cut once or twice a body, a girth's search dozens
+  // of times).
+  if (bin_start_.empty() && ++cuts_ < 3) {
+    for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) cross(t);
+  } else {
+    if (bin_start_.empty()) bin();
+    const int bins = static_cast<int>(bin_start_.size()) - 1;
+    const int b = std::clamp(static_cast<int>((level - lowest_) / bin_width_), 0, bins - 1);
+    for (int i = bin_start_[static_cast<std::size_t>(b)]; i < bin_start_[static_cast<std::size_t>(b) + 1]; ++i)
+      cross(bin_triangles_[static_cast<std::size_t>(i)]);
   }
   // Link the segments through their shared edges (each edge has at most two triangles), by
   // an open-addressing table of the edges seen once: a cut makes a few hundred segments, and

@@ -4,7 +4,8 @@
 //
 // Many cuts of one body share a direction (every horizontal girth; the search for a waist
 // cuts the trunk forty times), so the triangles are binned once per direction by their span
-// along it, and a cut reads only the bin its level falls in.
+// along it, and a cut reads only the bin its level falls in. A slicer is one body's, used
+// from one thread (its bins are made on demand).
 #pragma once
 #include <vector>
 
@@ -52,9 +53,14 @@ class PlaneSlicer {
   const mesh::Triangles& triangles_;
   PlaneFrame frame_;
   Eigen::VectorXd height_;        // each vertex's level
-  double lowest_ = 0, highest_ = 0, bin_width_ = 0;
-  std::vector<int> bin_start_;    // triangles of bin b: bin_triangles_[bin_start_[b] .. bin_start_[b+1])
-  std::vector<int> bin_triangles_;
+  double lowest_ = 0, highest_ = 0;
+  // Built on the third cut (bin()): the triangles of bin b are
+  // bin_triangles_[bin_start_[b] .. bin_start_[b+1]).
+  void bin() const;
+  mutable int cuts_ = 0;
+  mutable double bin_width_ = 0;
+  mutable std::vector<int> bin_start_;
+  mutable std::vector<int> bin_triangles_;
 };
 
 /// The loop that encloses `anchor` (the smallest, where loops nest), else the nearest one;

@@ -101,8 +101,9 @@ std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double 
   // Signed turning per sample, positive where the curve turns around a tip along apex.
   std::vector<double> score(static_cast<std::size_t>(n), -std::numeric_limits<double>::infinity());
   for (int k = margin; k < n - margin; ++k) {
-    const Point2 a = smooth[static_cast<std::size_t>(k)] - smooth[static_cast<std::size_t>(k - 2)];
-    const Point2 b = smooth[static_cast<std::size_t>(k + 2)] - smooth[static_cast<std::size_t>(k)];
+    const int before = k - 2, after = k + 2;
+    const Point2 a = smooth[static_cast<std::size_t>(k)] - smooth[static_cast<std::size_t>(before)];
+    const Point2 b = smooth[static_cast<std::size_t>(after)] - smooth[static_cast<std::size_t>(k)];
     const double turn = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));  // left turn > 0
     const Point2 tangent = (a + b).normalized();
     const Point2 left(-tangent.y(), tangent.x());
@@ -113,8 +114,9 @@ std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double 
   if (!(score[static_cast<std::size_t>(best)] > 0)) return std::nullopt;
   double offset = 0;
   if (best > margin && best < n - margin - 1) {
-    const double l = score[static_cast<std::size_t>(best - 1)], c = score[static_cast<std::size_t>(best)],
-                 r = score[static_cast<std::size_t>(best + 1)];
+    const int left = best - 1, right = best + 1;
+    const double l = score[static_cast<std::size_t>(left)], c = score[static_cast<std::size_t>(best)],
+                 r = score[static_cast<std::size_t>(right)];
     if (const double d = l - 2 * c + r; d < 0) offset = std::clamp(0.5 * (l - r) / d, -0.5, 0.5);
   }
   const double s = (best + offset) * h;

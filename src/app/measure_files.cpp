@@ -31,6 +31,7 @@ MeasuredFiles measure_files(const std::vector<std::string>& files, const anthrop
     const mesh::Points body = read_template_body(f, measurer);
     const std::vector<double> all = measurer.measure_all(body);
     std::vector<double> row;
+    row.reserve(columns.size());
     for (std::size_t c : columns) row.push_back(all[c]);
     out.files.push_back(f);
     out.values.push_back(std::move(row));

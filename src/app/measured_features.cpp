@@ -28,6 +28,7 @@ Conformed conform_to_measurements(const model::ShapeModel& m, const model::Featu
                                   const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, Eigen::VectorXd weights,
                                   int rounds, double tolerance_m) {
   std::vector<std::string> names;
+  names.reserve(which.size());
   for (const auto& w : which) names.push_back(w.measurement);
   Conformed c;
   const Eigen::Index k = std::min<Eigen::Index>(weights.size(), f.map.rows());

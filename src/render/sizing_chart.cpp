@@ -24,7 +24,8 @@ Image sizing_chart(const app::SizingTable& t, int columns, int panel_width, int 
         if (std::isfinite(r.values[p])) s.x.push_back(t.percentiles[p]), s.y.push_back(100 * r.values[p]);
       if (s.x.empty()) continue;
       // Shade by the group's place among those of its sex: darker, older.
-      const double shade = t.groups.size() > 2 ? static_cast<double>(g % (t.groups.size() / 2)) / static_cast<double>(t.groups.size() / 2) : 0.0;
+      const std::size_t per_sex = t.groups.size() / 2;  // the groups run F bands, then M bands
+      const double shade = t.groups.size() > 2 ? static_cast<double>(g % per_sex) / static_cast<double>(per_sex) : 0.0;
       const auto c = static_cast<std::uint8_t>(200 - 140 * shade);
       s.color = r.sex == "M" ? Rgb{30, static_cast<std::uint8_t>(c / 2), c} : r.sex == "F" ? Rgb{c, 40, static_cast<std::uint8_t>(c / 3)} : Rgb{60, 60, 60};
       panel.series.push_back(std::move(s));
