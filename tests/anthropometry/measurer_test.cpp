@@ -106,10 +106,12 @@ TEST_CASE("measurements follow the body's shape: moved, or its vertices slid alo
   for (std::size_t i = 0; i < m.size(); ++i) {
     const std::string& name = measurer().definitions()[i].name;
     INFO(name);
-    // The crotch length runs from the waist's level at the front to it at the back: it moves
-    // by twice what the waist's level does (and that level is the trunk's narrowest girth, a
-    // flat minimum), so it is allowed more.
-    CHECK(std::abs(ms[i] - m[i]) < (name == "crotch_length" ? 0.008 : 0.003));
+    // The waist's level is the trunk's narrowest girth, a flat minimum: its girth hardly
+    // moves, its level by a few millimetres (more with another compiler's rounding). What is
+    // set from that level is allowed more: its height, the high hip (midway to the hip's),
+    // the back length (down to it), and the crotch length (up to it at the front and back).
+    const bool from_waist_level = name == "waist_height" || name == "high_hip_girth" || name == "back_length";
+    CHECK(std::abs(ms[i] - m[i]) < (name == "crotch_length" ? 0.012 : from_waist_level ? 0.006 : 0.003));
   }
 }
 
