@@ -1,4 +1,5 @@
 // bodyspace measure BODY... [--only NAME,...] [--csv|--json] [--pictures DIR] [--sheet PNG] [--list]
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -76,7 +77,12 @@ void attach_measure(CLI::App& sub, Context& ctx) {
       }
     } else {
       std::vector<std::string> header = {"measurement (cm)"};
-      for (const auto& f : m.files) header.push_back(std::filesystem::path(f).filename().string());
+      // Each body by its file name, or by its path where two share a name (a fit and its truth).
+      for (const auto& f : m.files) {
+        const auto name = std::filesystem::path(f).filename();
+        const auto same = std::count_if(m.files.begin(), m.files.end(), [&](const std::string& g) { return std::filesystem::path(g).filename() == name; });
+        header.push_back(same > 1 ? f : name.string());
+      }
       TextTable table(header);
       for (std::size_t i = 0; i < m.names.size(); ++i) {
         std::vector<std::string> row = {m.names[i]};
