@@ -39,9 +39,10 @@ void attach_measure(CLI::App& sub, Context& ctx) {
     }
     if (files.empty()) throw_usage("no bodies to measure (give BODY files, or --list for the set)");
     const app::MeasuredFiles m = app::measure_files(files, measurer, only);
+    // The pictures' body (the first), read once for both.
+    const mesh::Points body = pictures.empty() && sheet.empty() ? mesh::Points() : app::read_template_body(files.front(), measurer);
     if (!pictures.empty()) {
       std::filesystem::create_directories(pictures);
-      const mesh::Points body = app::read_template_body(files.front(), measurer);
       for (const auto& name : m.names) {
         const auto path = std::filesystem::path(pictures) / (name + ".png");
         write_png(render::measurement_picture(body, t.mesh.triangles, anthropometry::find_definition(measurer.definitions(), name),
@@ -51,7 +52,6 @@ void attach_measure(CLI::App& sub, Context& ctx) {
       if (!json && !csv) std::cout << "wrote " << m.names.size() << " pictures to " << pictures << "\n";
     }
     if (!sheet.empty()) {
-      const mesh::Points body = app::read_template_body(files.front(), measurer);
       std::vector<anthropometry::Traced> traced;
       for (const auto& d : measurer.definitions()) traced.push_back(measurer.trace(body, d.name));
       write_png(render::measurement_sheet(body, t.mesh.triangles, measurer.definitions(), traced), sheet);

@@ -442,27 +442,13 @@ class BodyMeasuring {
     const Loop* l = loop_around(loops, f.project(mid));
     if (!l) throw Error(ErrorKind::data, "the midline's cut misses the body");
     const Loop run = band_arc(*l, std::min(a, b), std::max(a, b), side, f.project(mid).x());
-    const Loop& all = run;
     if (run.size() < 2) throw Error(ErrorKind::data, "the midline's profile has nothing between the two levels");
+    // A tape spans the cleft of the buttocks (the arc's hull, open between its ends); a contour
+    // follows the profile.
     Traced t;
+    t.value = arc_length(run, d.tape);
     Polyline path;
-    if (d.tape) {
-      // The tape: the arc's hull (spanning the cleft of the buttocks), less its edge across
-      // the band's end, where the tape is open.
-      const Loop hull = convex_hull(all);
-      double open = 0;
-      const double top = std::max(a, b), bottom = std::min(a, b);
-      for (std::size_t i = 0, k = hull.size() - 1; i < hull.size(); k = i++) {
-        const bool on_top = std::abs(hull[i].y() - top) < 1e-9 && std::abs(hull[k].y() - top) < 1e-9;
-        const bool on_bottom = std::abs(hull[i].y() - bottom) < 1e-9 && std::abs(hull[k].y() - bottom) < 1e-9;
-        if (on_top || on_bottom) open = std::max(open, (hull[i] - hull[k]).norm());
-      }
-      t.value = contour_length(hull) - open;
-      for (const Point2& q : tape_path(run)) path.push_back(f.lift(q, x));
-    } else {
-      t.value = arc_length(run, false);
-      for (const Point2& q : run) path.push_back(f.lift(q, x));
-    }
+    for (const Point2& q : d.tape ? tape_path(run) : run) path.push_back(f.lift(q, x));
     t.paths.push_back(std::move(path));
     return t;
   }

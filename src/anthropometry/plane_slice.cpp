@@ -189,13 +189,19 @@ const Loop* loop_around(const std::vector<Loop>& loops, const Point2& anchor) {
   if (chosen) return chosen;
   double nearest = std::numeric_limits<double>::infinity();
   for (const Loop& loop : loops)
-    for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
-      const Point2 d = loop[i] - loop[j];
-      const double len2 = d.squaredNorm();
-      const double s = len2 > 0 ? std::clamp((anchor - loop[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
-      if (const double dist = (loop[j] + s * d - anchor).norm(); dist < nearest) nearest = dist, chosen = &loop;
-    }
+    if (const double dist = distance_to_boundary(loop, anchor); dist < nearest) nearest = dist, chosen = &loop;
   return chosen;
+}
+
+double distance_to_boundary(const Loop& polygon, const Point2& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const Point2 d = polygon[i] - polygon[j];
+    const double len2 = d.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((q - polygon[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (polygon[j] + s * d - q).norm());
+  }
+  return best;
 }
 
 Loop convex_hull(Loop pts) {

@@ -66,6 +66,8 @@ class PlaneSlicer {
 /// The loop that encloses `anchor` (the smallest, where loops nest), else the nearest one;
 /// nullptr when there are no loops.
 const Loop* loop_around(const std::vector<Loop>& loops, const Point2& anchor);
+/// Distance from q to the closed polygon's boundary.
+double distance_to_boundary(const Loop& polygon, const Point2& q);
 /// Whether `q` lies inside the loop (even-odd rule).
 bool encloses(const Loop& loop, const Point2& q);
 /// The convex hull, counter-clockwise, without repeating the first point.

@@ -134,17 +134,6 @@ double arc_length(const Loop& arc, bool tape) {
   return contour_length(convex_hull(arc)) - (arc.back() - arc.front()).norm();
 }
 
-double distance_to_boundary(const Loop& polygon, const Point2& q) {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
-    const Point2 d = polygon[i] - polygon[j];
-    const double len2 = d.squaredNorm();
-    const double s = len2 > 0 ? std::clamp((q - polygon[j]).dot(d) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (polygon[j] + s * d - q).norm());
-  }
-  return best;
-}
-
 Loop loop_run(const Loop& loop, int from, int to) {
   Loop out;
   const int n = static_cast<int>(loop.size());

@@ -33,9 +33,6 @@ double arc_length(const Loop& arc, bool tape);
 template <typename Accept>
 int deepest_crease(const Loop& loop, const Loop& hull, Accept accept);
 
-/// Distance from q to the closed polygon's boundary.
-double distance_to_boundary(const Loop& polygon, const Point2& q);
-
 /// The loop's points from index `from` to index `to`, going forward (wrapping).
 Loop loop_run(const Loop& loop, int from, int to);
 

@@ -57,13 +57,12 @@ Conformed made_to_measure(const store::Connection& db, const store::StoredModel&
   for (Eigen::Index i = 0; i < std::min(c.weights.size(), m.model.variances.size()); ++i)
     if (const double z = std::abs(c.weights(i)) / std::sqrt(m.model.variances(i)); z > worst_sigma) worst_sigma = z, worst_component = i;
   // The members' range of each measurement, from the stored columns (the program's names).
-  nlohmann::json ids = nlohmann::json::array();
-  for (std::int64_t id : m.members) ids.push_back(id);
+  const std::string ids = nlohmann::json(m.members).dump();
   std::string why;
   for (std::size_t i = 0; i < which.size(); ++i) {
     const std::string& column = f.names[which[i].feature];
     store::Statement st = db.prepare("SELECT min(" + column + "), max(" + column + ") FROM fit_measurements WHERE fit_id IN (SELECT value FROM json_each(?))");
-    st.bind(1, ids.dump());
+    st.bind(1, ids);
     const double asked = features(static_cast<Eigen::Index>(which[i].feature));
     std::string part;
     if (st.step() && !st.is_null(0)) {

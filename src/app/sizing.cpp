@@ -80,11 +80,10 @@ SizingTable sizing_table(const store::Connection& db, const SizingOptions& o) {
     // The population's sex, where the model's members share one.
     std::string sex = "all";
     {
-      nlohmann::json ids = nlohmann::json::array();
-      for (std::int64_t id : m.members) ids.push_back(id);
+      const std::string ids = nlohmann::json(m.members).dump();
       store::Statement st = db.prepare("SELECT min(s.sex), max(s.sex) FROM fits f JOIN subjects s ON s.id = f.subject_id "
                                        "WHERE f.id IN (SELECT value FROM json_each(?))");
-      st.bind(1, ids.dump());
+      st.bind(1, ids);
       if (st.step() && !st.is_null(0) && st.text(0) == st.text(1)) sex = st.text(0);
     }
     const std::string group = sex + " all";
