@@ -6,7 +6,7 @@
 //
 // Experiments without rebuilding, by environment: BODYSPACE_BENCH_SCHEDULE=FILE.json,
 // _NO_WARP=1, _WARP_SMOOTHING, _TAPER (m), _UNITS, _FOLD_MM, _FLIP_RINGS (-1: guard off), _FLIP_ROUNDS,
-// _TOLERANCE, _MIN_STEP_MM; the scans: _MARKER_NOISE_MM, _POSE_DEG, _ORACLE=1 (the truth itself as the
+// _TOLERANCE, _MIN_STEP_MM; the scans: _MARKER_NOISE_MM, _POSE_DEG, _FACETED=1 (scan the flat facets), _ORACLE=1 (the truth itself as the
 // scan: no noise, no holes; what the method loses with perfect data); output: _STAGES=1
 // (per-stage report), _DUMP=DIR (per-vertex errors as CSV, flipped triangles, the head as a
 // PLY with flipped triangles red).
@@ -129,6 +129,7 @@ void run_case(body::MakeHuman& model, fit::Registration& registration, const Cas
   if (const char* mn = std::getenv("BODYSPACE_BENCH_MARKER_NOISE_MM")) so.markers.placement_noise_m = std::atof(mn) / 1000;
   so.markers.drop = c.drop;
   so.bridge = c.bridge;
+  if (std::getenv("BODYSPACE_BENCH_FACETED")) so.skin_segments = 1;  // the flat facets scanned, as before the skin
   scan::Scan s = scan::scan_body(truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
   if (std::getenv("BODYSPACE_BENCH_ORACLE")) {  // the truth itself as the scan: what the method loses with perfect data
     s.mesh = mesh::Mesh();

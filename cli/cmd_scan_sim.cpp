@@ -1,5 +1,5 @@
 // bodyspace scan-sim BODY.ply|POPULATION_DIR --out DIR [--seed S] [--noise-mm] [--marker-noise-mm]
-//                  [--drop-markers K] [--bridge] [--texture PNG] [--voxel-mm] [--turn-deg D] [--shift X,Z]
+//                  [--drop-markers K] [--bridge] [--faceted] [--texture PNG] [--voxel-mm] [--turn-deg D] [--shift X,Z]
 #include <filesystem>
 #include <iostream>
 
@@ -18,7 +18,7 @@ void attach_scan_sim(CLI::App& sub, Context& ctx) {
   static double noise_mm = 1.0, marker_noise_mm = 5.0, voxel_mm = 4.0, turn_deg = 0;
   static std::vector<double> shift;
   static int drop = 0;
-  static bool bridge = false;
+  static bool bridge = false, faceted = false;
   sub.add_option("BODY", input, "A body in template topology (.ply/.obj), or a population folder (with bodies/*.ply)")->required();
   sub.add_option("--out,-o", out, "Output folder (one sub-folder per body for a population)")->required();
   sub.add_option("--seed", seed, "Random seed (range noise, marker placement, dropped markers)")->capture_default_str();
@@ -26,6 +26,7 @@ void attach_scan_sim(CLI::App& sub, Context& ctx) {
   sub.add_option("--marker-noise-mm", marker_noise_mm, "Marker placement noise sigma along the skin, mm")->capture_default_str();
   sub.add_option("--drop-markers", drop, "Leave out this many markers, chosen at random")->capture_default_str();
   sub.add_flag("--bridge", bridge, "Add a spurious bridge of triangles between the inner thighs");
+  sub.add_flag("--faceted", faceted, "Scan the body's flat facets, not the smooth skin they stand for (curved PN triangles)");
   sub.add_option("--texture", texture_path, "PNG texture in the template's UV space (default: 8x8 checkerboard)");
   sub.add_option("--voxel-mm", voxel_mm, "Fusion voxel size, mm")->capture_default_str();
   sub.add_option("--turn-deg", turn_deg, "The person stands turned by this many degrees about the vertical (the scan and its markers "
@@ -39,6 +40,7 @@ void attach_scan_sim(CLI::App& sub, Context& ctx) {
     o.markers.placement_noise_m = marker_noise_mm / 1000.0;
     o.markers.drop = drop;
     o.bridge = bridge;
+    o.skin_segments = faceted ? 1 : o.skin_segments;
     o.fusion.voxel_m = voxel_mm / 1000.0;
     o.fusion.truncation_m = 3 * o.fusion.voxel_m;
     o.fusion.behind_m = 2 * o.fusion.voxel_m;

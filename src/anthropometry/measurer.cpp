@@ -19,6 +19,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // of it (a girth at its extreme hardly changes over a millimetre of level).
 constexpr double kSearchStep = 0.004;
 constexpr int kGoldenSections = 8;
+constexpr int kEdgeBisections = 5;       // a 4 mm step to an eighth of a millimetre
+constexpr double kGirthPlateau = 0.001;  // narrowest and widest: within 1 mm of the extreme girth
+constexpr double kReachPlateau = 0.001;  // front- and back-most: within 1 mm of the extreme reach
 
 PlaneFrame sagittal() { return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}; }
 PlaneFrame coronal() { return {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}; }
@@ -41,19 +44,31 @@ Point2 centroid(const Loop& loop) {
   return sum / static_cast<double>(loop.size());
 }
 
-// The maximum of f over [lo, hi]: a grid, then golden sections around its best point.
-// NaN values (a cut that misses) are never the best.
+// The greatest value of f over [lo, hi], and where: a grid every kSearchStep, then golden
+// sections between the best sample's neighbours. NaN values (a cut that misses) are never
+// the best.
+struct Peak {
+  double at = kNaN, value = kNaN;
+  double lo = 0, step = 0;
+  std::vector<double> samples;  // f on the grid lo + i * step
+};
+
 template <typename F>
-std::optional<double> maximise(double lo, double hi, F f) {
+std::optional<Peak> find_peak(double lo, double hi, F f) {
   if (lo > hi) std::swap(lo, hi);
   const int n = std::max(4, static_cast<int>(std::ceil((hi - lo) / kSearchStep)));
-  const double step = (hi - lo) / n;
+  Peak p;
+  p.lo = lo, p.step = (hi - lo) / n;
+  p.samples.resize(static_cast<std::size_t>(n + 1));
   int best = -1;
   double best_value = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= n; ++i)
-    if (const double v = f(lo + i * step); std::isfinite(v) && v > best_value) best_value = v, best = i;
+  for (int i = 0; i <= n; ++i) {
+    const double v = f(lo + i * p.step);
+    p.samples[static_cast<std::size_t>(i)] = v;
+    if (std::isfinite(v) && v > best_value) best_value = v, best = i;
+  }
   if (best < 0) return std::nullopt;
-  double a = lo + std::max(0, best - 1) * step, b = lo + std::min(n, best + 1) * step;
+  double a = lo + std::max(0, best - 1) * p.step, b = lo + std::min(n, best + 1) * p.step;
   const double g = (std::sqrt(5.0) - 1) / 2;
   double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
   for (int it = 0; it < kGoldenSections; ++it) {
@@ -63,8 +78,47 @@ std::optional<double> maximise(double lo, double hi, F f) {
       b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = f(x1);
     }
   }
-  const double x = (a + b) / 2, fx = f(x);
-  return std::isfinite(fx) && fx >= best_value ? x : lo + best * step;
+  if (const double x = (a + b) / 2, fx = f(x); std::isfinite(fx) && fx >= best_value)
+    p.at = x, p.value = fx;
+  else
+    p.at = lo + best * p.step, p.value = best_value;
+  return p;
+}
+
+// The middle of the levels where f comes within `tolerance` of its greatest value in
+// [lo, hi]: where the extreme is flat (a waist, a buttock's curve, a man's chest) its peak
+// wanders with every millimetre of a fit's noise, while the span of levels near it does not.
+// Each end of the span is found by bisection between the grid's samples either side of the
+// threshold.
+template <typename F>
+std::optional<double> plateau_centre(double lo, double hi, F f, double tolerance) {
+  const std::optional<Peak> peak = find_peak(lo, hi, f);
+  if (!peak) return std::nullopt;
+  const double threshold = peak->value - tolerance;
+  auto near_peak = [&](double v) { return std::isfinite(v) && v >= threshold; };
+  const auto n = static_cast<int>(peak->samples.size()) - 1;
+  int first = -1, last = -1;
+  for (int i = 0; i <= n; ++i)
+    if (near_peak(peak->samples[static_cast<std::size_t>(i)])) {
+      if (first < 0) first = i;
+      last = i;
+    }
+  auto edge = [&](double inside, double outside) {  // where f crosses the threshold
+    for (int it = 0; it < kEdgeBisections; ++it) {
+      const double mid = (inside + outside) / 2;
+      (near_peak(f(mid)) ? inside : outside) = mid;
+    }
+    return (inside + outside) / 2;
+  };
+  // The refined peak may lie between samples that are all below the threshold.
+  const double step = peak->step;
+  double from = peak->at, to = peak->at;
+  if (first >= 0) {
+    from = std::min(from, peak->lo + first * step), to = std::max(to, peak->lo + last * step);
+    if (first > 0) from = edge(from, peak->lo + (first - 1) * step);
+    if (last < n) to = edge(to, peak->lo + (last + 1) * step);
+  }
+  return (from + to) / 2;
 }
 
 struct GirthTaken {
@@ -380,17 +434,17 @@ class BodyMeasuring {
     };
     std::optional<double> found;
     switch (l.rule) {
-      case LevelRule::narrowest: found = maximise(lo, hi, [&](double y) { return -girth_at(y); }); break;
-      case LevelRule::widest: found = maximise(lo, hi, girth_at); break;
-      case LevelRule::front_most: found = maximise(lo, hi, front_at); break;
+      case LevelRule::narrowest: found = plateau_centre(lo, hi, [&](double y) { return -girth_at(y); }, kGirthPlateau); break;
+      case LevelRule::widest: found = plateau_centre(lo, hi, girth_at, kGirthPlateau); break;
+      case LevelRule::front_most: found = plateau_centre(lo, hi, front_at, kReachPlateau); break;
       case LevelRule::back_most:
-        found = maximise(lo, hi, [&](double y) {
+        found = plateau_centre(lo, hi, [&](double y) {
           const auto c = cut(s, y, axis);
           if (!c) return kNaN;
           double m = std::numeric_limits<double>::infinity();
           for (const Point2& q : *c) m = std::min(m, q.y());
           return -m;
-        });
+        }, kReachPlateau);
         break;
       case LevelRule::fold_below: {
         // The profile of the front (how far forward, by level) from lo up to hi, and its notch.
@@ -399,7 +453,7 @@ class BodyMeasuring {
         const int n = std::max(4, static_cast<int>(std::ceil((b - a) / kSearchStep)));
         for (int i = 0; i <= n; ++i)
           if (const double y = a + (b - a) * i / n, z = front_at(y); std::isfinite(z)) profile.emplace_back(z, y);
-        if (const auto c = sharpest_bend(profile, Point2(-1, 0), 0.02)) found = c->y();
+        if (const auto c = sharpest_bend(profile, Point2(-1, 0), 0.02, /*or_least_against=*/true)) found = c->y();
         break;
       }
       case LevelRule::at:

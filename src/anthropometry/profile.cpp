@@ -69,7 +69,7 @@ Loop band_arc(const Loop& loop, double v_low, double v_high, Side side, double s
   return best;
 }
 
-std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double smoothing) {
+std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double smoothing, bool or_least_against) {
   // Resample every h metres of arc.
   const double h = smoothing / 4;
   std::vector<double> at(arc.size(), 0);
@@ -111,7 +111,7 @@ std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double 
     score[static_cast<std::size_t>(k)] = -turn * left.dot(apex.normalized());
   }
   const auto best = static_cast<int>(std::max_element(score.begin(), score.end()) - score.begin());
-  if (!(score[static_cast<std::size_t>(best)] > 0)) return std::nullopt;
+  if (!(score[static_cast<std::size_t>(best)] > 0) && !or_least_against) return std::nullopt;
   double offset = 0;
   if (best > margin && best < n - margin - 1) {
     const int left = best - 1, right = best + 1;

@@ -22,7 +22,10 @@ Loop band_arc(const Loop& loop, double v_low, double v_high, Side side, double s
 /// curvature's peak after smoothing over `smoothing` metres of arc, away from the ends (where
 /// smoothing has too little to go on). A property of the curve's shape, so that the points a
 /// cut happens to fall on do not move it. Parabolic refinement over the samples.
-std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double smoothing = 0.008);
+/// Empty when the curve never bends that way, unless `or_least_against`: then the point where
+/// it bends least the other way (a flat chest's front still has an underbust level: where its
+/// profile comes nearest to a notch).
+std::optional<Point2> sharpest_bend(const Loop& arc, const Point2& apex, double smoothing = 0.008, bool or_least_against = false);
 
 /// The length of an open polyline: as a tape (its convex hull less the chord between its
 /// ends) or along it.

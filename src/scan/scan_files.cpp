@@ -27,6 +27,7 @@ std::string scan_meta_json(const Scan& scan, const ScanOptions& o, const std::st
   p["marker_noise_m"] = o.markers.placement_noise_m;
   p["drop_markers"] = o.markers.drop;
   p["bridge"] = o.bridge;
+  p["skin_segments"] = o.skin_segments;  // 1: the flat facets were scanned
   p["min_component_triangles"] = o.min_component_triangles;
   for (const HeadStats& h : scan.stats.heads)
     j["heads"].push_back({{"angle_deg", h.angle_deg}, {"rays", h.rays}, {"measured", h.measured}, {"grazing_dropped", h.grazing_dropped}});

@@ -9,6 +9,7 @@
 
 #include "common/errors.h"
 #include "mesh/geometry.h"
+#include "mesh/smooth_surface.h"
 #include "mesh/topology.h"
 #include "scan/mesh_cleanup.h"
 #include "spatial/triangle_bvh.h"
@@ -106,6 +107,7 @@ void ScanOptions::validate() const {
   check_range(fusion.voxel_m * 1000, 1, 20, "--voxel-mm");
   if (heads.angles_deg.empty()) throw_usage("the scanner needs at least one head");
   if (markers.drop < 0) throw_usage("--drop-markers must not be negative");
+  if (skin_segments < 1 || skin_segments > 8) throw_usage("skin segments must be between 1 and 8, not " + std::to_string(skin_segments));
 }
 
 mesh::Points place_body(const mesh::Points& body, double turn_deg, double x, double z) {
@@ -123,8 +125,16 @@ Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanT
   const spatial::TriangleBvh body_bvh(body, tris);
   const mesh::Points face_n = mesh::face_normals(body, tris);
 
-  // 1. What each head sees.
-  const std::vector<RangeImage> heads = scan_heads(body_bvh, face_n, o.heads, o.threads);
+  // 1. What each head sees: the skin, not its facets (the rest keeps to the facets, whose
+  //    triangles carry the texture and the landmarks; they lie within 0.5 mm of the skin).
+  std::vector<RangeImage> heads;
+  if (o.skin_segments > 1) {
+    const mesh::SmoothTessellation skin = mesh::smooth_tessellation(body, tris, o.skin_segments);
+    const spatial::TriangleBvh skin_bvh(skin.positions, skin.triangles);
+    heads = scan_heads(skin_bvh, mesh::face_normals(skin.positions, skin.triangles), o.heads, o.threads);
+  } else {
+    heads = scan_heads(body_bvh, face_n, o.heads, o.threads);
+  }
   Scan scan;
   for (size_t k = 0; k < heads.size(); ++k)
     scan.stats.heads.push_back({o.heads.angles_deg[k], heads[k].rows * heads[k].cols, heads[k].measured_count(), heads[k].grazing_dropped});

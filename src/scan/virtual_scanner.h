@@ -20,6 +20,10 @@ struct ScanOptions {
   FusionOptions fusion;           ///< 3.5 mm voxels
   MarkerOptions markers;          ///< 5 mm placement noise, none dropped
   bool bridge = false;            ///< add a spurious strip of triangles between the inner thighs
+  /// The heads see the smooth skin the body's mesh stands for (mesh/smooth_surface.h), each
+  /// triangle's patch cut into skin_segments^2 facets (3: facets of 2-3 mm, whose sag is
+  /// hundredths of a millimetre); 1 scans the flat facets themselves.
+  int skin_segments = 3;
   int min_component_triangles = 200;  ///< smaller disconnected pieces are noise and are removed
   int threads = 0;                ///< 0: one per core
 

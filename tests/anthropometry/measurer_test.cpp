@@ -91,7 +91,8 @@ TEST_CASE("measurements follow the body's shape: moved, or its vertices slid alo
   // Standing elsewhere: the same values.
   const mesh::Points moved = b.rowwise() + Eigen::RowVector3d(0.3, 0.25, -0.4);
   const auto mm = measurer().measure_all(moved);
-  for (std::size_t i = 0; i < m.size(); ++i) CHECK(mm[i] == Approx(m[i]).margin(1e-5));
+  // (to a tenth of a millimetre: the level searches see the coordinates' rounding)
+  for (std::size_t i = 0; i < m.size(); ++i) CHECK(mm[i] == Approx(m[i]).margin(1e-4));
   // Every vertex slid up to 3 mm along the skin (its tangent plane): what a fit's vertices do.
   const mesh::Points normals = mesh::vertex_normals(b, test::makehuman().body_template().mesh.triangles);
   std::mt19937 rng(5);

@@ -146,6 +146,10 @@ TEST_CASE("profiles: a band's arc ends on its edges, a rounded corner is found w
   CHECK((*bend - Point2(0.02 - 0.02 * std::cos(M_PI / 4), 0.02 - 0.02 * std::sin(M_PI / 4))).norm() < 0.004);
   // Its tip points down and out; asked for a tip pointing the other way, there is none.
   CHECK_FALSE(sharpest_bend(l, Point2(1, 1)).has_value());
+  // Unless the least bend against it is asked for: somewhere straight, away from the corner.
+  const auto flat = sharpest_bend(l, Point2(1, 1), 0.008, /*or_least_against=*/true);
+  REQUIRE(flat.has_value());
+  CHECK((*flat - Point2(0.006, 0.006)).norm() > 0.03);
   // The L bounds a convex region: a tape laid over it follows it. Over a hollow, it spans it.
   CHECK(arc_length(l, true) == Approx(arc_length(l, false)).epsilon(0.01));
   const Loop hollow = {{0, 0}, {0.1, 0.1}, {0.2, 0.05}, {0.3, 0.1}, {0.4, 0}};

@@ -102,17 +102,31 @@ TEST_CASE("markers lie within the placement noise of the true landmarks, on the 
   const auto& tmpl = test::makehuman().body_template();
   REQUIRE(s.scan.markers.size() == tmpl.landmarks.size());
   const spatial::TriangleBvh scan_bvh(s.scan.mesh.positions, s.scan.mesh.triangles);
-  std::vector<double> d;
+  const double sigma = s.options.markers.placement_noise_m;
+  std::vector<double> seen;  // landmarks the scan saw: the noise alone
+  int unseen = 0;
   for (size_t i = 0; i < s.scan.markers.size(); ++i) {
     CHECK(s.scan.markers[i].name == tmpl.landmarks[i].name);
-    d.push_back((s.scan.markers[i].position - s.body.row(tmpl.landmarks[i].vertex).transpose()).norm());
+    const Eigen::Vector3d truth = s.body.row(tmpl.landmarks[i].vertex).transpose();
+    const double d = (s.scan.markers[i].position - truth).norm();
     CHECK(scan_bvh.closest_point(s.scan.markers[i].position).distance < 1e-6);
+    // A landmark in a hole of the scan (the crown, the crotch) gets its marker on the hole's
+    // rim: as far from it as the rim is, give or take the noise.
+    const double gap = scan_bvh.closest_point(truth).distance;
+    if (gap < 0.002) {
+      seen.push_back(d);
+    } else {
+      ++unseen;
+      INFO(tmpl.landmarks[i].name << ": " << d * 1000 << " mm from a landmark " << gap * 1000 << " mm from the scan");
+      CHECK(d < gap + 5 * sigma);
+    }
   }
-  const auto stats = scan::error_stats(d);
-  const double sigma_mm = s.options.markers.placement_noise_m * 1000;
-  INFO("marker error mean " << stats.mean_mm << " mm, max " << stats.max_mm << " mm");
-  CHECK(stats.mean_mm < 2.0 * sigma_mm);   // tangential 2-D noise has mean 1.25 sigma
-  CHECK(stats.max_mm < 5.0 * sigma_mm);
+  const auto stats = scan::error_stats(seen);
+  INFO("marker error over the " << seen.size() << " seen landmarks: mean " << stats.mean_mm << " mm, max " << stats.max_mm << " mm");
+  CHECK(static_cast<double>(seen.size()) > 0.85 * static_cast<double>(s.scan.markers.size()));  // 4 heads miss the crown, the crotch and the armpits
+  CHECK(stats.mean_mm < 2.0 * sigma * 1000);  // tangential 2-D noise has mean 1.25 sigma
+  CHECK(stats.max_mm < 5.0 * sigma * 1000);
+  CHECK(unseen > 0);  // the crown at least: else this test checks no rim
 }
 
 TEST_CASE("the same seed gives the same scan bytes, whatever the thread count", "[scan][data]") {

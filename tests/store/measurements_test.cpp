@@ -13,7 +13,7 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-std::string query(const std::string& db, const std::string& sql) {
+std::string run_query(const std::string& db, const std::string& sql) {
   const auto r = test::run_cli("query " + db + " \"" + sql + "\" --format csv");
   REQUIRE(r.code == 0);
   return r.output;
@@ -40,12 +40,12 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   }
   // Every fit measured at import, on the body as stored: the same values as the functions give.
   CHECK(test::scalar_text(db, "SELECT count(*) FROM bodies WHERE stature_m IS NOT NULL AND waist_girth_m IS NOT NULL AND calf_girth_m IS NOT NULL") == "10");
-  CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12 AND abs(surface_area_m2 - surface_area(mesh)) < 1e-12 AND "
+  CHECK_THAT(run_query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12 AND abs(surface_area_m2 - surface_area(mesh)) < 1e-12 AND "
                        "abs(volume_m3 - volume(mesh)) < 1e-12 AND abs(waist_girth_m - circumference(mesh, 'waist')) < 1e-12 AND "
                        "abs(hip_girth_m - circumference(mesh, 'hip')) < 1e-12) AS same FROM bodies"),
              Contains("same\n10"));
   // A survey's question, answered from columns.
-  CHECK_THAT(query(db, "SELECT count(*) AS n, round(avg(waist_girth_m), 6) > 0.5 AS plausible FROM bodies WHERE stature_m > 1.0"),
+  CHECK_THAT(run_query(db, "SELECT count(*) AS n, round(avg(waist_girth_m), 6) > 0.5 AS plausible FROM bodies WHERE stature_m > 1.0"),
              Contains("n,plausible\n10,1"));
   // A fit whose body changes loses its measurements; db check says so, db measure takes them again.
   {
@@ -83,7 +83,7 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   const auto migrated = test::run_cli("-q db migrate " + db);
   CHECK(migrated.code == 0);
   CHECK_THAT(migrated.output, Contains("applied 2 migration(s)") && Contains("measured 10 fits"));
-  CHECK_THAT(query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
+  CHECK_THAT(run_query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
 
 TEST_CASE("a damaged fit is named by its id and subject in queries, export, db measure and model build, which can skip it",
