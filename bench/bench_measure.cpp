@@ -16,12 +16,14 @@
 //   each request is made as the average person with them and as 3 people drawn around it,
 //   each measured again and moved by the feature map until it has them (app/measured_features.h,
 //   what synthesize() does); reported: R^2 per feature, the error per request, the share within 1 cm.
-// usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]
+// usage: bench_measure [--cases N (16)] [--posed N (8)] [--seeds S (7000)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]
+// (--seeds 7300: people the definitions were not tuned on; 7000 is the set their changes were tried on)
 // (--cache keeps the fits in DIR and reuses them: for trying changes to the definitions)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -186,16 +188,18 @@ int main(int argc, char** argv) {
   const char* csv = nullptr;
   const char* schedule = nullptr;
   int synthesis = 0;
+  std::uint64_t seeds = 7000;  // near-rest people from here, posed from here + 1000
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--cases") == 0 && a + 1 < argc) cases = std::atoi(argv[++a]);
     else if (std::strcmp(argv[a], "--posed") == 0 && a + 1 < argc) posed = std::atoi(argv[++a]);
     else if (std::strcmp(argv[a], "--no-repeat") == 0) repeat = false;
+    else if (std::strcmp(argv[a], "--seeds") == 0 && a + 1 < argc) seeds = std::strtoull(argv[++a], nullptr, 10);
     else if (std::strcmp(argv[a], "--csv") == 0 && a + 1 < argc) csv = argv[++a];
     else if (std::strcmp(argv[a], "--cache") == 0 && a + 1 < argc) cache_dir = argv[++a];
     else if (std::strcmp(argv[a], "--schedule") == 0 && a + 1 < argc) schedule = argv[++a];
     else if (std::strcmp(argv[a], "--synthesis") == 0 && a + 1 < argc) synthesis = std::atoi(argv[++a]);
     else {
-      std::fprintf(stderr, "usage: bench_measure [--cases N (16)] [--posed N (8)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]\n");
+      std::fprintf(stderr, "usage: bench_measure [--cases N (16)] [--posed N (8)] [--seeds S (7000)] [--no-repeat] [--csv FILE] [--cache DIR] [--schedule FILE] [--synthesis N (0)]\n");
       return 2;
     }
   }
@@ -259,8 +263,8 @@ int main(int argc, char** argv) {
       report(title, measurer, repeatability, mean_truth);
     }
   };
-  if (cases > 0) run("near-rest", cases, 7000, 5, repeat);
-  if (posed > 0) run("posed", posed, 8000, 15, false);
+  if (cases > 0) run("near-rest", cases, seeds, 5, repeat);
+  if (posed > 0) run("posed", posed, seeds + 1000, 15, false);
   if (synthesis > 0) run_synthesis(model, registration, measurer, synthesis);
   if (measured > 0) std::printf("\nmeasuring: %.1f ms a body (all %zu measurements, one core)\n", 1000 * measure_seconds / measured, k);
   if (out) std::fclose(out);

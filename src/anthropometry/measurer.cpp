@@ -15,11 +15,14 @@ namespace bodyspace::anthropometry {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Levels are searched on a grid this fine, then refined by golden sections to a twentieth
-// of it (a girth at its extreme hardly changes over a millimetre of level).
-constexpr double kSearchStep = 0.004;
-constexpr int kGoldenSections = 8;
-constexpr int kEdgeBisections = 5;       // a 4 mm step to an eighth of a millimetre
+// Extremes are searched on a grid this fine, then refined by golden sections to a fortieth
+// of it (a girth at its extreme hardly changes over a millimetre of level), and a flat
+// extreme's ends by bisection to a sixteenth. Profiles (the underbust's fold) are sampled at
+// kProfileStep.
+constexpr double kSearchStep = 0.008;
+constexpr double kProfileStep = 0.004;
+constexpr int kGoldenSections = 9;
+constexpr int kEdgeBisections = 4;
 constexpr double kGirthPlateau = 0.001;  // narrowest and widest: within 1 mm of the extreme girth
 constexpr double kReachPlateau = 0.001;  // front- and back-most: within 1 mm of the extreme reach
 
@@ -450,7 +453,7 @@ class BodyMeasuring {
         // The profile of the front (how far forward, by level) from lo up to hi, and its notch.
         Loop profile;
         const double a = std::min(lo, hi), b = std::max(lo, hi);
-        const int n = std::max(4, static_cast<int>(std::ceil((b - a) / kSearchStep)));
+        const int n = std::max(4, static_cast<int>(std::ceil((b - a) / kProfileStep)));
         for (int i = 0; i <= n; ++i)
           if (const double y = a + (b - a) * i / n, z = front_at(y); std::isfinite(z)) profile.emplace_back(z, y);
         if (const auto c = sharpest_bend(profile, Point2(-1, 0), 0.02, /*or_least_against=*/true)) found = c->y();

@@ -82,6 +82,15 @@ void PlaneSlicer::bin() const {
 }
 
 std::vector<Loop> PlaneSlicer::loops(double level) const {
+  // The midline's cut is asked for again and again (the cervicale, the suprasternale, the back
+  // and crotch lengths): the last cut is kept.
+  if (level == last_level_) return last_loops_;
+  last_level_ = level;
+  last_loops_ = cut(level);
+  return last_loops_;
+}
+
+std::vector<Loop> PlaneSlicer::cut(double level) const {
   std::vector<Loop> out;
   if (height_.size() == 0 || level < lowest_ || level > highest_) return out;
   thread_local std::vector<Segment> segments;  // scratch: a cut runs hundreds of times a body
@@ -107,7 +116,17 @@ std::vector<Loop> PlaneSlicer::loops(double level) const {
   // midline's and the shoulders' frames are cut once or twice a body, a girth's search dozens
   // of times).
   if (bin_start_.empty() && ++cuts_ < 3) {
-    for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) cross(t);
+    // Every triangle: each vertex's side of the plane once, then only the triangles whose
+    // corners differ are crossed (a cut meets a few hundred of the 26,756).
+    thread_local std::vector<char> above;
+    above.resize(static_cast<std::size_t>(height_.size()));
+    for (Eigen::Index v = 0; v < height_.size(); ++v) above[static_cast<std::size_t>(v)] = height_(v) >= level;
+    const int* tri = triangles_.data();
+    for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
+      const char a = above[static_cast<std::size_t>(tri[3 * t])], b = above[static_cast<std::size_t>(tri[3 * t + 1])],
+                 c = above[static_cast<std::size_t>(tri[3 * t + 2])];
+      if (a != b || b != c) cross(t);
+    }
   } else {
     if (bin_start_.empty()) bin();
     const int bins = static_cast<int>(bin_start_.size()) - 1;

@@ -7,6 +7,7 @@
 // along it, and a cut reads only the bin its level falls in. A slicer is one body's, used
 // from one thread (its bins are made on demand).
 #pragma once
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,6 +58,9 @@ class PlaneSlicer {
   // Built on the third cut (bin()): the triangles of bin b are
   // bin_triangles_[bin_start_[b] .. bin_start_[b+1]).
   void bin() const;
+  std::vector<Loop> cut(double level) const;
+  mutable double last_level_ = std::numeric_limits<double>::quiet_NaN();
+  mutable std::vector<Loop> last_loops_;
   mutable int cuts_ = 0;
   mutable double bin_width_ = 0;
   mutable std::vector<int> bin_start_;
