@@ -62,7 +62,7 @@ std::optional<Peak> find_peak(double lo, double hi, F f) {
   const int n = std::max(4, static_cast<int>(std::ceil((hi - lo) / kSearchStep)));
   Peak p;
   p.lo = lo, p.step = (hi - lo) / n;
-  p.samples.resize(static_cast<std::size_t>(n + 1));
+  p.samples.resize(static_cast<std::size_t>(n) + 1);
   int best = -1;
   double best_value = -std::numeric_limits<double>::infinity();
   for (int i = 0; i <= n; ++i) {

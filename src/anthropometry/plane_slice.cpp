@@ -118,13 +118,13 @@ std::vector<Loop> PlaneSlicer::cut(double level) const {
   if (bin_start_.empty() && ++cuts_ < 3) {
     // Every triangle: each vertex's side of the plane once, then only the triangles whose
     // corners differ are crossed (a cut meets a few hundred of the 26,756).
-    thread_local std::vector<char> above;
+    thread_local std::vector<std::uint8_t> above;
     above.resize(static_cast<std::size_t>(height_.size()));
-    for (Eigen::Index v = 0; v < height_.size(); ++v) above[static_cast<std::size_t>(v)] = height_(v) >= level;
+    for (Eigen::Index v = 0; v < height_.size(); ++v) above[static_cast<std::size_t>(v)] = height_(v) >= level ? 1 : 0;
     const int* tri = triangles_.data();
     for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
-      const char a = above[static_cast<std::size_t>(tri[3 * t])], b = above[static_cast<std::size_t>(tri[3 * t + 1])],
-                 c = above[static_cast<std::size_t>(tri[3 * t + 2])];
+      const std::uint8_t a = above[static_cast<std::size_t>(tri[3 * t])], b = above[static_cast<std::size_t>(tri[3 * t + 1])],
+                         c = above[static_cast<std::size_t>(tri[3 * t + 2])];
       if (a != b || b != c) cross(t);
     }
   } else {
