@@ -126,8 +126,9 @@ Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanT
   const mesh::Points face_n = mesh::face_normals(body, tris);
 
   // 1. What each head sees: the skin, not its facets. The rest keeps to the facets, whose
-  //    triangles carry the texture and the landmarks: 98 % of the skin lies within 0.5 mm of
-  //    them (up to 2 mm at the fingers), inside the visibility tolerance below.
+  //    triangles carry the texture and the landmarks: 80 % of the skin lies within 0.4 mm of
+  //    them and 98 % within 1 mm (up to 2 mm at the fingers), inside the visibility tolerance
+  //    below.
   std::vector<RangeImage> heads;
   if (o.skin_segments > 1) {
     const mesh::SmoothTessellation skin = mesh::smooth_tessellation(body, tris, o.skin_segments);
