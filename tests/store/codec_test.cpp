@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <draco/compression/encode.h>
+#include <draco/mesh/mesh.h>
+
 #include "../../fuzz/grid_codec.h"
 #include "body/population.h"
 #include "common/errors.h"
@@ -77,6 +80,29 @@ TEST_CASE("Draco mesh files keep the vertex order and the triangles", "[mesh][dr
   CHECK((back.positions - m.positions).cwiseAbs().maxCoeff() < 2 * 1.8 / (1 << 14));
   CHECK((back.uvs - m.uvs).cwiseAbs().maxCoeff() < 1e-3);
   CHECK_THROWS_AS(mesh::parse_drc("not draco", "x.drc"), Error);
+  // Other tools write edgebreaker connectivity (glTF's Draco meshes): its header's counts are
+  // read before Draco sizes its tables.
+  draco::Mesh dm;
+  dm.set_num_points(static_cast<std::uint32_t>(m.vertex_count()));
+  draco::GeometryAttribute ga;
+  ga.Init(draco::GeometryAttribute::POSITION, nullptr, 3, draco::DT_FLOAT32, false, sizeof(float) * 3, 0);
+  const int pos = dm.AddAttribute(ga, true, static_cast<std::uint32_t>(m.vertex_count()));
+  for (int v = 0; v < m.vertex_count(); ++v) {
+    const float p[3] = {static_cast<float>(m.positions(v, 0)), static_cast<float>(m.positions(v, 1)), static_cast<float>(m.positions(v, 2))};
+    dm.attribute(pos)->SetAttributeValue(draco::AttributeValueIndex(static_cast<std::uint32_t>(v)), p);
+  }
+  dm.SetNumFaces(static_cast<std::size_t>(m.triangle_count()));
+  for (int f = 0; f < m.triangle_count(); ++f)
+    dm.SetFace(draco::FaceIndex(static_cast<std::uint32_t>(f)),
+               {draco::PointIndex(static_cast<std::uint32_t>(m.triangles(f, 0))), draco::PointIndex(static_cast<std::uint32_t>(m.triangles(f, 1))),
+                draco::PointIndex(static_cast<std::uint32_t>(m.triangles(f, 2)))});
+  draco::Encoder encoder;
+  encoder.SetEncodingMethod(draco::MESH_EDGEBREAKER_ENCODING);
+  draco::EncoderBuffer buffer;
+  REQUIRE(encoder.EncodeMeshToBuffer(dm, &buffer).ok());
+  const mesh::Mesh edgebreaker = mesh::parse_drc(std::string(buffer.data(), buffer.size()), "edgebreaker.drc");
+  CHECK(edgebreaker.triangle_count() == m.triangle_count());
+  CHECK(edgebreaker.vertex_count() == m.vertex_count());
 }
 
 TEST_CASE("hostile fit blobs and Draco files found by fuzzing are refused, not obeyed", "[store][codec][mesh][draco]") {
@@ -93,6 +119,17 @@ TEST_CASE("hostile fit blobs and Draco files found by fuzzing are refused, not o
   // A .drc whose positions are booleans (Draco's conversion loads any byte as a bool).
   CHECK_THROWS_WITH(mesh::parse_drc(read_file(seeds / "drc" / "found_bool_positions.drc"), "bool.drc"),
                     Contains("bool.drc") && Contains("positions must be 32-bit floats"));
+  // 87 bytes of an old bitstream (1.1) whose edgebreaker header claimed billions of faces:
+  // Draco reserved gigabytes for them.
+  CHECK_THROWS_WITH(mesh::parse_drc(read_file(seeds / "drc" / "found_huge_face_claim.drc"), "huge.drc"),
+                    Contains("huge.drc") && Contains("bitstream version 1.1"));
+  // The same claims in today's bitstream (2.2, edgebreaker), refused before Draco reads them:
+  // past the read limits, or past what the file's bytes can hold.
+  const std::string header("DRACO\x02\x02\x01\x01\x00\x00\x00\x10", 13);
+  CHECK_THROWS_WITH(mesh::parse_drc(header + "\xff\xff\xff\x0f" + std::string(64, '@'), "claim.drc"),
+                    Contains("claim.drc") && Contains("33554431 triangles, more than bodyspace reads"));
+  CHECK_THROWS_WITH(mesh::parse_drc(header + "\xc0\x84\x3d" + std::string(64, '@'), "claim.drc"),
+                    Contains("claim.drc") && Contains("claims 1000000 triangles"));
 }
 
 TEST_CASE("fits stored in the first layout (BSD1) still decode, and new ones are written in BSD2", "[store][codec]") {
