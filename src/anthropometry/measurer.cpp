@@ -266,7 +266,7 @@ class BodyMeasuring {
 
   // The loop around the axis at a level, or nothing when the cut misses the body.
   std::optional<Loop> cut(const PlaneSlicer& s, double level, const std::vector<Eigen::Vector3d>& axis) {
-    const auto loops = s.loops(level);
+    const auto& loops = s.loops(level);
     const Loop* l = loop_around(loops, s.frame().project(axis_at(axis, s.frame(), level)));
     if (!l) return std::nullopt;
     return *l;
@@ -280,7 +280,7 @@ class BodyMeasuring {
                      const std::string& what) {
     const PlaneSlicer& s = slicer(PlaneFrame::horizontal());
     auto apart = [&](double y) {
-      const auto loops = s.loops(y);
+      const auto& loops = s.loops(y);
       const Loop* la = loop_around(loops, s.frame().project(axis_at(a, s.frame(), y)));
       const Loop* lb = loop_around(loops, s.frame().project(axis_at(b, s.frame(), y)));
       return la != lb;
@@ -495,7 +495,7 @@ class BodyMeasuring {
     mid /= static_cast<double>(axis.size());
     const double a = point(d.level.from.expression).y() + d.level.from.offset, b = point(d.level.to.expression).y() + d.level.to.offset;
     const Side side = d.side == "back" ? Side::below_split : d.side == "front" ? Side::above_split : Side::all;
-    const auto loops = s.loops(x);
+    const auto& loops = s.loops(x);
     const Loop* l = loop_around(loops, f.project(mid));
     if (!l) throw Error(ErrorKind::data, "the midline's cut misses the body");
     const Loop run = band_arc(*l, std::min(a, b), std::max(a, b), side, f.project(mid).x());

@@ -81,7 +81,7 @@ void PlaneSlicer::bin() const {
       bin_triangles_[static_cast<std::size_t>(place[k]++)] = static_cast<int>(t);
 }
 
-std::vector<Loop> PlaneSlicer::loops(double level) const {
+const std::vector<Loop>& PlaneSlicer::loops(double level) const {
   // The midline's cut is asked for again and again (the cervicale, the suprasternale, the back
   // and crotch lengths): the last cut is kept.
   if (level == last_level_) return last_loops_;

@@ -44,7 +44,8 @@ class PlaneSlicer {
   const PlaneFrame& frame() const { return frame_; }
   /// The loops (closed polylines, in-plane coordinates) where the plane at `level` meets the
   /// surface. Open chains (at holes in the mesh) are kept as loops closed by their gap.
-  std::vector<Loop> loops(double level) const;
+  /// The result stays valid until the next call (the slicer keeps its last cut).
+  const std::vector<Loop>& loops(double level) const;
   /// The range of levels the body spans.
   double lowest() const { return lowest_; }
   double highest() const { return highest_; }
