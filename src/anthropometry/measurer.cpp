@@ -349,8 +349,10 @@ class BodyMeasuring {
 
   // On the midline's sagittal cut, where the profile turns from the trunk to the neck:
   // - the cervicale: the back's profile rises from the upper back's hump (its most backward
-  //   point) to the neck's hollow (its most forward); the cervicale is where it has come a
-  //   third of the way forward;
+  //   point) to the neck's hollow (its most forward); the cervicale is where it has come four
+  //   fifths of the way forward, where the back's slope turns up into the nape (at 0.864 of
+  //   stature on average, as ANSUR II's cervicale heights are: a third of the way, as it was,
+  //   put it 6 cm lower, below the acromion);
   // - the suprasternale: the front's profile falls back from the chest to the front of the
   //   neck (its most backward point below the chin); the notch is where it has come two
   //   thirds of the way back.
@@ -379,7 +381,7 @@ class BodyMeasuring {
       return best;
     };
     int from = -1, to = -1;
-    double fraction = 1.0 / 3;
+    double fraction = 4.0 / 5;
     if (front) {
       to = extreme(shoulders - 0.02, top.y(), false);  // the front of the neck, most backward
       from = extreme(shoulders - 0.06, shoulders - 0.05, true);

@@ -46,6 +46,10 @@ void check_anatomy(const std::vector<double>& m, const mesh::Points& body) {
   // Heights, top to bottom.
   CHECK(value(m, "stature") > value(m, "cervicale_height"));
   CHECK(value(m, "cervicale_height") > value(m, "waist_height"));
+  // The cervicale (C7) lies above the shoulders: at 0.864 of stature and the acromion at 0.818
+  // on average in ANSUR II; a cervicale taken on the upper back's slope came out below them.
+  CHECK(value(m, "cervicale_height") > value(m, "acromion_height") + 0.02);
+  CHECK(value(m, "cervicale_height") / value(m, "stature") == Approx(0.864).margin(0.02));
   CHECK(value(m, "acromion_height") > value(m, "waist_height"));
   CHECK(value(m, "waist_height") > value(m, "hip_height"));
   CHECK(value(m, "hip_height") > value(m, "crotch_height"));

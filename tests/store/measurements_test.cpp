@@ -82,7 +82,7 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   CHECK_THAT(old.output, Contains("bodyspace db migrate"));
   const auto migrated = test::run_cli("-q db migrate " + db);
   CHECK(migrated.code == 0);
-  CHECK_THAT(migrated.output, Contains("applied 3 migration(s)") && Contains("measured 10 fits"));
+  CHECK_THAT(migrated.output, Contains("applied 4 migration(s)") && Contains("measured 10 fits"));
   CHECK_THAT(run_query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
 
