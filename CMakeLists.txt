@@ -23,6 +23,8 @@ option(BODYSPACE_TEST_SLURM "Test fitting on a real one-node Slurm cluster (need
 # the checkout); the library also looks at --data and BODYSPACE_MAKEHUMAN_DATA first.
 set(BODYSPACE_DEFAULT_MAKEHUMAN_DATA "${CMAKE_SOURCE_DIR}/../shared/data/makehuman"
     CACHE PATH "Default location of the MakeHuman data folder")
+# Where `./run` fetches them on a machine that has none (scripts/fetch-makehuman), looked in next.
+set(BODYSPACE_FETCHED_MAKEHUMAN_DATA "${CMAKE_SOURCE_DIR}/.data/makehuman")
 
 if(BODYSPACE_BUILD_FUZZ OR BODYSPACE_SANITIZE)
   # Any undefined behaviour stops the program (no recovering and carrying on), so a test
@@ -155,6 +157,7 @@ foreach(layer ${BODYSPACE_LAYERS})
   target_compile_definitions(bodyspace_${layer} PRIVATE
     BODYSPACE_VERSION="${PROJECT_VERSION}"
     BODYSPACE_DEFAULT_MAKEHUMAN_DATA="${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}"
+    BODYSPACE_FETCHED_MAKEHUMAN_DATA="${BODYSPACE_FETCHED_MAKEHUMAN_DATA}"
     _USE_MATH_DEFINES)
   target_link_libraries(bodyspace_${layer} PUBLIC Eigen3::Eigen Threads::Threads ${BODYSPACE_LINK_${layer}})
 endforeach()
@@ -204,6 +207,13 @@ if(BODYSPACE_BUILD_TESTS)
   add_test(NAME "layers: fit/ including a header of scan/ builds"
            COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
   set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
+
+  # The data fetch against a local git mirror the test makes from the data folder (no network).
+  add_test(NAME "data: fetch-makehuman installs the manifest's files from a mirror, refuses a changed or missing file by name, installs nothing then"
+           COMMAND bash "${CMAKE_SOURCE_DIR}/tests/data/fetch_makehuman_test.sh" "$<TARGET_FILE:bodyspace>"
+                   "${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}" "${BODYSPACE_FETCHED_MAKEHUMAN_DATA}")
+  set_tests_properties("data: fetch-makehuman installs the manifest's files from a mirror, refuses a changed or missing file by name, installs nothing then"
+                       PROPERTIES COST 500)
 
   # A real one-node Slurm, started by the test from Debian's slurm-wlm and munge: it fails,
   # never skips, when the cluster cannot start.

@@ -13,6 +13,7 @@ DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& exp
     candidates.emplace_back(*explicit_path, found_by);
   } else {
     candidates.emplace_back(BODYSPACE_DEFAULT_MAKEHUMAN_DATA, "default");
+    candidates.emplace_back(BODYSPACE_FETCHED_MAKEHUMAN_DATA, "fetched by ./run");
     candidates.emplace_back("../shared/data/makehuman", "default");
   }
   std::string tried;
@@ -25,8 +26,8 @@ DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& exp
   }
   throw_data(
       "MakeHuman data folder not found (no base.obj in any of:" + tried +
-      ")\n  get it from a clone of makehumancommunity/makehuman, folder makehuman/data (bodyspace: --data DIR or "
-      "$BODYSPACE_MAKEHUMAN_DATA)");
+      ")\n  scripts/fetch-makehuman DIR installs it (./run does, into .data/makehuman, when it finds none), or use a clone "
+      "of makehumancommunity/makehuman, folder makehuman/data (bodyspace: --data DIR or $BODYSPACE_MAKEHUMAN_DATA)");
 }
 
 }  // namespace bodyspace::body

@@ -1,6 +1,7 @@
 // Where the MakeHuman assets are: a folder the caller names (the CLI's --data or
 // $BODYSPACE_MAKEHUMAN_DATA), else the build's default (../shared/data/makehuman beside the
-// source tree), else ../shared/data/makehuman from the working folder.
+// source tree), else where ./run fetches it (.data/makehuman in the source tree), else
+// ../shared/data/makehuman from the working folder.
 #pragma once
 #include <filesystem>
 #include <optional>
