@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(bodyspace VERSION 0.1.0 LANGUAGES CXX)
+# Position-independent code throughout: the SQLite extension is a module made of the same
+# static libraries as the program.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Release unless the caller asks otherwise: the registration and the readers are only
 # usable optimised, and the tests exercise the same build a user runs.
@@ -174,6 +177,16 @@ add_executable(bodyspace ${BODYSPACE_CLI_SOURCES})
 target_compile_options(bodyspace PRIVATE ${BODYSPACE_WARNINGS})
 target_link_libraries(bodyspace PRIVATE bodyspace_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# The SQLite loadable extension (docs/sqlite.md): `.load build/libbodyspace_sqlite` in the
+# sqlite3 shell. SQLite derives the entry point from the file's name (its letters:
+# sqlite3_bodyspacesqlite_init) unless told one; both that and sqlite3_bodyspace_init are
+# exported, and nothing else (the static libraries' symbols stay inside).
+add_library(bodyspace_sqlite MODULE sqlite/extension.cpp)
+target_compile_options(bodyspace_sqlite PRIVATE ${BODYSPACE_WARNINGS})
+target_link_libraries(bodyspace_sqlite PRIVATE bodyspace_core)
+target_link_options(bodyspace_sqlite PRIVATE "LINKER:--exclude-libs,ALL")
+set_target_properties(bodyspace_sqlite PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
 if(BODYSPACE_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)
@@ -207,6 +220,14 @@ if(BODYSPACE_BUILD_TESTS)
   add_test(NAME "layers: fit/ including a header of scan/ builds"
            COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
   set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
+
+  # The SQLite extension in Debian's sqlite3 shell and python3.
+  add_test(NAME "sqlite extension: the sqlite3 shell and python3 load it and answer as bodyspace query does, with clear errors"
+           COMMAND bash "${CMAKE_SOURCE_DIR}/tests/sqlite/extension_test.sh" "$<TARGET_FILE:bodyspace>" "$<TARGET_FILE:bodyspace_sqlite>")
+  add_test(NAME "sqlite extension: the query files' plain-SQL records pass in the sqlite3 shell"
+           COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/tests/sqlite/query_files_in_shell.py" "$<TARGET_FILE:bodyspace>"
+                   "$<TARGET_FILE:bodyspace_sqlite>" "${CMAKE_SOURCE_DIR}")
+  set_tests_properties("sqlite extension: the query files' plain-SQL records pass in the sqlite3 shell" PROPERTIES COST 400)
 
   # The data fetch against a local git mirror the test makes from the data folder (no network).
   add_test(NAME "data: fetch-makehuman installs the manifest's files from a mirror, refuses a changed or missing file by name, installs nothing then"

@@ -40,21 +40,32 @@ void set_busy_timeout_ms(int milliseconds) {
   busy_timeout = milliseconds;
 }
 
+Connection Connection::borrow(sqlite3* db) {
+  Connection c;
+  c.db_ = db;
+  c.owned_ = false;
+  const char* file = sqlite3_db_filename(db, "main");
+  c.path_ = file ? file : "";
+  c.read_only_ = sqlite3_db_readonly(db, "main") == 1;
+  return c;
+}
+
 Connection::~Connection() {
-  if (db_) sqlite3_close_v2(db_);
+  if (db_ && owned_) sqlite3_close_v2(db_);
 }
 
 Connection::Connection(Connection&& other) noexcept
-    : db_(other.db_), path_(std::move(other.path_)), read_only_(other.read_only_) {
+    : db_(other.db_), path_(std::move(other.path_)), read_only_(other.read_only_), owned_(other.owned_) {
   other.db_ = nullptr;
 }
 
 Connection& Connection::operator=(Connection&& other) noexcept {
   if (this != &other) {
-    if (db_) sqlite3_close_v2(db_);
+    if (db_ && owned_) sqlite3_close_v2(db_);
     db_ = other.db_;
     path_ = std::move(other.path_);
     read_only_ = other.read_only_;
+    owned_ = other.owned_;
     other.db_ = nullptr;
   }
   return *this;

@@ -46,6 +46,9 @@ class Connection {
   enum class Mode { read_only, read_write, create };
   /// \throw Error(database) when the file cannot be opened (or, read-only, does not exist).
   Connection(const std::filesystem::path& path, Mode mode);
+  /// A connection someone else opened and closes (the host of the SQLite extension): used,
+  /// never closed. Its path is its main database's file ("" in memory).
+  static Connection borrow(sqlite3* db);
   ~Connection();
   Connection(Connection&& other) noexcept;
   Connection& operator=(Connection&& other) noexcept;
@@ -70,9 +73,11 @@ class Connection {
   [[noreturn]] void fail(std::string_view doing) const;
 
  private:
+  Connection() = default;
   sqlite3* db_ = nullptr;
   std::filesystem::path path_;
   bool read_only_ = false;
+  bool owned_ = true;
 };
 
 /// A compiled statement, finalised when it goes (the one SQLite statement type of the project:
