@@ -187,6 +187,25 @@ target_link_libraries(bodyspace_sqlite PRIVATE bodyspace_core)
 target_link_options(bodyspace_sqlite PRIVATE "LINKER:--exclude-libs,ALL")
 set_target_properties(bodyspace_sqlite PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
+# The Python module (docs/python.md): `import bodyspace`, built with pybind11 against Debian's
+# python3 and numpy into build/python/ (PYTHONPATH=build/python, or copied into an environment).
+option(BODYSPACE_BUILD_PYTHON "Build the Python module (pybind11-dev, python3-dev, python3-numpy)" ON)
+if(BODYSPACE_BUILD_PYTHON)
+  if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, whose numpy the module is for
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  # NO_EXTRAS: no link-time optimisation (the static libraries are not built for it) and no strip.
+  pybind11_add_module(bodyspace_python MODULE NO_EXTRAS python/bodyspace_module.cpp)
+  set_target_properties(bodyspace_python PROPERTIES OUTPUT_NAME bodyspace LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
+  target_compile_options(bodyspace_python PRIVATE ${BODYSPACE_WARNINGS})
+  target_compile_definitions(bodyspace_python PRIVATE BODYSPACE_PY_VERSION="${PROJECT_VERSION}")
+  target_link_libraries(bodyspace_python PRIVATE bodyspace_core)
+  target_link_options(bodyspace_python PRIVATE "LINKER:--exclude-libs,ALL")
+endif()
+
 if(BODYSPACE_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)
@@ -228,6 +247,14 @@ if(BODYSPACE_BUILD_TESTS)
            COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/tests/sqlite/query_files_in_shell.py" "$<TARGET_FILE:bodyspace>"
                    "$<TARGET_FILE:bodyspace_sqlite>" "${CMAKE_SOURCE_DIR}")
   set_tests_properties("sqlite extension: the query files' plain-SQL records pass in the sqlite3 shell" PROPERTIES COST 400)
+
+  # The Python module in Debian's python3, with pytest; and docs/python.md's example, run.
+  if(BODYSPACE_BUILD_PYTHON)
+    add_test(NAME "python: import bodyspace reads bodies, models, templates and measurements as numpy arrays, errors as bodyspace.Error"
+             COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${CMAKE_SOURCE_DIR}/tests/python")
+    set_tests_properties("python: import bodyspace reads bodies, models, templates and measurements as numpy arrays, errors as bodyspace.Error"
+                         PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BODYSPACE_CLI=$<TARGET_FILE:bodyspace>;BODYSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  endif()
 
   # The data fetch against a local git mirror the test makes from the data folder (no network).
   add_test(NAME "data: fetch-makehuman installs the manifest's files from a mirror, refuses a changed or missing file by name, installs nothing then"

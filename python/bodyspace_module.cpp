@@ -1,0 +1,286 @@
+// `import bodyspace`: the shape database, its models and the measurement set from Python,
+// with numpy arrays. A thin layer over the library, as the CLI is: each call is the
+// library's (the query engine for SQL and synthesis, the store for models and templates, the
+// measurer), and a bodyspace error becomes bodyspace.Error with the same message.
+//
+// Arrays of bodies are (m, n, 3) float64 and of one body (n, 3), metres, in the template's
+// vertex order. An array made here is handed to numpy without a copy: numpy keeps the buffer
+// alive through a capsule that frees it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "anthropometry/measurer.h"
+#include "common/errors.h"
+#include "query/mesh_value.h"
+#include "query/session.h"
+#include "store/catalogue.h"
+#include "store/database.h"
+#include "store/models.h"
+
+namespace py = pybind11;
+using namespace bodyspace;
+
+namespace {
+
+// A buffer of doubles handed to numpy without a copy.
+py::array_t<double> owned_array(std::vector<double>&& data, std::vector<py::ssize_t> shape) {
+  auto* kept = new std::vector<double>(std::move(data));
+  py::capsule free_it(kept, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>(shape, kept->data(), free_it);
+}
+
+py::array_t<double> points_array(const mesh::Points& p) {
+  std::vector<double> data(p.data(), p.data() + p.size());
+  return owned_array(std::move(data), {p.rows(), 3});
+}
+
+// A string as an SQL literal ('it''s').
+std::string sql_text(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+// Collects a statement's rows; mesh values become positions (decoded from stored fits by the
+// template's codec).
+class Rows : public query::ResultSink {
+ public:
+  explicit Rows(store::CodecCache& codecs) : codecs_(codecs) {}
+  std::vector<std::string> columns;
+  std::vector<std::vector<py::object>> cells;  // by column
+  std::vector<std::vector<mesh::Points>> meshes;  // by column, for mesh columns
+  std::vector<bool> is_mesh;
+
+  void begin(const std::vector<std::string>& c) override {
+    columns = c;
+    cells.assign(c.size(), {});
+    meshes.assign(c.size(), {});
+    is_mesh.assign(c.size(), false);
+  }
+  void row(const std::vector<query::Cell>& r) override {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const query::Cell& c = r[i];
+      switch (c.type) {
+        case query::Cell::null: cells[i].push_back(py::none()); break;
+        case query::Cell::integer: cells[i].push_back(py::int_(c.i)); break;
+        case query::Cell::real: cells[i].push_back(py::float_(c.r)); break;
+        case query::Cell::text: cells[i].push_back(py::str(std::string(c.bytes))); break;
+        case query::Cell::blob:
+          if (query::is_mesh_value(c.bytes)) {
+            is_mesh[i] = true;
+            meshes[i].push_back(positions(c.bytes, columns[i]));
+            cells[i].push_back(py::none());
+          } else {
+            cells[i].push_back(py::bytes(std::string(c.bytes)));
+          }
+          break;
+      }
+    }
+  }
+  void end() override {}
+
+ private:
+  mesh::Points positions(std::string_view value, const std::string& column) {
+    const query::MeshHeader h = query::read_mesh_header(value, "column '" + column + "'");
+    const std::string_view payload = query::mesh_payload(value);
+    if (h.encoding == query::MeshEncoding::stored_fit) return codecs_.codec(h.template_id).decode(payload, "column '" + column + "'");
+    mesh::Points p(h.vertex_count, 3);
+    std::memcpy(p.data(), payload.data(), std::min<std::size_t>(payload.size(), 24 * static_cast<std::size_t>(h.vertex_count)));
+    return p;
+  }
+  store::CodecCache& codecs_;
+};
+
+// Several bodies of one column as one (m, n, 3) array.
+py::array_t<double> stack(const std::vector<mesh::Points>& bodies, const std::string& column) {
+  const py::ssize_t n = bodies.empty() ? 0 : bodies.front().rows();
+  std::vector<double> data;
+  data.reserve(bodies.size() * static_cast<std::size_t>(n) * 3);
+  for (const auto& b : bodies) {
+    if (b.rows() != n) throw_usage("column '" + column + "' holds bodies of different vertex counts");
+    data.insert(data.end(), b.data(), b.data() + b.size());
+  }
+  return owned_array(std::move(data), {static_cast<py::ssize_t>(bodies.size()), n, 3});
+}
+
+class Database {
+ public:
+  explicit Database(const std::string& path)
+      : path_(path), session_(path, options()), db_(store::open_database(path, false)), codecs_(db_) {}
+
+  /// Column name -> list of values (a mesh column: an (m, n, 3) array).
+  py::dict query(const std::string& sql) {
+    Rows rows = run(sql);
+    py::dict out;
+    for (std::size_t i = 0; i < rows.columns.size(); ++i) {
+      if (rows.is_mesh[i]) out[py::str(rows.columns[i])] = stack(rows.meshes[i], rows.columns[i]);
+      else out[py::str(rows.columns[i])] = py::cast(rows.cells[i]);
+    }
+    return out;
+  }
+
+  /// (bodies (m, n, 3), records) of the subjects' latest fits, optionally filtered by an SQL
+  /// condition on the bodies view's columns.
+  py::tuple bodies(const std::string& where) {
+    const std::string sql = "SELECT subject, sex, age_years, height_m, weight_kg, bmi, ethnicity, fit_id, mesh FROM bodies" +
+                            (where.empty() ? std::string() : " WHERE " + where) + " ORDER BY subject";
+    Rows rows = run(sql);
+    py::list records;
+    const std::size_t m = rows.cells.empty() ? 0 : rows.cells[0].size();
+    for (std::size_t r = 0; r < m; ++r) {
+      py::dict rec;
+      for (std::size_t c = 0; c + 1 < rows.columns.size(); ++c) rec[py::str(rows.columns[c])] = rows.cells[c][r];
+      records.append(rec);
+    }
+    return py::make_tuple(stack(rows.meshes.back(), "mesh"), records);
+  }
+
+  py::array_t<double> body(const std::string& subject) {
+    Rows rows = run("SELECT mesh FROM bodies WHERE subject = " + sql_text(subject));
+    if (rows.meshes[0].empty()) throw_usage("no subject '" + subject + "' with a fit in " + path_);
+    return points_array(rows.meshes[0].front());
+  }
+
+  /// n people from the model, as the query language's synthesize() makes them (features as
+  /// keyword arguments: people with those features).
+  py::array_t<double> synthesize(const std::string& model, int count, int seed, const py::kwargs& features) {
+    static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+    std::string call = "SELECT mesh FROM synthesize(" + sql_text(model) + ", " + std::to_string(count) + ", " + std::to_string(seed);
+    for (const auto& [k, v] : features) {
+      const std::string name = py::str(k);
+      if (!std::regex_match(name, identifier)) throw_usage("synthesize(): '" + name + "' is not a feature name");
+      const double value = v.cast<double>();
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", value);
+      call += ", " + name + " => " + buf;
+    }
+    Rows rows = run(call + ")");
+    return stack(rows.meshes[0], "mesh");
+  }
+
+  /// A model's arrays: mean (n, 3), components (k, n, 3), variances (k,) in m^2, and its
+  /// feature map when it has one.
+  py::dict model(const std::string& name) {
+    const store::StoredModel m = store::load_model(db_, name);
+    const auto n = static_cast<py::ssize_t>(m.model.vertex_count());
+    const auto k = static_cast<py::ssize_t>(m.model.component_count());
+    py::dict out;
+    out["name"] = m.name;
+    out["template_id"] = m.template_id;
+    out["members"] = m.members;
+    out["mean"] = owned_array(std::vector<double>(m.model.mean.data(), m.model.mean.data() + m.model.mean.size()), {n, 3});
+    // Column-major 3n x k: each component's 3n numbers are contiguous, as (k, n, 3) wants.
+    out["components"] = owned_array(std::vector<double>(m.model.components.data(), m.model.components.data() + m.model.components.size()),
+                                    {k, n, 3});
+    out["variances"] = owned_array(std::vector<double>(m.model.variances.data(), m.model.variances.data() + m.model.variances.size()), {k});
+    if (m.features) {
+      out["features"] = m.features->names;
+      // weights = map @ [features, 1], k x (f + 1), row-major for numpy.
+      const Eigen::MatrixXd& map = m.features->map;
+      std::vector<double> rows_first(static_cast<std::size_t>(map.size()));
+      for (Eigen::Index r = 0; r < map.rows(); ++r)
+        for (Eigen::Index c = 0; c < map.cols(); ++c) rows_first[static_cast<std::size_t>(r * map.cols() + c)] = map(r, c);
+      out["feature_map"] = owned_array(std::move(rows_first), {map.rows(), map.cols()});
+    }
+    return out;
+  }
+
+  /// The template: rest positions (n, 3), triangles (t, 3), UVs (n, 2) when it has them,
+  /// landmarks {name: vertex} and the skeleton's joints and parents.
+  py::dict template_(std::int64_t id) {
+    const store::TemplateRecord& t = codecs_.template_record(id);
+    py::dict out;
+    out["name"] = t.name;
+    out["positions"] = points_array(t.rest_positions);
+    py::array_t<int> tris({static_cast<py::ssize_t>(t.triangles.rows()), static_cast<py::ssize_t>(3)});
+    std::memcpy(tris.mutable_data(), t.triangles.data(), sizeof(int) * static_cast<std::size_t>(t.triangles.size()));
+    out["triangles"] = tris;
+    if (t.uvs.size() > 0) {
+      py::array_t<double> uv({static_cast<py::ssize_t>(t.uvs.rows()), static_cast<py::ssize_t>(2)});
+      for (Eigen::Index r = 0; r < t.uvs.rows(); ++r) uv.mutable_at(r, 0) = t.uvs(r, 0), uv.mutable_at(r, 1) = t.uvs(r, 1);
+      out["uvs"] = uv;
+    }
+    py::dict landmarks;
+    for (const auto& l : t.landmarks) landmarks[py::str(l.name)] = l.vertex;
+    out["landmarks"] = landmarks;
+    if (t.rig) {
+      out["joints"] = t.rig->joints;
+      out["parents"] = t.rig->parent;
+    }
+    return out;
+  }
+
+  /// The measurement set on a body (n, 3) of a template of this database: {name: metres}.
+  py::dict measure(const py::array_t<double, py::array::c_style | py::array::forcecast>& body, std::int64_t template_id) {
+    if (body.ndim() != 2 || body.shape(1) != 3) throw_input("measure(): a body is an (n, 3) array");
+    mesh::Points p(body.shape(0), 3);
+    std::memcpy(p.data(), body.data(), sizeof(double) * static_cast<std::size_t>(p.size()));
+    auto it = measurers_.find(template_id);
+    if (it == measurers_.end()) {
+      const store::TemplateRecord& t = codecs_.template_record(template_id);
+      it = measurers_.emplace(template_id, std::make_unique<anthropometry::Measurer>(anthropometry::makehuman_measurer(t.triangles, t.landmarks))).first;
+    }
+    const std::vector<double> values = it->second->measure_all(p);
+    py::dict out;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      out[py::str(it->second->definitions()[i].name)] = std::isfinite(values[i]) ? py::object(py::float_(values[i])) : py::object(py::none());
+    return out;
+  }
+
+  const std::string& path() const { return path_; }
+
+ private:
+  static query::SessionOptions options() {
+    query::SessionOptions o;
+    o.max_seconds = 0;  // a script's own statements: no time limit
+    return o;
+  }
+  Rows run(const std::string& sql) {
+    Rows rows(codecs_);
+    const query::Source source(sql, "<python>");
+    session_.run(source, 0, sql.size(), rows);
+    return rows;
+  }
+
+  std::string path_;
+  query::Session session_;
+  store::Connection db_;
+  store::CodecCache codecs_;
+  std::map<std::int64_t, std::unique_ptr<anthropometry::Measurer>> measurers_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(bodyspace, m) {
+  m.doc() = "bodyspace: a statistical space of human body shapes (Allen, Curless & Popovic 2003). "
+            "Bodies are numpy arrays, (n, 3) metres in the template's vertex order.";
+  // bodyspace's errors, with their messages (naming the file, subject, model or column).
+  py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
+
+  py::class_<Database>(m, "Database", "A bodyspace database (.bodydb), read-only")
+      .def(py::init<const std::string&>(), py::arg("path"))
+      .def_property_readonly("path", &Database::path)
+      .def("query", &Database::query, py::arg("sql"),
+           "Runs one statement of the query language; returns {column: values}, a mesh column as an (m, n, 3) array")
+      .def("bodies", &Database::bodies, py::arg("where") = "",
+           "The subjects' latest fits as (bodies (m, n, 3), records), ordered by subject; `where` filters on the bodies view's columns")
+      .def("body", &Database::body, py::arg("subject"), "One subject's latest fit, (n, 3)")
+      .def("synthesize", &Database::synthesize, py::arg("model"), py::arg("count"), py::arg("seed") = 1,
+           "count people from the model, (count, n, 3); keyword arguments are features (height_m=1.8): people with them")
+      .def("model", &Database::model, py::arg("name"), "A model's mean, components, variances and feature map as arrays")
+      .def("template", &Database::template_, py::arg("id") = 1, "The template: positions, triangles, uvs, landmarks, joints")
+      .def("measure", &Database::measure, py::arg("body"), py::arg("template_id") = 1,
+           "The measurement set (docs/measurements.md) on an (n, 3) body: {name: metres, None where it cannot be taken}");
+  m.def("open", [](const std::string& path) { return std::make_unique<Database>(path); }, py::arg("path"),
+        "Opens a bodyspace database read-only");
+  m.attr("__version__") = BODYSPACE_PY_VERSION;
+}
