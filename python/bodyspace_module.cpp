@@ -4,8 +4,9 @@
 // measurer), and a bodyspace error becomes bodyspace.Error with the same message.
 //
 // Arrays of bodies are (m, n, 3) float64 and of one body (n, 3), metres, in the template's
-// vertex order. An array made here is handed to numpy without a copy: numpy keeps the buffer
-// alive through a capsule that frees it.
+// vertex order. An array is filled once (bodies of a result are stacked into one as they are
+// decoded) and handed to numpy as it is: numpy keeps the buffer alive through a capsule that
+// frees it.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -38,9 +39,11 @@ py::array_t<double> owned_array(std::vector<double>&& data, std::vector<py::ssiz
   return py::array_t<double>(shape, kept->data(), free_it);
 }
 
-py::array_t<double> points_array(const mesh::Points& p) {
-  std::vector<double> data(p.data(), p.data() + p.size());
-  return owned_array(std::move(data), {p.rows(), 3});
+// One body, its buffer handed over as it is (Points are row-major: x y z a vertex).
+py::array_t<double> points_array(mesh::Points p) {
+  auto* kept = new mesh::Points(std::move(p));
+  py::capsule free_it(kept, [](void* q) { delete static_cast<mesh::Points*>(q); });
+  return py::array_t<double>({kept->rows(), static_cast<Eigen::Index>(3)}, kept->data(), free_it);
 }
 
 // A string as an SQL literal ('it''s').
@@ -147,7 +150,7 @@ class Database {
   py::array_t<double> body(const std::string& subject) {
     Rows rows = run("SELECT mesh FROM bodies WHERE subject = " + sql_text(subject));
     if (rows.meshes[0].empty()) throw_usage("no subject '" + subject + "' with a fit in " + path_);
-    return points_array(rows.meshes[0].front());
+    return points_array(std::move(rows.meshes[0].front()));
   }
 
   /// n people from the model, as the query language's synthesize() makes them (features as
