@@ -256,6 +256,16 @@ if(BODYSPACE_BUILD_TESTS)
                          PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BODYSPACE_CLI=$<TARGET_FILE:bodyspace>;BODYSPACE_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
   endif()
 
+  # Real clients of the files bodyspace writes, Debian's Blender and Open3D: a large install,
+  # so labelled `interop`, run by `./run interop` (which installs them) and by `./run test`.
+  add_test(NAME "interop: Blender imports convert's and export's .glb, mesh, UVs, skin, skeleton and texture, and a turned bone moves the arm"
+           COMMAND bash "${CMAKE_SOURCE_DIR}/tests/interop/blender_test.sh" "$<TARGET_FILE:bodyspace>"
+                   "${BODYSPACE_DEFAULT_MAKEHUMAN_DATA}" "${BODYSPACE_FETCHED_MAKEHUMAN_DATA}")
+  add_test(NAME "interop: Open3D reads a scan's PLY with colours and confidence, and a fit's"
+           COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/tests/interop/open3d_test.py" "$<TARGET_FILE:bodyspace>")
+  set_tests_properties("interop: Blender imports convert's and export's .glb, mesh, UVs, skin, skeleton and texture, and a turned bone moves the arm"
+                       "interop: Open3D reads a scan's PLY with colours and confidence, and a fit's" PROPERTIES LABELS interop)
+
   # The data fetch against a local git mirror the test makes from the data folder (no network).
   add_test(NAME "data: fetch-makehuman installs the manifest's files from a mirror, refuses a changed or missing file by name, installs nothing then"
            COMMAND bash "${CMAKE_SOURCE_DIR}/tests/data/fetch_makehuman_test.sh" "$<TARGET_FILE:bodyspace>"
