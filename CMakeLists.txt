@@ -202,7 +202,7 @@ if(BODYSPACE_BUILD_PYTHON)
   set_target_properties(bodyspace_python PROPERTIES OUTPUT_NAME bodyspace LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
   target_compile_options(bodyspace_python PRIVATE ${BODYSPACE_WARNINGS})
   target_compile_definitions(bodyspace_python PRIVATE BODYSPACE_PY_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(bodyspace_python PRIVATE bodyspace_core)
+  target_link_libraries(bodyspace_python PRIVATE bodyspace_core nlohmann_json::nlohmann_json)
   target_link_options(bodyspace_python PRIVATE "LINKER:--exclude-libs,ALL")
 endif()
 

@@ -11,16 +11,23 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <memory>
+#include <map>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "anthropometry/measurer.h"
 #include "common/errors.h"
+#include "fit/registration.h"
+#include "common/file_util.h"
+#include "mesh/mesh_file.h"
+#include "scan/markers.h"
 #include "query/mesh_value.h"
 #include "query/session.h"
 #include "store/catalogue.h"
@@ -115,6 +122,25 @@ py::array_t<double> stack(const std::vector<mesh::Points>& bodies, const std::st
   return owned_array(std::move(data), {static_cast<py::ssize_t>(bodies.size()), n, 3});
 }
 
+// `, name => value, ...` for a table function's named arguments.
+std::string named_arguments(const py::kwargs& values, const std::string& who) {
+  static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+  std::string out;
+  for (const auto& [k, v] : values) {
+    const std::string name = py::str(k);
+    if (!std::regex_match(name, identifier)) throw_usage(who + ": '" + name + "' is not a feature name");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v.cast<double>());
+    out += ", " + name + " => " + buf;
+  }
+  return out;
+}
+
+py::dict first(const py::list& rows, const std::string& who) {
+  if (rows.empty()) throw_usage(who + " gave no row");
+  return rows[0].cast<py::dict>();
+}
+
 class Database {
  public:
   explicit Database(const std::string& path)
@@ -156,17 +182,8 @@ class Database {
   /// n people from the model, as the query language's synthesize() makes them (features as
   /// keyword arguments: people with those features).
   py::array_t<double> synthesize(const std::string& model, int count, int seed, const py::kwargs& features) {
-    static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
-    std::string call = "SELECT mesh FROM synthesize(" + sql_text(model) + ", " + std::to_string(count) + ", " + std::to_string(seed);
-    for (const auto& [k, v] : features) {
-      const std::string name = py::str(k);
-      if (!std::regex_match(name, identifier)) throw_usage("synthesize(): '" + name + "' is not a feature name");
-      const double value = v.cast<double>();
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.17g", value);
-      call += ", " + name + " => " + buf;
-    }
-    Rows rows = run(call + ")");
+    Rows rows = run("SELECT mesh FROM synthesize(" + sql_text(model) + ", " + std::to_string(count) + ", " + std::to_string(seed) +
+                    named_arguments(features, "synthesize()") + ")");
     return stack(rows.meshes[0], "mesh");
   }
 
@@ -239,6 +256,101 @@ class Database {
     return out;
   }
 
+  /// The template fitted to a scan (Allen et al.'s registration, as `bodyspace fit`): the scan
+  /// as a file or as arrays (vertices (p, 3), triangles (t, 3), optional confidence (p,)), its
+  /// markers as a CSV file or {name: (x, y, z)}. The registration is built on the first fit
+  /// and kept for the next ones.
+  py::dict fit(const py::object& scan, const py::object& triangles, const py::object& markers, const py::object& confidence,
+               std::int64_t template_id) {
+    mesh::Mesh m;
+    if (py::isinstance<py::str>(scan)) {
+      m = mesh::read_mesh(scan.cast<std::string>());
+    } else {
+      const auto v = scan.cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+      if (v.ndim() != 2 || v.shape(1) != 3) throw_input("fit(): the scan's vertices are a (p, 3) array");
+      if (triangles.is_none()) throw_input("fit(): a scan given as an array needs its triangles (t, 3)");
+      const auto t = triangles.cast<py::array_t<int, py::array::c_style | py::array::forcecast>>();
+      if (t.ndim() != 2 || t.shape(1) != 3) throw_input("fit(): the scan's triangles are a (t, 3) array");
+      m.positions.resize(v.shape(0), 3);
+      std::memcpy(m.positions.data(), v.data(), sizeof(double) * static_cast<std::size_t>(m.positions.size()));
+      m.triangles.resize(t.shape(0), 3);
+      std::memcpy(m.triangles.data(), t.data(), sizeof(int) * static_cast<std::size_t>(m.triangles.size()));
+      if (!confidence.is_none()) {
+        const auto c = confidence.cast<py::array_t<float, py::array::c_style | py::array::forcecast>>();
+        if (c.ndim() != 1 || c.shape(0) != v.shape(0)) throw_input("fit(): confidence is one value a scan vertex");
+        m.confidence = Eigen::Map<const Eigen::VectorXf>(c.data(), c.shape(0));
+      }
+      m.validate("the scan array");
+    }
+    std::vector<scan::Marker> ms;
+    if (py::isinstance<py::str>(markers)) {
+      const auto file = markers.cast<std::string>();
+      ms = scan::parse_markers(read_file(file), file);
+    } else if (!markers.is_none()) {
+      for (const auto& [k, v] : markers.cast<py::dict>()) {
+        const auto xyz = v.cast<std::vector<double>>();
+        if (xyz.size() != 3) throw_input("fit(): marker '" + py::str(k).cast<std::string>() + "' is not (x, y, z)");
+        ms.push_back({py::str(k).cast<std::string>(), Eigen::Vector3d(xyz[0], xyz[1], xyz[2])});
+      }
+    }
+    auto it = registrations_.find(template_id);
+    if (it == registrations_.end()) {
+      const store::TemplateRecord& t = codecs_.template_record(template_id);
+      fit::RegistrationTemplate rt{t.rest_positions, t.triangles, t.landmarks, t.poor_region};
+      it = registrations_.emplace(template_id, std::make_unique<fit::Registration>(std::move(rt), fit::FitOptions{})).first;
+    }
+    fit::FitSummary r = it->second->fit(m, ms);
+    py::dict out;
+    out["summary"] = py::module_::import("json").attr("loads")(r.to_json().dump());
+    out["positions"] = points_array(std::move(r.positions));
+    return out;
+  }
+
+  /// The model's table functions, as the query language has them: rows of {column: value},
+  /// meshes as (n, 3) arrays.
+  py::list table(const std::string& call) {
+    const py::dict columns = query("SELECT * FROM " + call);
+    py::list rows;
+    std::vector<std::string> keys;
+    for (const auto& item : columns) keys.push_back(item.first.cast<std::string>());
+    const py::ssize_t m = keys.empty() ? 0 : py::len(columns[py::str(keys.front())]);
+    for (py::ssize_t i = 0; i < m; ++i) {
+      py::dict row;
+      for (const auto& k : keys) row[py::str(k)] = columns[py::str(k)][py::int_(i)];
+      rows.append(row);
+    }
+    return rows;
+  }
+
+  py::list edit(const std::string& model, const std::string& subject, const py::kwargs& changes) {
+    return table("edit(" + sql_text(model) + ", " + sql_text(subject) + named_arguments(changes, "edit()") + ")");
+  }
+  py::dict fit_markers(const std::string& model, const std::string& markers_csv) {
+    return first(table("fit_markers(" + sql_text(model) + ", " + sql_text(markers_csv) + ")"), "fit_markers()");
+  }
+  py::dict fit_scan(const std::string& model, const std::string& scan_path, bool refine) {
+    return first(table("fit_scan(" + sql_text(model) + ", " + sql_text(scan_path) + ", refine => " + (refine ? "1" : "0") + ")"), "fit_scan()");
+  }
+  /// CREATE MODEL name OPTIONS (...) AS SELECT * FROM bodies [WHERE ...]: its summary row.
+  py::dict build_model(const std::string& name, const std::string& where, int components, const std::vector<std::string>& features) {
+    static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+    if (!std::regex_match(name, identifier)) throw_usage("build_model(): '" + name + "' is not a model name");
+    std::string options = "components = " + std::to_string(components);
+    if (!features.empty()) {
+      options += ", features = (";
+      for (std::size_t i = 0; i < features.size(); ++i) {
+        if (!std::regex_match(features[i], identifier)) throw_usage("build_model(): '" + features[i] + "' is not a feature name");
+        options += (i ? ", " : "") + features[i];
+      }
+      options += ")";
+    }
+    const py::dict summary = query("CREATE MODEL " + name + " OPTIONS (" + options + ") AS SELECT * FROM bodies" +
+                                   (where.empty() ? std::string() : " WHERE " + where));
+    py::dict out;
+    for (const auto& [k, v] : summary) out[k] = v.cast<py::list>()[0];
+    return out;
+  }
+
   const std::string& path() const { return path_; }
 
  private:
@@ -259,6 +371,7 @@ class Database {
   store::Connection db_;
   store::CodecCache codecs_;
   std::map<std::int64_t, std::unique_ptr<anthropometry::Measurer>> measurers_;
+  std::map<std::int64_t, std::unique_ptr<fit::Registration>> registrations_;
 };
 
 }  // namespace
@@ -281,6 +394,18 @@ PYBIND11_MODULE(bodyspace, m) {
            "count people from the model, (count, n, 3); keyword arguments are features (height_m=1.8): people with them")
       .def("model", &Database::model, py::arg("name"), "A model's mean, components, variances and feature map as arrays")
       .def("template", &Database::template_, py::arg("id") = 1, "The template: positions, triangles, uvs, landmarks, joints")
+      .def("fit", &Database::fit, py::arg("scan"), py::arg("triangles") = py::none(), py::arg("markers") = py::none(),
+           py::arg("confidence") = py::none(), py::arg("template_id") = 1,
+           "The template fitted to a scan (a file, or vertices with triangles), with markers (a CSV file or {name: (x, y, z)}): "
+           "{positions (n, 3), summary}")
+      .def("edit", &Database::edit, py::arg("model"), py::arg("subject"),
+           "The subject's body moved by feature changes (height_m=0.05): rows {subject, mesh, original, weights}")
+      .def("fit_markers", &Database::fit_markers, py::arg("model"), py::arg("markers_csv"),
+           "The model fitted to markers alone: {mesh, weights, rms_mm, markers}")
+      .def("fit_scan", &Database::fit_scan, py::arg("model"), py::arg("scan"), py::arg("refine") = true,
+           "The model fitted to a scan without markers: {mesh, weights, search_distance_mm, refined}")
+      .def("build_model", &Database::build_model, py::arg("name"), py::arg("where") = "", py::arg("components") = 10,
+           py::arg("features") = std::vector<std::string>{}, "CREATE MODEL over the bodies (optionally a WHERE condition): its summary")
       .def("measure", &Database::measure, py::arg("body"), py::arg("template_id") = 1,
            "The measurement set (docs/measurements.md) on an (n, 3) body: {name: metres, None where it cannot be taken}");
   m.def("open", [](const std::string& path) { return std::make_unique<Database>(path); }, py::arg("path"),

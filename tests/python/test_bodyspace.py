@@ -131,3 +131,63 @@ def test_the_worked_analysis_in_docs_python_md_writes_its_png(db_path, tmp_path)
                    env={**os.environ, "MPLBACKEND": "Agg"})
     png = (tmp_path / "pc1_stature.png").read_bytes()
     assert png.startswith(b"\x89PNG") and len(png) > 5000
+
+
+@pytest.fixture(scope="session")
+def scan(db_path, tmp_path_factory):
+    d = tmp_path_factory.mktemp("scan")
+    cli("makehuman", "-n", "1", "--seed", "79", "--no-table", "-o", str(d / "held"))
+    cli("scan-sim", str(d / "held" / "bodies" / "mh79_0001.ply"), "-o", str(d / "scan"))
+    return d
+
+
+def read_ply_vertices(path):
+    # The truth's vertices, from its binary PLY.
+    raw = open(path, "rb").read()
+    head, body = raw.split(b"end_header\n", 1)
+    n = int(next(l.split()[2] for l in head.split(b"\n") if l.startswith(b"element vertex")))
+    props = [l.split()[-1] for l in head.split(b"\n") if l.startswith(b"property") and b"list" not in l]
+    assert b"ascii" not in head and all(b"float" in l or b"double" in l
+                                        for l in head.split(b"\n") if l.startswith(b"property") and b"list" not in l)
+    dtype = np.float64 if b"double" in head else np.float32
+    return np.frombuffer(body, dtype=dtype, count=n * len(props)).reshape(n, len(props))[:, :3].astype(np.float64)
+
+
+def test_fit_a_scan_from_a_file_and_from_arrays(db, scan):
+    truth = read_ply_vertices(scan / "held" / "bodies" / "mh79_0001.ply")[:13380]
+    r = db.fit(str(scan / "scan" / "scan.ply"), markers=str(scan / "scan" / "markers.csv"))
+    assert r["positions"].shape == (13380, 3) and r["summary"]["markers_used"] > 10
+    error = np.linalg.norm(r["positions"] - truth, axis=1)
+    assert np.median(error) < 0.012  # the registration's accuracy on a virtual scan (docs/registration.md)
+    # The same scan as arrays, its markers as a dict: the same fit.
+    import csv as csvmod
+    markers = {row["name"]: (float(row["x"]), float(row["y"]), float(row["z"])) for row in csvmod.DictReader(open(scan / "scan" / "markers.csv"))}
+    raw = open(scan / "scan" / "scan.ply", "rb").read()
+    head, body = raw.split(b"end_header\n", 1)
+    n = int(next(l.split()[2] for l in head.split(b"\n") if l.startswith(b"element vertex")))
+    f = int(next(l.split()[2] for l in head.split(b"\n") if l.startswith(b"element face")))
+    # x y z nx ny nz quality (float32), red green blue (uint8); faces: uchar count, 3 int32
+    vertex = np.dtype([("p", "<f4", 7), ("c", "u1", 3)])
+    v = np.frombuffer(body, dtype=vertex, count=n)
+    faces = np.frombuffer(body, dtype=np.dtype([("k", "u1"), ("i", "<i4", 3)]), count=f, offset=n * vertex.itemsize)
+    again = db.fit(v["p"][:, :3].astype(np.float64), triangles=faces["i"], markers=markers, confidence=v["p"][:, 6])
+    assert np.abs(again["positions"] - r["positions"]).max() < 1e-6
+    with pytest.raises(bodyspace.Error, match="triangles"):
+        db.fit(v["p"][:, :3].astype(np.float64))
+    with pytest.raises(bodyspace.Error, match="nowhere_marker"):
+        db.fit(str(scan / "scan" / "scan.ply"), markers={**markers, "nowhere_marker": (0, 0, 0)})
+
+
+def test_edit_fit_markers_fit_scan_and_build(db, scan):
+    subject = db.bodies()[1][0]["subject"]
+    edited = db.edit("everyone", subject, height_m=0.05, weight_kg=0)
+    assert len(edited) == 1 and edited[0]["subject"] == subject
+    grown = edited[0]["mesh"][:, 1].ptp() - edited[0]["original"][:, 1].ptp()
+    assert 0.02 < grown < 0.08  # 5 cm taller, as far as 8 bodies' map carries it
+    m = db.fit_markers("everyone", str(scan / "scan" / "markers.csv"))
+    assert m["mesh"].shape == (13380, 3) and m["rms_mm"] < 30
+    s = db.fit_scan("everyone", str(scan / "scan" / "scan.ply"), refine=False)
+    assert s["mesh"].shape == (13380, 3) and s["refined"] == 0
+    summary = db.build_model("tall", where="height_m > 1.7", components=2)
+    assert summary["model"] == "tall" and summary["components"] == 2
+    assert db.model("tall")["components"].shape[0] == 2
