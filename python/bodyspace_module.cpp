@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <optional>
 #include <map>
 #include <memory>
 #include <map>
@@ -26,6 +28,7 @@
 #include "common/errors.h"
 #include "fit/registration.h"
 #include "common/file_util.h"
+#include "mesh/draco_io.h"
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
 #include "query/mesh_value.h"
@@ -177,6 +180,38 @@ class Database {
     Rows rows = run("SELECT mesh FROM bodies WHERE subject = " + sql_text(subject));
     if (rows.meshes[0].empty()) throw_usage("no subject '" + subject + "' with a fit in " + path_);
     return points_array(std::move(rows.meshes[0].front()));
+  }
+
+  /// A subject's latest scan: where it came from, its markers {name: (x, y, z)}, and its
+  /// vertices and triangles (stored in the database, else read from its file when that is
+  /// still there and unchanged; else only the record).
+  py::dict scan(const std::string& subject) {
+    store::Statement st = db_.prepare(
+        "SELECT c.id, c.source_path, c.source_hash, c.markers, c.mesh FROM scans c JOIN subjects s ON s.id = c.subject_id "
+        "WHERE s.external_id = ? ORDER BY c.id DESC LIMIT 1");
+    st.bind(1, subject);
+    if (!st.step()) throw_usage("no scan of subject '" + subject + "' in " + path_);
+    py::dict out;
+    out["scan_id"] = st.int64(0);
+    const std::string source = st.text(1), hash = st.text(2);
+    out["source_path"] = source;
+    py::dict markers;
+    for (const auto& m : nlohmann::json::parse(st.text(3)))
+      markers[py::str(m.at("name").get<std::string>())] = py::make_tuple(m.at("x").get<double>(), m.at("y").get<double>(), m.at("z").get<double>());
+    out["markers"] = markers;
+    std::optional<mesh::Mesh> m;
+    if (!st.is_null(4)) {
+      m = mesh::parse_drc(st.blob(4), "the stored scan of subject '" + subject + "'");
+    } else if (std::filesystem::exists(source) && store::fnv1a64_hex(read_file(source)) == hash) {
+      m = mesh::read_mesh(source);
+    }
+    if (m) {
+      out["vertices"] = points_array(std::move(m->positions));
+      py::array_t<int> tris({static_cast<py::ssize_t>(m->triangles.rows()), static_cast<py::ssize_t>(3)});
+      std::memcpy(tris.mutable_data(), m->triangles.data(), sizeof(int) * static_cast<std::size_t>(m->triangles.size()));
+      out["triangles"] = tris;
+    }
+    return out;
   }
 
   /// n people from the model, as the query language's synthesize() makes them (features as
@@ -390,6 +425,8 @@ PYBIND11_MODULE(bodyspace, m) {
       .def("bodies", &Database::bodies, py::arg("where") = "",
            "The subjects' latest fits as (bodies (m, n, 3), records), ordered by subject; `where` filters on the bodies view's columns")
       .def("body", &Database::body, py::arg("subject"), "One subject's latest fit, (n, 3)")
+      .def("scan", &Database::scan, py::arg("subject"),
+           "A subject's latest scan: source_path, markers {name: (x, y, z)}, and vertices and triangles when the database or the file still has them")
       .def("synthesize", &Database::synthesize, py::arg("model"), py::arg("count"), py::arg("seed") = 1,
            "count people from the model, (count, n, 3); keyword arguments are features (height_m=1.8): people with them")
       .def("model", &Database::model, py::arg("name"), "A model's mean, components, variances and feature map as arrays")

@@ -191,3 +191,17 @@ def test_edit_fit_markers_fit_scan_and_build(db, scan):
     summary = db.build_model("tall", where="height_m > 1.7", components=2)
     assert summary["model"] == "tall" and summary["components"] == 2
     assert db.model("tall")["components"].shape[0] == 2
+
+
+def test_a_subjects_scan(scan, tmp_path):
+    manifest = tmp_path / "scans.csv"
+    manifest.write_text("subject,sex,age_years,height_m,weight_kg,scan,markers\n"
+                        f"s79,M,30,1.759,80,{scan / 'scan' / 'scan.ply'},{scan / 'scan' / 'markers.csv'}\n")
+    cli("import", str(tmp_path / "s.bodydb"), "--create", "--manifest", str(manifest))
+    db = bodyspace.open(str(tmp_path / "s.bodydb"))
+    s = db.scan("s79")
+    assert s["source_path"].endswith("scan.ply") and len(s["markers"]) > 10
+    assert s["vertices"].shape[1] == 3 and s["vertices"].shape[0] > 10000 and s["triangles"].max() < s["vertices"].shape[0]
+    assert db.body("s79").shape == (13380, 3)
+    with pytest.raises(bodyspace.Error, match="no scan of subject 'nobody'"):
+        db.scan("nobody")
