@@ -13,7 +13,7 @@ DataLocation find_makehuman_data(const std::optional<std::filesystem::path>& exp
     candidates.emplace_back(*explicit_path, found_by);
   } else {
     candidates.emplace_back(BODYSPACE_DEFAULT_MAKEHUMAN_DATA, "default");
-    candidates.emplace_back(BODYSPACE_FETCHED_MAKEHUMAN_DATA, "fetched by ./run");
+    candidates.emplace_back(BODYSPACE_FETCHED_MAKEHUMAN_DATA, "./run's fetch");
     candidates.emplace_back("../shared/data/makehuman", "default");
   }
   std::string tried;

@@ -11,7 +11,7 @@ namespace bodyspace::body {
 
 struct DataLocation {
   std::filesystem::path path;  ///< absolute path of the folder holding base.obj
-  std::string found_by;        ///< "--data", "$BODYSPACE_MAKEHUMAN_DATA" or "default"
+  std::string found_by;        ///< "--data", "$BODYSPACE_MAKEHUMAN_DATA", "default" or "./run's fetch"
 };
 
 /// Resolves the MakeHuman data folder: `explicit_path` alone when given (`found_by` says how it
