@@ -16,23 +16,23 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <optional>
 #include <map>
 #include <memory>
-#include <map>
+#include <optional>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "anthropometry/measurer.h"
 #include "common/errors.h"
-#include "fit/registration.h"
 #include "common/file_util.h"
+#include "fit/registration.h"
 #include "mesh/draco_io.h"
 #include "mesh/mesh_file.h"
-#include "scan/markers.h"
 #include "query/mesh_value.h"
+#include "query/parser.h"
 #include "query/session.h"
+#include "scan/markers.h"
 #include "store/catalogue.h"
 #include "store/database.h"
 #include "store/models.h"
@@ -56,11 +56,18 @@ py::array_t<double> points_array(mesh::Points p) {
   return py::array_t<double>({kept->rows(), static_cast<Eigen::Index>(3)}, kept->data(), free_it);
 }
 
-// A string as an SQL literal ('it''s').
-std::string sql_text(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
+// Triangles (or any int rows of 3) as a (t, 3) int32 array.
+py::array_t<int> triangles_array(const mesh::Triangles& t) {
+  py::array_t<int> out({static_cast<py::ssize_t>(t.rows()), static_cast<py::ssize_t>(3)});
+  std::memcpy(out.mutable_data(), t.data(), sizeof(int) * static_cast<std::size_t>(t.size()));
+  return out;
+}
+
+// Names written into a statement bare (a feature in `name => value`, a model in CREATE MODEL).
+const std::string& bare_name(const std::string& name, const std::string& who) {
+  static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
+  if (!std::regex_match(name, identifier)) throw_usage(who + ": '" + name + "' is not a name");
+  return name;
 }
 
 // Collects a statement's rows; mesh values become positions (decoded from stored fits by the
@@ -127,11 +134,9 @@ py::array_t<double> stack(const std::vector<mesh::Points>& bodies, const std::st
 
 // `, name => value, ...` for a table function's named arguments.
 std::string named_arguments(const py::kwargs& values, const std::string& who) {
-  static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
   std::string out;
   for (const auto& [k, v] : values) {
-    const std::string name = py::str(k);
-    if (!std::regex_match(name, identifier)) throw_usage(who + ": '" + name + "' is not a feature name");
+    const std::string name = bare_name(py::str(k), who);
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", v.cast<double>());
     out += ", " + name + " => " + buf;
@@ -177,7 +182,7 @@ class Database {
   }
 
   py::array_t<double> body(const std::string& subject) {
-    Rows rows = run("SELECT mesh FROM bodies WHERE subject = " + sql_text(subject));
+    Rows rows = run("SELECT mesh FROM bodies WHERE subject = " + query::sql_string(subject));
     if (rows.meshes[0].empty()) throw_usage("no subject '" + subject + "' with a fit in " + path_);
     return points_array(std::move(rows.meshes[0].front()));
   }
@@ -207,9 +212,7 @@ class Database {
     }
     if (m) {
       out["vertices"] = points_array(std::move(m->positions));
-      py::array_t<int> tris({static_cast<py::ssize_t>(m->triangles.rows()), static_cast<py::ssize_t>(3)});
-      std::memcpy(tris.mutable_data(), m->triangles.data(), sizeof(int) * static_cast<std::size_t>(m->triangles.size()));
-      out["triangles"] = tris;
+      out["triangles"] = triangles_array(m->triangles);
     }
     return out;
   }
@@ -217,7 +220,7 @@ class Database {
   /// n people from the model, as the query language's synthesize() makes them (features as
   /// keyword arguments: people with those features).
   py::array_t<double> synthesize(const std::string& model, int count, int seed, const py::kwargs& features) {
-    Rows rows = run("SELECT mesh FROM synthesize(" + sql_text(model) + ", " + std::to_string(count) + ", " + std::to_string(seed) +
+    Rows rows = run("SELECT mesh FROM synthesize(" + query::sql_string(model) + ", " + std::to_string(count) + ", " + std::to_string(seed) +
                     named_arguments(features, "synthesize()") + ")");
     return stack(rows.meshes[0], "mesh");
   }
@@ -240,11 +243,8 @@ class Database {
     if (m.features) {
       out["features"] = m.features->names;
       // weights = map @ [features, 1], k x (f + 1), row-major for numpy.
-      const Eigen::MatrixXd& map = m.features->map;
-      std::vector<double> rows_first(static_cast<std::size_t>(map.size()));
-      for (Eigen::Index r = 0; r < map.rows(); ++r)
-        for (Eigen::Index c = 0; c < map.cols(); ++c) rows_first[static_cast<std::size_t>(r * map.cols() + c)] = map(r, c);
-      out["feature_map"] = owned_array(std::move(rows_first), {map.rows(), map.cols()});
+      const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> map = m.features->map;
+      out["feature_map"] = owned_array(std::vector<double>(map.data(), map.data() + map.size()), {map.rows(), map.cols()});
     }
     return out;
   }
@@ -256,9 +256,7 @@ class Database {
     py::dict out;
     out["name"] = t.name;
     out["positions"] = points_array(t.rest_positions);
-    py::array_t<int> tris({static_cast<py::ssize_t>(t.triangles.rows()), static_cast<py::ssize_t>(3)});
-    std::memcpy(tris.mutable_data(), t.triangles.data(), sizeof(int) * static_cast<std::size_t>(t.triangles.size()));
-    out["triangles"] = tris;
+    out["triangles"] = triangles_array(t.triangles);
     if (t.uvs.size() > 0) {
       py::array_t<double> uv({static_cast<py::ssize_t>(t.uvs.rows()), static_cast<py::ssize_t>(2)});
       for (Eigen::Index r = 0; r < t.uvs.rows(); ++r) uv.mutable_at(r, 0) = t.uvs(r, 0), uv.mutable_at(r, 1) = t.uvs(r, 1);
@@ -358,24 +356,22 @@ class Database {
   }
 
   py::list edit(const std::string& model, const std::string& subject, const py::kwargs& changes) {
-    return table("edit(" + sql_text(model) + ", " + sql_text(subject) + named_arguments(changes, "edit()") + ")");
+    return table("edit(" + query::sql_string(model) + ", " + query::sql_string(subject) + named_arguments(changes, "edit()") + ")");
   }
   py::dict fit_markers(const std::string& model, const std::string& markers_csv) {
-    return first(table("fit_markers(" + sql_text(model) + ", " + sql_text(markers_csv) + ")"), "fit_markers()");
+    return first(table("fit_markers(" + query::sql_string(model) + ", " + query::sql_string(markers_csv) + ")"), "fit_markers()");
   }
   py::dict fit_scan(const std::string& model, const std::string& scan_path, bool refine) {
-    return first(table("fit_scan(" + sql_text(model) + ", " + sql_text(scan_path) + ", refine => " + (refine ? "1" : "0") + ")"), "fit_scan()");
+    return first(table("fit_scan(" + query::sql_string(model) + ", " + query::sql_string(scan_path) + ", refine => " + (refine ? "1" : "0") + ")"), "fit_scan()");
   }
   /// CREATE MODEL name OPTIONS (...) AS SELECT * FROM bodies [WHERE ...]: its summary row.
   py::dict build_model(const std::string& name, const std::string& where, int components, const std::vector<std::string>& features) {
-    static const std::regex identifier("[A-Za-z_][A-Za-z0-9_]*");
-    if (!std::regex_match(name, identifier)) throw_usage("build_model(): '" + name + "' is not a model name");
+    bare_name(name, "build_model()");
     std::string options = "components = " + std::to_string(components);
     if (!features.empty()) {
       options += ", features = (";
       for (std::size_t i = 0; i < features.size(); ++i) {
-        if (!std::regex_match(features[i], identifier)) throw_usage("build_model(): '" + features[i] + "' is not a feature name");
-        options += (i ? ", " : "") + features[i];
+        options += (i ? ", " : "") + bare_name(features[i], "build_model()");
       }
       options += ")";
     }

@@ -25,24 +25,24 @@ struct Installed {
   explicit Installed(sqlite3* h) : db(store::Connection::borrow(h)), context(db) {}
 };
 
-bool has_table(sqlite3* h, const char* name) {
-  sqlite3_stmt* st = nullptr;
-  if (sqlite3_prepare_v2(h, "SELECT 1 FROM main.sqlite_schema WHERE name = ?", -1, &st, nullptr) != SQLITE_OK) return false;
-  sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
-  const bool found = sqlite3_step(st) == SQLITE_ROW;
-  sqlite3_finalize(st);
-  return found;
-}
-
 void bodyspace_version(sqlite3_context* ctx, int, sqlite3_value**) { sqlite3_result_text(ctx, BODYSPACE_VERSION, -1, SQLITE_STATIC); }
 
 }  // namespace
+
+std::vector<std::unique_ptr<TableFunction>> register_body_sql(sqlite3* db, BodyContext& context, bool with_bodies) {
+  register_functions(db, context);
+  std::vector<std::unique_ptr<TableFunction>> tables = make_model_tables(context);
+  tables.push_back(make_measurements_table(context));
+  for (auto& t : tables) register_table_function(db, *t);
+  if (with_bodies) create_bodies_table(db, context);
+  return tables;
+}
 
 void install_on_connection(sqlite3* h) {
   auto state = std::make_unique<Installed>(h);
   const std::string file = state->db.path().empty() ? "the database" : state->db.path().string();
   // A bodyspace file of another schema would answer with wrong columns: say what to do.
-  const bool bodyspace_file = has_table(h, "fits") && has_table(h, "subjects");
+  const bool bodyspace_file = state->db.scalar("SELECT count(*) FROM main.sqlite_schema WHERE name IN ('fits', 'subjects')") == 2;
   if (bodyspace_file) {
     const std::int64_t v = state->db.scalar("PRAGMA main.user_version");
     if (v != store::schema_version())
@@ -57,11 +57,7 @@ void install_on_connection(sqlite3* h) {
   if (sqlite3_create_function_v2(h, "bodyspace_version", 0, SQLITE_UTF8 | SQLITE_DETERMINISTIC, kept, &bodyspace_version, nullptr,
                                  nullptr, [](void* p) { delete static_cast<Installed*>(p); }) != SQLITE_OK)
     throw Error(ErrorKind::database, file + ": registering bodyspace's functions: " + sqlite3_errmsg(h));
-  register_functions(h, kept->context);
-  kept->tables = make_model_tables(kept->context);
-  kept->tables.push_back(make_measurements_table(kept->context));
-  for (auto& t : kept->tables) register_table_function(h, *t);
-  if (bodyspace_file) create_bodies_table(h, kept->context);
+  kept->tables = register_body_sql(h, kept->context, bodyspace_file);
 }
 
 bool is_linked_sqlite(int (*libversion_number)()) { return libversion_number == &sqlite3_libversion_number; }

@@ -7,11 +7,22 @@
 // query shell's sandbox: the connection is the user's own, with its writes, its attached
 // files and no time limit (docs/sqlite.md).
 #pragma once
+#include <memory>
 #include <string>
+#include <vector>
 
 struct sqlite3;
 
 namespace bodyspace::query {
+
+class BodyContext;
+class TableFunction;
+
+/// What the query language's SQL has, registered on `db` over `context`: the body functions,
+/// the table functions (returned: they must live as long as the connection uses them) and,
+/// when `with_bodies`, `bodies` with its mesh column. The one list the query session and the
+/// extension both install.
+std::vector<std::unique_ptr<TableFunction>> register_body_sql(sqlite3* db, BodyContext& context, bool with_bodies);
 
 /// Installs bodyspace on `db`. What it needs is freed when the connection closes.
 /// \throw Error(database) naming the file when it is a bodyspace database of another schema

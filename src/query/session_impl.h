@@ -16,6 +16,7 @@
 #include "common/table.h"
 #include "query/bodies_table.h"
 #include "query/body_context.h"
+#include "query/connection_install.h"
 #include "query/functions.h"
 #include "query/measurement_tables.h"
 #include "query/model_tables.h"
@@ -119,14 +120,10 @@ struct Session::Impl {
     sqlite3_limit(h, SQLITE_LIMIT_ATTACHED, 0);
     sqlite3_db_config(h, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
     sqlite3_db_config(h, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
-    register_functions(h, context);
-    tables = make_model_tables(context);
-    tables.push_back(make_measurements_table(context));
-    for (auto& t : tables) register_table_function(h, *t);
-    // `bodies` with a `mesh` column: a virtual table of this connection (temp.bodies), so that
-    // the file stays an ordinary database, and so that fits are decoded ahead on the other
+    // With `bodies` and its `mesh` column: a virtual table of this connection (temp.bodies), so
+    // that the file stays an ordinary database, and so that fits are decoded ahead on the other
     // cores (bodies_table.h).
-    create_bodies_table(h, context);
+    tables = register_body_sql(h, context, true);
     sandbox = std::make_unique<Sandbox>(h, options.max_seconds);
   }
 
