@@ -100,5 +100,14 @@ v=$(sqlite3 -batch "$tmp/plain.db" ".load ${extension%.so}" "SELECT bodyspace_ve
 sqlite3 -batch -csv "$db" "SELECT count(*) FROM bodies WHERE stature_m > 1" | grep -qx 4 && pass "without the extension, bodies is the file's plain view" ||
   fail "without the extension, bodies is the file's plain view"
 
+# 8. A client with its own SQLite (Debian's libsqlite3.a linked in) is refused by name: its
+# connections are not the system library's that bodyspace calls.
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+cc "$here/own_sqlite_host.c" -o "$tmp/own_sqlite_host" /usr/lib/x86_64-linux-gnu/libsqlite3.a -lm -ldl -lpthread
+if "$tmp/own_sqlite_host" "$extension" >"$tmp/host.out" 2>&1; then fail "a host with its own SQLite is refused"; else
+  grep -q "this program has its own SQLite" "$tmp/host.out" && pass "a host with its own SQLite is refused, saying so" ||
+    { fail "a host with its own SQLite is refused, saying so"; cat "$tmp/host.out" >&2; }
+fi
+
 [ "$fails" -eq 0 ] || { echo "$fails check(s) failed" >&2; exit 1; }
 echo "all checks passed"
