@@ -215,7 +215,8 @@ if(BODYSPACE_BUILD_TESTS)
   target_compile_options(bodyspace_tests PRIVATE ${BODYSPACE_WARNINGS})
   target_compile_definitions(bodyspace_tests PRIVATE
     BODYSPACE_CLI_PATH="$<TARGET_FILE:bodyspace>"
-    BODYSPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    BODYSPACE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    BODYSPACE_BINARY_DIR="${CMAKE_BINARY_DIR}")
   target_include_directories(bodyspace_tests PRIVATE "${CMAKE_SOURCE_DIR}/tests")
   # The runner defines Catch's main before including it: never merged with other files in
   # a unity build (the sanitizer build uses one).

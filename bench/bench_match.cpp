@@ -43,6 +43,7 @@
 #include "common/stopwatch.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
+#include "fit/registration_cache.h"
 #include "match/body_pose.h"
 #include "match/body_rig.h"
 #include "match/refine.h"
@@ -234,19 +235,16 @@ int main(int argc, char** argv) {
   const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
   std::vector<std::string> part_names;
   const std::vector<int> part = body_parts(rig, part_names);
-  // The registration from the template with the scan's markers (threads 0: one a core).
-  auto template_fit = [&](const scan::Scan& s, int threads) {
-    fit::FitInput fi;
-    fi.template_positions = &tmpl.mesh.positions;
-    fi.template_triangles = &tri;
-    fi.landmarks = &tmpl.landmarks;
-    fi.scan = &s.mesh;
-    fi.markers = &s.markers;
-    fi.poor_region = region;
+  // The registration from the template with the scan's markers (threads 0: one a core), on a
+  // registration prepared once (as the program's fits are: fit/registration_cache.h).
+  const fit::RegistrationTemplate registration_template{tmpl.mesh.positions, tri, tmpl.landmarks, region};
+  auto registration = [&](int threads, bool use_markers = true) {
     fit::FitOptions fo;
     fo.threads = threads;
-    return fit::fit_template(fi, fo);
+    fo.use_markers = use_markers;
+    return fit::RegistrationCache::process().acquire(registration_template, fo);
   };
+  auto template_fit = [&](const scan::Scan& s, int threads) { return registration(threads)->fit(s.mesh, s.markers); };
 
   // Models per sex: from the generator's rest-pose bodies (truth), or from the registration's
   // fits of scans of posed people, unposed by their estimated poses (fits).
@@ -318,18 +316,14 @@ int main(int argc, char** argv) {
         r.templ = errors(tf.positions, person.truth, area);
       }
       // Markerless: the search, then the registration from it with the model's landmarks as soft markers.
-      match::MatchOptions mo;
-      mo.poor_region = region;
+      // One scan target for the search and the registration after it, as the program has.
       t1 = now();
-      const match::BodyMatch found = match::match_scan(body, tri, s.mesh, {}, mo);
-      match::RefineInput ri;
-      ri.start = &found.positions;
-      ri.triangles = &tri;
-      ri.landmarks = &tmpl.landmarks;
-      ri.poor_region = region;
-      ri.scan = &s.mesh;
-      ri.use_soft_markers = soft_markers;
-      const fit::FitSummary refined = match::refine(ri);
+      const fit::ScanTarget target(s.mesh);
+      fit::RegistrationCache::Lease refining = registration(0, soft_markers);
+      match::MatchOptions mo;
+      mo.region_factor = refining->poor_region_factors();
+      const match::BodyMatch found = match::match_scan(body, tri, s.mesh, target, {}, mo);
+      const fit::FitSummary refined = match::refine(*refining, found.positions, s.mesh, target, {});
       r.markerless_s = seconds_since(t1);
       r.search = errors(found.positions, person.truth, area);
       r.markerless = errors(refined.positions, person.truth, area);
@@ -371,10 +365,10 @@ int main(int argc, char** argv) {
       r.markers_s = seconds_since(t1);
       r.markers_only = errors(mk_only.positions, person.truth, area);
       t1 = now();
-      const match::BodyMatch with = match::match_scan(body, tri, s.mesh, mt, mo);
-      ri.start = &with.positions;
-      ri.markers = s.markers;
-      const fit::FitSummary prior = match::refine(ri);
+      const fit::ScanTarget prior_target(s.mesh);
+      fit::RegistrationCache::Lease prior_registration = registration(0);
+      const match::BodyMatch with = match::match_scan(body, tri, s.mesh, prior_target, mt, mo);
+      const fit::FitSummary prior = match::refine(*prior_registration, with.positions, s.mesh, prior_target, s.markers);
       r.prior_s = seconds_since(t1);
       r.prior = errors(prior.positions, person.truth, area);
       std::printf("  %s %d (%c, yaw %+4.0f, pose %4.1f deg): template %.1f/%.1f mm (%.2f off) %.1fs | markerless search %.1f, refined %.1f/%.1f mm, "

@@ -21,6 +21,7 @@
 #include "match/refine.h"
 #include "match/scan_search.h"
 #include "transfer/joint_regressor.h"
+#include "fit/registration_cache.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "mesh/geometry.h"
@@ -219,25 +220,15 @@ int main(int argc, char** argv) {
       so.set_seed(static_cast<std::uint64_t>(i) + 1);
       const scan::Scan s = scan::scan_body(truth, tmpl, scan::ScanTexture::checkerboard(), so);
       const auto t1 = std::chrono::steady_clock::now();
+      fit::RegistrationCache::Lease registration =
+          fit::RegistrationCache::process().acquire({tmpl.mesh.positions, tmpl.mesh.triangles, tmpl.landmarks, region}, fit::FitOptions{});
+      const fit::ScanTarget target(s.mesh);
       match::MatchOptions mo;
-      mo.poor_region = region;
-      const match::BodyMatch r = match::match_scan(articulated, tmpl.mesh.triangles, s.mesh, {}, mo);
-      match::RefineInput ri;
-      ri.start = &r.positions;
-      ri.triangles = &tmpl.mesh.triangles;
-      ri.landmarks = &tmpl.landmarks;
-      ri.poor_region = region;
-      ri.scan = &s.mesh;
-      const fit::FitSummary refined = match::refine(ri);
+      mo.region_factor = registration->poor_region_factors();
+      const match::BodyMatch r = match::match_scan(articulated, tmpl.mesh.triangles, s.mesh, target, {}, mo);
+      const fit::FitSummary refined = match::refine(*registration, r.positions, s.mesh, target, {});
       seconds += since(t1);
-      fit::FitInput mk;
-      mk.template_positions = &tmpl.mesh.positions;
-      mk.template_triangles = &tmpl.mesh.triangles;
-      mk.landmarks = &tmpl.landmarks;
-      mk.scan = &s.mesh;
-      mk.markers = &s.markers;
-      mk.poor_region = region;
-      const fit::FitSummary marker_fit = fit::fit_template(mk, fit::FitOptions{});
+      const fit::FitSummary marker_fit = registration->fit(s.mesh, s.markers);
       pca_only.push_back(mean_error_mm(r.positions, truth));
       markerless.push_back(mean_error_mm(refined.positions, truth));
       with_markers.push_back(mean_error_mm(marker_fit.positions, truth));

@@ -16,6 +16,7 @@
 #include "body/population.h"
 #include "match/refine.h"
 #include "match/scan_search.h"
+#include "fit/registration_cache.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "model/shape_model.h"
@@ -85,28 +86,17 @@ int main(int argc, char** argv) {
     mesh::Points fitted[2];
     double seconds[2];
     auto t1 = std::chrono::steady_clock::now();
-    fit::FitInput in;
-    in.template_positions = &t.mesh.positions;
-    in.template_triangles = &t.mesh.triangles;
-    in.landmarks = &t.landmarks;
-    in.scan = &s.mesh;
-    in.markers = &s.markers;
-    in.poor_region = poor;
-    fitted[0] = fit::fit_template(in, fit::FitOptions{}).positions;
+    fit::RegistrationCache::Lease registration =
+        fit::RegistrationCache::process().acquire({t.mesh.positions, t.mesh.triangles, t.landmarks, poor}, fit::FitOptions{});
+    fitted[0] = registration->fit(s.mesh, s.markers).positions;
     seconds[0] = since(t1);
     t1 = std::chrono::steady_clock::now();
     {
+      const fit::ScanTarget target(s.mesh);
       match::MatchOptions mo;
-      mo.poor_region = poor;
-      const match::BodyMatch start = match::match_scan(articulated, t.mesh.triangles, s.mesh, {ids, at}, mo);
-      match::RefineInput ri;
-      ri.start = &start.positions;
-      ri.triangles = &t.mesh.triangles;
-      ri.landmarks = &t.landmarks;
-      ri.poor_region = poor;
-      ri.scan = &s.mesh;
-      ri.markers = s.markers;
-      fitted[1] = match::refine(ri).positions;
+      mo.region_factor = registration->poor_region_factors();
+      const match::BodyMatch start = match::match_scan(articulated, t.mesh.triangles, s.mesh, target, {ids, at}, mo);
+      fitted[1] = match::refine(*registration, start.positions, s.mesh, target, s.markers).positions;
     }
     seconds[1] = since(t1);
     std::printf("%-6d %-4c |", c + 1, person.sex);

@@ -81,19 +81,13 @@ void attach_fit(CLI::App& sub, Context& ctx) {
       if (!regions_path.empty()) region = fit::read_region_file(regions_path, t.vertex_count());
       else if (t.vertex_count() == ctx.model().body_template().vertex_count()) region = fit::default_poor_regions(ctx.model());
     }
-    fit::FitInput in;
-    in.template_positions = &positions;
-    in.template_triangles = &triangles;
-    in.landmarks = &landmarks;
-    in.scan = &scan;
-    in.markers = &markers;
-    in.poor_region = region;
     const bool show = !ctx.quiet && isatty(2);
     fit::FitControl control;
     control.on_progress = [&](const std::string& what) {
       if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
     };
-    const fit::FitSummary r = fit::fit_template(in, o, control);
+    fit::Registration registration({positions, triangles, landmarks, region}, o);
+    const fit::FitSummary r = registration.fit(scan, markers, control);
     if (show) std::cerr << "\r\033[K";
     mesh::Mesh fitted;
     fitted.positions = r.positions;

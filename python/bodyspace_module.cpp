@@ -24,9 +24,11 @@
 #include <vector>
 
 #include "anthropometry/measurer.h"
+#include "common/hash.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "fit/registration.h"
+#include "fit/registration_cache.h"
 #include "mesh/draco_io.h"
 #include "mesh/mesh_file.h"
 #include "query/mesh_value.h"
@@ -207,7 +209,7 @@ class Database {
     std::optional<mesh::Mesh> m;
     if (!st.is_null(4)) {
       m = mesh::parse_drc(st.blob(4), "the stored scan of subject '" + subject + "'");
-    } else if (std::filesystem::exists(source) && store::fnv1a64_hex(read_file(source)) == hash) {
+    } else if (std::filesystem::exists(source) && fnv1a64_hex(read_file(source)) == hash) {
       m = mesh::read_mesh(source);
     }
     if (m) {
@@ -326,13 +328,12 @@ class Database {
         ms.push_back({py::str(k).cast<std::string>(), Eigen::Vector3d(xyz[0], xyz[1], xyz[2])});
       }
     }
-    auto it = registrations_.find(template_id);
-    if (it == registrations_.end()) {
-      const store::TemplateRecord& t = codecs_.template_record(template_id);
-      fit::RegistrationTemplate rt{t.rest_positions, t.triangles, t.landmarks, t.poor_region};
-      it = registrations_.emplace(template_id, std::make_unique<fit::Registration>(std::move(rt), fit::FitOptions{})).first;
-    }
-    fit::FitSummary r = it->second->fit(m, ms);
+    // The process's prepared registration of the template (kept between fits, and shared
+    // with the model-based fits: fit/registration_cache.h).
+    const store::TemplateRecord& t = codecs_.template_record(template_id);
+    fit::FitSummary r = fit::RegistrationCache::process()
+                            .acquire({t.rest_positions, t.triangles, t.landmarks, t.poor_region, "the template '" + t.name + "'"}, fit::FitOptions{})
+                            ->fit(m, ms);
     py::dict out;
     out["summary"] = py::module_::import("json").attr("loads")(r.to_json().dump());
     out["positions"] = points_array(std::move(r.positions));
@@ -402,7 +403,6 @@ class Database {
   store::Connection db_;
   store::CodecCache codecs_;
   std::map<std::int64_t, std::unique_ptr<anthropometry::Measurer>> measurers_;
-  std::map<std::int64_t, std::unique_ptr<fit::Registration>> registrations_;
 };
 
 }  // namespace

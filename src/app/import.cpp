@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "anthropometry/stored_measurements.h"
+#include "common/hash.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"

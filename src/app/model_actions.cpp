@@ -11,9 +11,10 @@
 #include "common/file_util.h"
 #include <filesystem>
 
+#include "fit/registration_cache.h"
 #include "match/body_pose.h"
-#include "store/landmark_sets.h"
 #include "match/refine.h"
+#include "store/landmark_sets.h"
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
@@ -139,23 +140,25 @@ struct ModelBody {
   }
 };
 
+const std::vector<body::Landmark>& landmarks_of(const TemplateRecord& t, const MarkerNames& names) {
+  return names.landmarks ? *names.landmarks : t.landmarks;
+}
+std::string landmarks_name(const TemplateRecord& t, const MarkerNames& names) {
+  return names.landmarks ? std::string("the landmark set") : "the template '" + t.name + "'";
+}
+
 /// \throw Error(input) listing the markers the landmarks do not know.
 match::MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<scan::Marker>& markers, const MarkerNames& names) {
   match::MarkerTargets out;
-  const auto& landmarks = names.landmarks ? *names.landmarks : t.landmarks;
-  std::map<std::string, int> vertex;
-  for (const auto& l : landmarks) vertex[l.name] = l.vertex;
-  std::string unknown;
-  for (const auto& mk : markers) {
-    const auto it = vertex.find(mk.name);
-    if (it == vertex.end())
-      unknown += (unknown.empty() ? "" : ", ") + mk.name;
-    else
-      out.vertices.push_back(it->second), out.positions.push_back(mk.position);
-  }
-  if (!unknown.empty())
-    throw_input("markers " + (names.landmarks ? std::string("the landmark set") : "the template '" + t.name + "'") + " does not know: " + unknown);
+  for (const scan::ResolvedMarker& m : scan::resolve_markers(landmarks_of(t, names), markers, landmarks_name(t, names)))
+    out.vertices.push_back(m.vertex), out.positions.push_back(m.position);
   return out;
+}
+
+// The template's registration, prepared once a process (fit/registration_cache.h).
+fit::RegistrationCache::Lease template_registration(const TemplateRecord& t, const MarkerNames& names) {
+  fit::RegistrationTemplate rt{t.rest_positions, t.triangles, landmarks_of(t, names), t.poor_region, landmarks_name(t, names)};
+  return fit::RegistrationCache::process().acquire(rt, fit::FitOptions{});
 }
 
 double marker_rms(const mesh::Points& body, const match::MarkerTargets& mt) {
@@ -173,24 +176,20 @@ ModelFit result_of(const match::ArticulatedBody& body, const StoredModel& m, mat
   return out;
 }
 
-// The refinement's markers: the scan's (named by `names`), or the model body's own landmarks.
-void refine_fit(const ModelBody& mb, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers, const MarkerNames& names,
-                const std::function<bool()>& cancelled, ModelFit& fit) {
-  match::RefineInput ri;
-  ri.start = &fit.match.positions;
-  ri.triangles = &mb.tmpl.triangles;
-  ri.landmarks = names.landmarks ? names.landmarks : &mb.tmpl.landmarks;
-  ri.poor_region = mb.tmpl.poor_region;
-  ri.scan = &scan;
-  ri.markers = markers;
-  ri.cancelled = cancelled;
-  fit.positions = match::refine(ri).positions;
+// The non-rigid fit from the model body, on the template's prepared registration and the
+// scan target the search used (match/refine.h).
+void refine_fit(fit::Registration& registration, const mesh::Mesh& scan, const fit::ScanTarget& target,
+                const std::vector<scan::Marker>& markers, const std::function<bool()>& cancelled, ModelFit& fit) {
+  fit::FitControl control;
+  control.cancelled = cancelled;
+  fit::FitSummary r = match::refine(registration, fit.match.positions, scan, target, markers, control);
+  fit::throw_if_cancelled(r.termination);
+  fit.positions = std::move(r.positions);
   fit.refined = true;
 }
 
-match::MatchOptions match_options(const TemplateRecord& t, double marker_sigma_m, const std::function<bool()>& cancelled) {
+match::MatchOptions match_options(double marker_sigma_m, const std::function<bool()>& cancelled) {
   match::MatchOptions o;
-  o.poor_region = t.poor_region;
   o.marker_sigma_m = marker_sigma_m;
   o.cancelled = cancelled;
   return o;
@@ -202,7 +201,8 @@ ModelFit fit_markers_result(const Connection& db, const StoredModel& m, const st
   const TemplateRecord t = load_template(db, m.template_id);
   const ModelBody mb(t, m);
   const match::MarkerTargets mt = marker_targets(mb.tmpl, markers, names);
-  ModelFit out = result_of(*mb.body, m, match::match_markers(*mb.body, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
+  ModelFit out = result_of(*mb.body, m, match::match_markers(*mb.body, mt, match_options(marker_sigma_m, cancelled)));
+  fit::throw_if_cancelled(out.match.termination);
   out.marker_rms_m = marker_rms(out.positions, mt);
   return out;
 }
@@ -213,15 +213,22 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
     throw_usage("model '" + m.name + "' is of another template (template " + std::to_string(m.template_id) + ", not '" + t.name + "')");
   const ModelBody mb(t, m);
   const match::MarkerTargets mt = markers.empty() ? match::MarkerTargets{} : marker_targets(mb.tmpl, markers, names);
-  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, mt, match_options(mb.tmpl, marker_sigma_m, cancelled)));
+  // One target for the scan, which the search and the registration after it both query; the
+  // template's registration, whose region factors the search weighs its data by too.
+  const fit::ScanTarget target(scan);
+  fit::RegistrationCache::Lease registration = template_registration(t, names);
+  match::MatchOptions o = match_options(marker_sigma_m, cancelled);
+  o.region_factor = registration->poor_region_factors();
+  ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, target, mt, o));
+  fit::throw_if_cancelled(out.match.termination);
   out.marker_rms_m = marker_rms(out.match.positions, mt);
-  if (refine) refine_fit(mb, scan, markers, names, cancelled, out);
+  if (refine) refine_fit(*registration, scan, target, markers, cancelled, out);
   return out;
 }
 
 ModelFit fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
                          const std::function<bool()>& cancelled) {
-  return fit_scan_with_model(load_template(db, m.template_id), m, scan, {}, 0.005, {}, refine, cancelled);
+  return fit_scan_with_model(load_template(db, m.template_id), m, scan, {}, scan::kMarkerSigma_m, {}, refine, cancelled);
 }
 
 ModelFit fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,

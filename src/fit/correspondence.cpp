@@ -3,13 +3,19 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/errors.h"
 #include "common/parallel.h"
 #include "mesh/geometry.h"
 
 namespace bodyspace::fit {
 
+void ScanTarget::require_fittable(const mesh::Mesh& scan) {
+  if (scan.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
+  scan.validate("the scan");
+}
+
 ScanTarget::ScanTarget(const mesh::Mesh& scan)
-    : bvh_(scan.positions, scan.triangles),
+    : bvh_((require_fittable(scan), scan.positions), scan.triangles),
       face_normals_(mesh::face_normals(scan.positions, scan.triangles)),
       confidence_(scan.confidence) {}
 
@@ -18,23 +24,37 @@ ScanTarget::ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology)
       face_normals_(mesh::face_normals(moved.positions, same_topology.triangles())),
       confidence_(moved.confidence) {}
 
-void closest_points(const ScanTarget& scan, const mesh::Points& deformed, int threads, std::vector<spatial::ClosestPoint>& out) {
+void closest_points(const ScanTarget& scan, const mesh::Points& deformed, int threads, std::vector<spatial::ClosestPoint>& out,
+                    double scale) {
   const auto n = static_cast<int>(deformed.rows());
   out.resize(static_cast<size_t>(n));
+  if (scale == 1) {
+    parallel_for(
+        n, threads, [&](std::int64_t i, int) { out[static_cast<size_t>(i)] = scan.bvh().closest_point(deformed.row(i).transpose()); },
+        /*min_items_per_worker=*/1000);
+    return;
+  }
+  const double to_scan = 1 / scale;
   parallel_for(
-      n, threads, [&](std::int64_t i, int) { out[static_cast<size_t>(i)] = scan.bvh().closest_point(deformed.row(i).transpose()); },
+      n, threads,
+      [&](std::int64_t i, int) {
+        spatial::ClosestPoint& cp = out[static_cast<size_t>(i)];
+        cp = scan.bvh().closest_point(to_scan * deformed.row(i).transpose());
+        cp.point *= scale;
+        cp.distance *= scale;
+      },
       /*min_items_per_worker=*/1000);
 }
 
-std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std::vector<spatial::ClosestPoint>& closest,
+std::vector<PointTerm> constraints_from(const ScanTarget& scan, const std::vector<spatial::ClosestPoint>& closest,
                                               const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
                                               const CorrespondenceOptions& o, Eigen::VectorXd* weights) {
   const auto n = static_cast<int>(closest.size());
-  std::vector<PointConstraint> out(static_cast<size_t>(n));
+  std::vector<PointTerm> out(static_cast<size_t>(n));
   const bool has_conf = scan.confidence().size() > 0;
   for (int i = 0; i < n; ++i) {
     const spatial::ClosestPoint& cp = closest[static_cast<size_t>(i)];
-    PointConstraint& c = out[static_cast<size_t>(i)];
+    PointTerm& c = out[static_cast<size_t>(i)];
     c.vertex[0] = i;
     c.weight = 0;
     if (!cp.found()) continue;
@@ -45,8 +65,7 @@ std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std:
     }
     // Beyond reach, or a hole: fill from the template.
     if (cp.distance > o.max_distance || cp.on_boundary) continue;
-    // Compatible: normals no more than 90 degrees apart.
-    if (deformed_normals.row(i).dot(scan.face_normals().row(cp.triangle)) <= 0) continue;
+    if (!compatible_normals(deformed_normals.row(i), scan.face_normals().row(cp.triangle))) continue;
     double w = 1.0;
     if (has_conf) {
       double conf = 0;
@@ -63,11 +82,11 @@ std::vector<PointConstraint> constraints_from(const ScanTarget& scan, const std:
   return out;
 }
 
-std::vector<PointConstraint> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
+std::vector<PointTerm> data_constraints(const ScanTarget& scan, const mesh::Points& deformed,
                                               const mesh::Points& deformed_normals, const Eigen::VectorXd& region_factor,
                                               const CorrespondenceOptions& o, Eigen::VectorXd* weights) {
   std::vector<spatial::ClosestPoint> closest;
-  closest_points(scan, deformed, o.threads, closest);
+  closest_points(scan, deformed, o.threads, closest, o.scale);
   return constraints_from(scan, closest, deformed_normals, region_factor, o, weights);
 }
 

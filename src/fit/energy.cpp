@@ -15,10 +15,10 @@ mesh::Points apply_transforms(const mesh::Points& source, const Transforms& X) {
   return p;
 }
 
-double constraint_energy(const std::vector<PointConstraint>& constraints, const mesh::Points& source, const Transforms& X,
+double constraint_energy(const std::vector<PointTerm>& constraints, const mesh::Points& source, const Transforms& X,
                          Transforms* gradient, double scale) {
   double e = 0;
-  for (const PointConstraint& c : constraints) {
+  for (const PointTerm& c : constraints) {
     if (c.weight == 0) continue;
     Eigen::RowVector3d r = -c.target;
     for (int k = 0; k < c.count; ++k) {

@@ -3,31 +3,25 @@
 //
 // Unknowns X: 4n x 3, rows 4i..4i+3 hold vertex i's transform T_i transposed, so that the
 // deformed vertex is p_i = [v_i 1] X_i (a row). Data and marker terms are both sums of
-// point constraints w * || sum_k b_k [v_jk 1] X_jk - t ||^2 (one vertex at full resolution;
-// a barycentric blend of three where a landmark falls inside a coarse triangle).
+// point terms (fit/point_term.h; isotropic here) w * || sum_k b_k [v_jk 1] X_jk - t ||^2 (one
+// vertex at full resolution; a barycentric blend of three where a landmark falls inside a
+// coarse triangle).
 #pragma once
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "fit/point_term.h"
 #include "mesh/mesh.h"
 
 namespace bodyspace::fit {
 
 using Transforms = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // 4n x 3
 
-struct PointConstraint {
-  int count = 1;                    ///< used entries of vertex/coeff (1..3)
-  int vertex[3] = {0, 0, 0};
-  double coeff[3] = {1, 0, 0};
-  Eigen::RowVector3d target = Eigen::RowVector3d::Zero();
-  double weight = 1;
-};
-
 /// The k-th vertex's share of a constraint's deformed point: the point is
 /// sum_k lever(c, k, source)^T X_k, with lever = coeff_k [v_k 1] (the normal equations' rows).
-inline Eigen::Vector4d lever(const PointConstraint& c, int k, const mesh::Points& source) {
+inline Eigen::Vector4d lever(const PointTerm& c, int k, const mesh::Points& source) {
   return c.coeff[k] * Eigen::Vector4d(source(c.vertex[k], 0), source(c.vertex[k], 1), source(c.vertex[k], 2), 1.0);
 }
 
@@ -38,7 +32,7 @@ Transforms identity_transforms(int n);
 mesh::Points apply_transforms(const mesh::Points& source, const Transforms& X);
 
 /// sum_c w_c ||residual_c||^2 and, when `gradient` is given, adds its gradient (4n x 3).
-double constraint_energy(const std::vector<PointConstraint>& constraints, const mesh::Points& source, const Transforms& X,
+double constraint_energy(const std::vector<PointTerm>& constraints, const mesh::Points& source, const Transforms& X,
                          Transforms* gradient, double scale = 1.0);
 
 /// Es = sum over edges ||X_i - X_j||_F^2 and, when `gradient` is given, adds scale * its gradient.

@@ -77,7 +77,7 @@ void QuadraticSolver::reset(const mesh::Points& source) {
   impl_->factored = false;
 }
 
-Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers,
+Transforms QuadraticSolver::solve(const std::vector<PointTerm>& data, const std::vector<PointTerm>& markers,
                                   double alpha, double beta, double gamma, SolveTimes* times, bool targets_only) {
   Impl& s = *impl_;
   const auto n = static_cast<int>(s.source.rows());
@@ -86,9 +86,9 @@ Transforms QuadraticSolver::solve(const std::vector<PointConstraint>& data, cons
                         s.factored_terms[2] != gamma;
   if (refactor) std::fill(s.A.valuePtr(), s.A.valuePtr() + s.A.nonZeros(), 0.0);
   Transforms B = Transforms::Zero(4 * n, 3);
-  auto add_constraints = [&](const std::vector<PointConstraint>& cs, double scale) {
+  auto add_constraints = [&](const std::vector<PointTerm>& cs, double scale) {
     if (scale == 0) return;
-    for (const PointConstraint& c : cs) {
+    for (const PointTerm& c : cs) {
       const double w = scale * c.weight;
       if (w == 0) continue;
       Eigen::Vector4d a[3];

@@ -43,7 +43,7 @@ class QuadraticSolver {
   /// the call is one pair of triangular solves (A is refactorised anyway if the term weights
   /// differ).
   /// \throw Error(internal) when the system is not positive definite (no markers and no data).
-  Transforms solve(const std::vector<PointConstraint>& data, const std::vector<PointConstraint>& markers, double alpha,
+  Transforms solve(const std::vector<PointTerm>& data, const std::vector<PointTerm>& markers, double alpha,
                    double beta, double gamma, SolveTimes* times = nullptr, bool targets_only = false);
 
  private:

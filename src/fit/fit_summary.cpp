@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "common/errors.h"
+
 namespace bodyspace::fit {
 
 std::string_view to_string(Termination t) {
@@ -65,6 +67,10 @@ nlohmann::ordered_json FitSummary::to_json() const {
     j["stages"].push_back(std::move(st));
   }
   return j;
+}
+
+void throw_if_cancelled(Termination t) {
+  if (t == Termination::cancelled) throw_usage("the fit was cancelled");
 }
 
 }  // namespace bodyspace::fit

@@ -28,6 +28,12 @@ enum class Termination {
 /// "solved", "converged", ... as printed and stored.
 std::string_view to_string(Termination t);
 
+/// The one cancellation rule: every fit (the registration, the articulated body's) reports a
+/// cancel as Termination::cancelled with the body it had reached; a caller that needs a whole
+/// fit (a model-based fit, a table function) turns it into Error(usage) "the fit was cancelled"
+/// with this. \throw Error(usage) when t is cancelled.
+void throw_if_cancelled(Termination t);
+
 struct StageSummary {
   Stage stage;
   Termination termination = Termination::iteration_limit;

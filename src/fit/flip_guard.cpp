@@ -40,7 +40,7 @@ int mask_around(const mesh::Triangles& mesh_triangles, const mesh::Adjacency& ad
 }
 
 void solve_subset(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges,
-                  const std::vector<PointConstraint>& data, double alpha, const std::vector<PointConstraint>& markers,
+                  const std::vector<PointTerm>& data, double alpha, const std::vector<PointTerm>& markers,
                   double beta, double gamma, const std::vector<char>& masked, Transforms& X) {
   const auto n = static_cast<int>(source.rows());
   std::vector<int> index(static_cast<size_t>(n), -1);
@@ -72,9 +72,9 @@ void solve_subset(const mesh::Points& source, const std::vector<std::pair<int, i
       B.block<4, 3>(4 * b, 0) += beta * X.block<4, 3>(4 * i, 0);
     }
   }
-  auto add_constraints = [&](const std::vector<PointConstraint>& constraints, double scale) {
+  auto add_constraints = [&](const std::vector<PointTerm>& constraints, double scale) {
     if (scale == 0) return;
-    for (const PointConstraint& c : constraints) {
+    for (const PointTerm& c : constraints) {
       if (c.weight == 0) continue;
       Eigen::RowVector3d target = c.target;
       bool touches = false;

@@ -30,7 +30,7 @@ void grow_mask(const mesh::Adjacency& adjacency, int rings, std::vector<char>& m
 /// alone, every other transform held as it is in X: one small sparse solve, the exact
 /// minimiser of the energy over those unknowns (a block of block coordinate descent).
 void solve_subset(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges,
-                  const std::vector<PointConstraint>& data, double alpha, const std::vector<PointConstraint>& markers,
+                  const std::vector<PointTerm>& data, double alpha, const std::vector<PointTerm>& markers,
                   double beta, double gamma, const std::vector<char>& subset, Transforms& X);
 
 }  // namespace bodyspace::fit

@@ -9,8 +9,8 @@
 namespace bodyspace::fit {
 
 LbfgsbResult minimise_lbfgsb(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges,
-                             const std::function<std::vector<PointConstraint>(const Transforms&)>& data,
-                             const std::vector<PointConstraint>& markers, double alpha, double beta, double gamma,
+                             const std::function<std::vector<PointTerm>(const Transforms&)>& data,
+                             const std::vector<PointTerm>& markers, double alpha, double beta, double gamma,
                              const Transforms& X0, int max_iterations, double tolerance) {
   const Eigen::Index rows = X0.rows();
   LbfgsbResult out;

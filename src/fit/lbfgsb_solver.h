@@ -19,8 +19,8 @@ struct LbfgsbResult {
 /// Minimises alpha*data(X) + beta*smooth(X) + gamma*markers(X) from X0, where `data`
 /// rebuilds the data constraints for a given X (the correspondences) each evaluation.
 LbfgsbResult minimise_lbfgsb(const mesh::Points& source, const std::vector<std::pair<int, int>>& edges,
-                             const std::function<std::vector<PointConstraint>(const Transforms&)>& data,
-                             const std::vector<PointConstraint>& markers, double alpha, double beta, double gamma,
+                             const std::function<std::vector<PointTerm>(const Transforms&)>& data,
+                             const std::vector<PointTerm>& markers, double alpha, double beta, double gamma,
                              const Transforms& X0, int max_iterations, double tolerance);
 
 }  // namespace bodyspace::fit

@@ -132,4 +132,8 @@ Eigen::VectorXd region_factors(const mesh::Points& positions, const mesh::Triang
   return f;
 }
 
+Eigen::VectorXd poor_region_weights(const Eigen::VectorXd& factors, double floor) {
+  return (floor + (1 - floor) * factors.array()).matrix();
+}
+
 }  // namespace bodyspace::fit

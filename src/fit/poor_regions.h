@@ -27,4 +27,18 @@ std::vector<int> read_region_file(const std::filesystem::path& path, int vertex_
 Eigen::VectorXd region_factors(const mesh::Points& positions, const mesh::Triangles& triangles,
                                const std::vector<int>& region, double taper);
 
+/// The one poor-region weighting of every fit: a vertex's data weight is its region factor
+/// (above) lifted to `floor`, floor + (1 - floor) * factor. The floor says how much a poor
+/// region's data still counts, and depends only on what else holds the region's shape:
+/// - kPoorRegionFloorWithMarkers: the scan's markers and the template hold it (the
+///   registration, Allen et al. 2003, 3.4): the template's detail is carried into place;
+/// - kPoorRegionFloorSearch: the articulated body's search, whose shape space holds it, but a
+///   hand's turn is told by its fingers' data;
+/// - kPoorRegionFloorMarkerless: the refinement of a markerless fit, where the model's guess
+///   is all that holds the region and the scan is the only witness of where a hand is
+///   (measured on bench_match when faded: the hands stayed 3-4 mm off the scan, and 3 of 32
+///   fits failed on them).
+constexpr double kPoorRegionFloorWithMarkers = 0, kPoorRegionFloorSearch = 0.3, kPoorRegionFloorMarkerless = 1;
+Eigen::VectorXd poor_region_weights(const Eigen::VectorXd& factors, double floor);
+
 }  // namespace bodyspace::fit

@@ -81,14 +81,12 @@ struct Registration::Impl {
   FitOptions options;
   double scale = 1000;           // working units per metre
   mesh::Points template_source;  // working units
-  std::map<std::string, int> landmark_vertex;
   bool any_low = false;
   LevelTopology high, low;
   mesh::DecimationResult coarse;  // the low resolution: the template decimated once
   double preparation_s = 0;
 
-  FitSummary run(const mesh::Points& start, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
-                 const FitControl& control);
+  FitSummary run(const FitRequest& request, const FitControl& control);
 };
 
 Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -102,7 +100,6 @@ Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options)
   if (tmpl_height > 3.0)
     throw_input("the template is " + std::to_string(tmpl_height) + " units tall: it looks like millimetres");
   s.tmpl = std::move(tmpl);
-  for (const auto& l : s.tmpl.landmarks) s.landmark_vertex[l.name] = l.vertex;
   s.template_source = s.tmpl.positions * s.scale;
   const auto n = static_cast<int>(s.template_source.rows());
 
@@ -135,36 +132,39 @@ Registration& Registration::operator=(Registration&&) noexcept = default;
 const FitOptions& Registration::options() const { return impl_->options; }
 const RegistrationTemplate& Registration::registration_template() const { return impl_->tmpl; }
 double Registration::preparation_seconds() const { return impl_->preparation_s; }
+const Eigen::VectorXd& Registration::poor_region_factors() const { return impl_->high.region; }
 
 FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
                              const FitControl& control) {
-  return impl_->run(impl_->tmpl.positions, scan, markers, control);
+  FitRequest request;
+  request.scan = &scan;
+  request.markers = &markers;
+  return impl_->run(request, control);
 }
 
-FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& scan_m,
-                                   const std::vector<scan::Marker>& markers, const FitControl& control) {
+FitSummary Registration::fit(const FitRequest& request, const FitControl& control) { return impl_->run(request, control); }
+
+FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& control) {
   const auto t_all = now();
+  if (!rq.scan) throw_internal("Registration::fit: no scan");
+  const mesh::Mesh& scan_m = *rq.scan;
+  static const std::vector<scan::Marker> no_markers;
+  const std::vector<scan::Marker>& markers = rq.markers ? *rq.markers : no_markers;
+  const mesh::Points& start = rq.start ? *rq.start : tmpl.positions;
+  if (start.rows() != tmpl.positions.rows())
+    throw_usage("the start body has " + std::to_string(start.rows()) + " vertices, the template " +
+                std::to_string(tmpl.positions.rows()));
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   const FitOptions& o = options;
-  if (scan_m.triangle_count() == 0)
-    throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
-  scan_m.validate("the scan");
+  ScanTarget::require_fittable(scan_m);
   const double scan_height = mesh::bounding_box(scan_m.positions).extent()(1);
   if (scan_height > 3.0)
     throw_input("the scan is " + std::to_string(scan_height) +
                 " units tall: it looks like millimetres, but bodyspace works in metres");
 
-  // Markers by landmark name; unknown names are an error that lists them all.
   std::vector<std::pair<int, Eigen::RowVector3d>> marker_pairs;  // template vertex, marker position (working units)
-  std::string unknown;
-  for (const auto& m : markers) {
-    const auto it = landmark_vertex.find(m.name);
-    if (it == landmark_vertex.end())
-      unknown += (unknown.empty() ? "" : ", ") + m.name;
-    else
-      marker_pairs.emplace_back(it->second, scale * m.position.transpose());
-  }
-  if (!unknown.empty()) throw_input("markers without a landmark of that name: " + unknown);
+  for (const scan::ResolvedMarker& m : scan::resolve_markers(tmpl.landmarks, markers, tmpl.name))
+    marker_pairs.emplace_back(m.vertex, scale * m.position.transpose());
   const bool use_markers = o.use_markers && !marker_pairs.empty();
   if (o.use_markers && marker_pairs.size() < 3)
     throw_input("at least 3 markers are needed for the initial alignment, got " + std::to_string(marker_pairs.size()) +
@@ -173,12 +173,13 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
   FitSummary result;
   result.solver = o.solver;
   const auto n = static_cast<int>(template_source.rows());
+  // The scan stays in metres (its target may be the caller's, shared with other fits of it);
+  // the levels query it at their working scale.
   const auto t_scan = now();
-  mesh::Mesh scan_mm;
-  scan_mm.positions = scan_m.positions * scale;
-  scan_mm.triangles = scan_m.triangles;
-  scan_mm.confidence = scan_m.confidence;
-  const ScanTarget scan_high(scan_mm);
+  std::optional<ScanTarget> own_target;
+  const ScanTarget& scan_high = rq.target ? *rq.target : own_target.emplace(scan_m);
+  if (scan_high.triangles().rows() != scan_m.triangles.rows())
+    throw_internal("Registration::fit: the scan target is of another scan");
   result.scan_preparation_s += seconds_since(t_scan);
 
   // The source the transforms act on: the start warped through the markers, or as it is
@@ -238,12 +239,14 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
   if (any_low) {
     const auto t_low_scan = now();
     const mesh::Mesh scan_low_mesh =
-        smoothed(scan_mm, rim_vertices(scan_high, scan_mm.vertex_count()), o.schedule.scan_smoothing_iterations);
+        smoothed(scan_m, rim_vertices(scan_high, scan_m.vertex_count()), o.schedule.scan_smoothing_iterations);
     const ScanTarget scan_low(scan_low_mesh, scan_high);
     result.scan_preparation_s += seconds_since(t_low_scan);
     LevelState level;
     level.topology = &low;
     level.scan = &scan_low;
+    level.scan_scale = scale;
+    level.region = poor_region_weights(low.region, rq.poor_region_floor);
     const auto nc = static_cast<Eigen::Index>(coarse.coarse_to_fine.size());
     level.source.resize(nc, 3);
     for (Eigen::Index c = 0; c < nc; ++c)
@@ -251,7 +254,7 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
     if (use_markers)
       for (const auto& [v, m] : marker_pairs) {
         const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(v)];
-        PointConstraint c;
+        PointTerm c;
         c.count = 3;
         for (int k = 0; k < 3; ++k) {
           c.vertex[k] = coarse.triangles(sp.triangle, k);
@@ -285,10 +288,12 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
   LevelState level;
   level.topology = &high;
   level.scan = &scan_high;
+  level.scan_scale = scale;
+  level.region = poor_region_weights(high.region, rq.poor_region_floor);
   level.source = source;
   if (use_markers)
     for (const auto& [v, m] : marker_pairs) {
-      PointConstraint c;
+      PointTerm c;
       c.vertex[0] = v;
       c.target = m;
       level.markers.push_back(c);
@@ -304,20 +309,14 @@ FitSummary Registration::Impl::run(const mesh::Points& start, const mesh::Mesh& 
     co.max_distance = o.max_distance_m * scale;
     co.full_confidence = o.full_confidence;
     co.threads = o.threads;
+    co.scale = scale;
     const mesh::Points p = apply_transforms(source, X_fine);
-    data_constraints(scan_high, p, mesh::vertex_normals(p, high.triangles), high.region, co, &weights);
+    data_constraints(scan_high, p, mesh::vertex_normals(p, high.triangles), level.region, co, &weights);
   }
   result.positions = apply_transforms(source, X_fine) / scale;
   result.data_weights = weights;
   result.seconds = seconds_since(t_all);
   return result;
-}
-
-FitSummary fit_template(const FitInput& in, const FitOptions& options, const FitControl& control) {
-  if (!in.template_positions || !in.template_triangles || !in.landmarks || !in.scan || !in.markers)
-    throw_internal("fit_template: missing input");
-  Registration registration({*in.template_positions, *in.template_triangles, *in.landmarks, in.poor_region}, options);
-  return registration.fit(*in.scan, *in.markers, control);
 }
 
 }  // namespace bodyspace::fit

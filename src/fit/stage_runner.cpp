@@ -12,6 +12,7 @@ namespace bodyspace::fit {
 void LevelState::begin() {
   source_normals = mesh::face_normals(source, topology->triangles);
   masked.assign(static_cast<size_t>(source.rows()), 0);
+  if (region.size() == 0) region = topology->region;
   if (topology->solver) topology->solver->reset(source);
 }
 
@@ -29,7 +30,7 @@ StageRunner::StageRunner(LevelState& level, const Stage& stage, const FitOptions
   closest_.closest_only = true;
 }
 
-void StageRunner::apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* weights) const {
+void StageRunner::apply_mask(std::vector<PointTerm>& cs, Eigen::VectorXd* weights) const {
   for (size_t i = 0; i < cs.size(); ++i)
     if (level_.masked[i]) {
       cs[i].weight = 0;
@@ -39,23 +40,23 @@ void StageRunner::apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* 
 
 const std::vector<spatial::ClosestPoint>& StageRunner::closest_at(const mesh::Points& positions) {
   if (closest_positions_.rows() != positions.rows() || closest_positions_ != positions) {
-    closest_points(*level_.scan, positions, options_.threads, closest_points_);
+    closest_points(*level_.scan, positions, options_.threads, closest_points_, level_.scan_scale);
     closest_positions_ = positions;
   }
   return closest_points_;
 }
 
-std::vector<PointConstraint> StageRunner::correspond(const Transforms& X, Eigen::VectorXd* weights) {
+std::vector<PointTerm> StageRunner::correspond(const Transforms& X, Eigen::VectorXd* weights) {
   const auto t0 = now();
   const mesh::Points p = apply_transforms(level_.source, X);
   const mesh::Points n = mesh::vertex_normals(p, topo_.triangles);
-  auto cs = constraints_from(*level_.scan, closest_at(p), n, topo_.region, correspondence_, weights);
+  auto cs = constraints_from(*level_.scan, closest_at(p), n, level_.region, correspondence_, weights);
   apply_mask(cs, weights);  // masked vertices have no data term
   report_.closest_points_s += seconds_since(t0);
   return cs;
 }
 
-std::vector<PointConstraint> StageRunner::frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen) {
+std::vector<PointTerm> StageRunner::frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen) {
   const auto t0 = now();
   auto cs = constraints_from(*level_.scan, closest_at(positions), positions, Eigen::VectorXd(), closest_, nullptr);
   for (size_t i = 0; i < cs.size(); ++i) cs[i].weight *= frozen(static_cast<Eigen::Index>(i));
@@ -63,7 +64,7 @@ std::vector<PointConstraint> StageRunner::frozen_data_at(const mesh::Points& pos
   return cs;
 }
 
-EnergyTerms StageRunner::terms_of(const Transforms& X, const std::vector<PointConstraint>& data) const {
+EnergyTerms StageRunner::terms_of(const Transforms& X, const std::vector<PointTerm>& data) const {
   EnergyTerms t;
   t.data = constraint_energy(data, level_.source, X, nullptr);
   t.smooth = smoothness_energy(topo_.edges, X, nullptr);
@@ -71,13 +72,13 @@ EnergyTerms StageRunner::terms_of(const Transforms& X, const std::vector<PointCo
   return t;
 }
 
-double StageRunner::energy_of(const Transforms& X, const std::vector<PointConstraint>& data) const {
+double StageRunner::energy_of(const Transforms& X, const std::vector<PointTerm>& data) const {
   return terms_of(X, data).total(stage_.alpha, stage_.beta, stage_.gamma);
 }
 
 StageSummary StageRunner::run(Transforms& X, Eigen::VectorXd& weights) {
   const auto t_stage = now();
-  std::vector<PointConstraint> data = correspond(X, &weights);
+  std::vector<PointTerm> data = correspond(X, &weights);
   if (options_.solver == SolverKind::fast)
     run_fast(X, data, weights);
   else
@@ -97,13 +98,13 @@ StageSummary StageRunner::run(Transforms& X, Eigen::VectorXd& weights) {
 // compatibility and confidence at the new closest points), which can move E either way as
 // vertices enter and leave the data term; keep the best state and stop after a renewal that
 // does not improve on it.
-void StageRunner::run_fast(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights) {
+void StageRunner::run_fast(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights) {
   QuadraticSolver& solver = *topo_.solver;
   const double min_step = options_.min_step_m * options_.units_per_metre;
   report_.termination = Termination::iteration_limit;
   double best_energy = energy_of(X, data);
   Transforms best_X = X;
-  std::vector<PointConstraint> best_data = data;
+  std::vector<PointTerm> best_data = data;
   Eigen::VectorXd best_w = weights;
   bool limit = false;
   mesh::Points positions = apply_transforms(level_.source, X);  // of X, kept in step with it
@@ -133,7 +134,7 @@ void StageRunner::run_fast(Transforms& X, std::vector<PointConstraint>& data, Ei
         break;
       }
       mesh::Points next_positions = apply_transforms(level_.source, next);
-      std::vector<PointConstraint> next_data = frozen_data_at(next_positions, frozen);
+      std::vector<PointTerm> next_data = frozen_data_at(next_positions, frozen);
       const double e = energy_of(next, next_data);
       // Falling by a fraction of E is not enough: with the data term near zero (vertices on
       // a noisy scan) E keeps falling by percents while nothing moves by a micrometre.
@@ -176,7 +177,7 @@ void StageRunner::run_fast(Transforms& X, std::vector<PointConstraint>& data, Ei
 // Closest points are re-found at every evaluation, as the paper did; the weights they earn
 // (rims, compatibility, confidence) are frozen for one L-BFGS-B run and renewed between
 // runs, since weights that jump from 0 to 1 inside a line search break it.
-void StageRunner::run_lbfgsb(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights) {
+void StageRunner::run_lbfgsb(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights) {
   report_.termination = Termination::converged;
   for (int outer = 0; outer < 4; ++outer) {
     if (cancel_requested()) {
@@ -205,7 +206,7 @@ void StageRunner::run_lbfgsb(Transforms& X, std::vector<PointConstraint>& data, 
 // The flip guard at the stage's end (flip_guard.h): the vertices of flipped triangles, with
 // rings of neighbours, lose their data term, and the masked region with a margin is solved
 // again, a few rounds.
-void StageRunner::run_flip_guard(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights) {
+void StageRunner::run_flip_guard(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights) {
   constexpr int kGuardMargin = 3;
   auto flipped_at = [&](const Transforms& T) {
     return flipped_triangles(apply_transforms(level_.source, T), topo_.triangles, level_.source_normals);

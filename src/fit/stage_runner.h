@@ -33,14 +33,18 @@ struct LevelState {
   const LevelTopology* topology = nullptr;
   mesh::Points source;
   mesh::Points source_normals;  ///< face normals of the source: what "flipped" is measured against
-  std::vector<PointConstraint> markers;
+  std::vector<PointTerm> markers;
   const ScanTarget* scan = nullptr;
+  double scan_scale = 1;  ///< working units per the scan target's unit
+  /// Each vertex's data weight from the poor regions (poor_region_weights of the topology's
+  /// factors, at this fit's floor).
+  Eigen::VectorXd region;
   /// Vertices whose data term is switched off for the rest of this level because a triangle
   /// of theirs came out flipped: they are filled from the template.
   std::vector<char> masked;
 
   /// \pre topology and source are set: computes the source normals, clears the mask, and
-  ///      hands the source to the fast solver.
+  ///      hands the source to the fast solver; an empty `region` becomes the topology's.
   void begin();
 };
 
@@ -54,18 +58,18 @@ class StageRunner {
   StageSummary run(Transforms& X, Eigen::VectorXd& weights);
 
  private:
-  std::vector<PointConstraint> correspond(const Transforms& X, Eigen::VectorXd* weights);
-  std::vector<PointConstraint> frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen);
+  std::vector<PointTerm> correspond(const Transforms& X, Eigen::VectorXd* weights);
+  std::vector<PointTerm> frozen_data_at(const mesh::Points& positions, const Eigen::VectorXd& frozen);
   /// The closest points at `positions`, found once: a frozen-weight step and the weight
   /// renewal that follows it ask for the same positions.
   const std::vector<spatial::ClosestPoint>& closest_at(const mesh::Points& positions);
-  EnergyTerms terms_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
-  double energy_of(const Transforms& X, const std::vector<PointConstraint>& data) const;
-  void apply_mask(std::vector<PointConstraint>& cs, Eigen::VectorXd* weights) const;
+  EnergyTerms terms_of(const Transforms& X, const std::vector<PointTerm>& data) const;
+  double energy_of(const Transforms& X, const std::vector<PointTerm>& data) const;
+  void apply_mask(std::vector<PointTerm>& cs, Eigen::VectorXd* weights) const;
   bool cancel_requested() const { return cancelled_ && cancelled_(); }
-  void run_fast(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
-  void run_lbfgsb(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
-  void run_flip_guard(Transforms& X, std::vector<PointConstraint>& data, Eigen::VectorXd& weights);
+  void run_fast(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights);
+  void run_lbfgsb(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights);
+  void run_flip_guard(Transforms& X, std::vector<PointTerm>& data, Eigen::VectorXd& weights);
 
   LevelState& level_;
   const LevelTopology& topo_;

@@ -8,25 +8,6 @@
 
 namespace bodyspace::match {
 
-PointTerm marker_term(int vertex, const Eigen::Vector3d& position, double sigma_m) {
-  PointTerm t;
-  t.vertex[0] = vertex;
-  t.target = position;
-  t.metric = Eigen::Matrix3d::Identity() / sigma_m;
-  return t;
-}
-
-PointTerm surface_term(const int* vertices, const double* weights, int count, const Eigen::Vector3d& target,
-                       const Eigen::Vector3d& normal, double sigma_m, double tangential) {
-  PointTerm t;
-  t.count = count;
-  for (int i = 0; i < count; ++i) t.vertex[i] = vertices[i], t.weight[i] = weights[i];
-  t.target = target;
-  const Eigen::Matrix3d nn = normal * normal.transpose();
-  t.metric = (nn + tangential * (Eigen::Matrix3d::Identity() - nn)) / sigma_m;
-  return t;
-}
-
 namespace {
 // The shared work of one evaluation point: the joints' motions, computed once before Ceres
 // evaluates the terms (in any order, from any thread) that read them.
@@ -47,7 +28,8 @@ class SharedState : public ceres::EvaluationCallback {
 
 class PointCost : public ceres::CostFunction {
  public:
-  PointCost(const ArticulatedBody& body, const SharedState& shared, const PointTerm& term) : body_(body), shared_(shared), term_(term) {
+  PointCost(const ArticulatedBody& body, const SharedState& shared, const PointTerm& term)
+      : body_(body), shared_(shared), term_(term), metric_(term.metric()) {
     set_num_residuals(3);
     mutable_parameter_block_sizes()->push_back(body.layout().size());
   }
@@ -60,15 +42,15 @@ class PointCost : public ceres::CostFunction {
     if (want) sum.setZero(3, P), one.resize(3, P);
     for (int i = 0; i < term_.count; ++i) {
       if (want) {
-        x += term_.weight[i] * body_.vertex(s, term_.vertex[i], one);
-        sum += term_.weight[i] * one;
+        x += term_.coeff[i] * body_.vertex(s, term_.vertex[i], one);
+        sum += term_.coeff[i] * one;
       } else {
-        x += term_.weight[i] * body_.vertex(s, term_.vertex[i]);
+        x += term_.coeff[i] * body_.vertex(s, term_.vertex[i]);
       }
     }
     Eigen::Map<Eigen::Vector3d> r(residuals);
-    r = term_.metric * (x - term_.target);
-    if (want) Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], 3, P) = term_.metric * sum;
+    r = metric_ * (x - term_.target.transpose());
+    if (want) Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], 3, P) = metric_ * sum;
     return true;
   }
 
@@ -76,6 +58,7 @@ class PointCost : public ceres::CostFunction {
   const ArticulatedBody& body_;
   const SharedState& shared_;
   PointTerm term_;
+  Eigen::Matrix3d metric_;  // A, once
 };
 
 // The Gaussian prior: p_j / sigma_j for the shape, theta / sigma_pose for the joints.
@@ -173,11 +156,13 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   if (o.cancelled) so.callbacks.push_back(&cancel);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
-  if (cancel.was_cancelled) throw_usage("the fit was cancelled");
   SolveSummary out;
   out.initial_cost = summary.initial_cost;
   out.final_cost = summary.final_cost;
   out.iterations = static_cast<int>(summary.iterations.size());
+  out.termination = cancel.was_cancelled                                     ? fit::Termination::cancelled
+                    : summary.termination_type == ceres::NO_CONVERGENCE ? fit::Termination::iteration_limit
+                                                                        : fit::Termination::converged;
   return out;
 }
 

@@ -9,26 +9,17 @@
 
 #include <Eigen/Core>
 
+#include "fit/fit_summary.h"
+#include "fit/point_term.h"
 #include "match/articulated_body.h"
 
 namespace bodyspace::match {
 
-/// A point of the body (one vertex, or a point of a triangle: up to 3 vertices with
-/// barycentric weights) drawn to a target: residual = A (x - target), A = scale * (n n^T +
-/// tangential (I - n n^T)) for a surface target with normal n, or scale * I for a marker.
-struct PointTerm {
-  int count = 1;
-  int vertex[3] = {0, 0, 0};
-  double weight[3] = {1, 0, 0};
-  Eigen::Vector3d target = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d metric = Eigen::Matrix3d::Identity();  ///< A
-};
-
-/// A marker term: vertex to a point, residual (x - p) / sigma.
-PointTerm marker_term(int vertex, const Eigen::Vector3d& position, double sigma_m);
-/// A surface term: point-to-plane with a weaker tangential pull, residual scaled by 1 / sigma.
-PointTerm surface_term(const int* vertices, const double* weights, int count, const Eigen::Vector3d& target,
-                       const Eigen::Vector3d& normal, double sigma_m, double tangential);
+/// The terms are fit's (fit/point_term.h): the registration and the articulated body draw
+/// points to targets in one currency.
+using fit::PointTerm;
+using fit::marker_term;
+using fit::surface_term;
 
 enum class Loss { squared, huber, cauchy };
 
@@ -51,16 +42,18 @@ struct SolveOptions {
   /// Ceres' stopping tolerances: a relative change of the cost, and of the parameters.
   double function_tolerance = 1e-7, parameter_tolerance = 1e-8;
   int threads = 1;
-  std::function<bool()> cancelled;  ///< polled each iteration; true stops with Error(usage)
+  std::function<bool()> cancelled;  ///< polled each iteration; true stops (Termination::cancelled)
 };
 
 struct SolveSummary {
   double initial_cost = 0, final_cost = 0;  ///< Ceres' 0.5 * sum of robustified squared residuals
   int iterations = 0;
+  /// converged, iteration_limit, or cancelled (p is then where the solver had got to): the
+  /// registration's rule, one for every fit.
+  fit::Termination termination = fit::Termination::converged;
 };
 
 /// Moves `p` to the least cost of the groups plus the prior.
-/// \throw Error(usage) "the fit was cancelled" when options.cancelled says so.
 SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const std::vector<TermGroup>& groups, const SolveOptions& options);
 
 /// The prior's cost at p (the same 0.5 * sum of squares).

@@ -1,7 +1,6 @@
 #include "match/refine.h"
 
-#include "common/errors.h"
-#include "fit/registration.h"
+#include "fit/poor_regions.h"
 
 namespace bodyspace::match {
 
@@ -13,28 +12,17 @@ std::vector<scan::Marker> soft_markers(const mesh::Points& body, const std::vect
   return out;
 }
 
-fit::FitSummary refine(const RefineInput& in) {
-  if (!in.start || !in.triangles || !in.landmarks || !in.scan) throw_internal("match::refine: missing input");
-  const std::vector<scan::Marker> markers = in.markers.empty() ? soft_markers(*in.start, *in.landmarks) : in.markers;
-  fit::FitInput fi;
-  fi.template_positions = in.start;
-  fi.template_triangles = in.triangles;
-  fi.landmarks = in.landmarks;
-  fi.scan = in.scan;
-  fi.markers = &markers;
-  // Poor regions (fingers, toes, ears) lean on the markers and the template where the scan is
-  // unreliable. Without the scan's markers there is nothing to lean on but the model's guess,
-  // and the scan is the only witness of where a hand is: their data weight stays (measured on
-  // bench_match: the hands stayed 3-4 mm off the scan, and 3 of 32 fits failed on them).
-  if (!in.markers.empty()) fi.poor_region = in.poor_region;
-  fit::FitOptions fo;
-  fo.threads = in.threads;
-  fo.use_markers = !in.markers.empty() || in.use_soft_markers;
-  fit::FitControl control;
-  control.cancelled = in.cancelled;
-  fit::FitSummary r = fit::fit_template(fi, fo, control);
-  if (r.termination == fit::Termination::cancelled) throw_usage("the fit was cancelled");
-  return r;
+fit::FitSummary refine(fit::Registration& registration, const mesh::Points& start, const mesh::Mesh& scan, const fit::ScanTarget& target,
+                       const std::vector<scan::Marker>& markers, const fit::FitControl& control) {
+  const bool soft = markers.empty() && registration.options().use_markers;
+  const std::vector<scan::Marker> used = soft ? soft_markers(start, registration.registration_template().landmarks) : markers;
+  fit::FitRequest request;
+  request.scan = &scan;
+  request.target = &target;
+  request.markers = &used;
+  request.start = &start;
+  request.poor_region_floor = markers.empty() ? fit::kPoorRegionFloorMarkerless : fit::kPoorRegionFloorWithMarkers;
+  return registration.fit(request, control);
 }
 
 }  // namespace bodyspace::match

@@ -1,36 +1,31 @@
 // The non-rigid registration from a fitted model body (Allen et al. 2003, 4.4): the body,
-// posed and shaped by the articulated fit, becomes the registration's template. Markers keep
+// posed and shaped by the articulated fit, is where the template's registration starts. It
+// runs on the template's own prepared registration (fit/registration_cache.h: no fit pays the
+// preparation twice) and queries the scan target the search built (one per scan). Markers keep
 // the skin from sliding along the surface: the scan's own when it has them, otherwise the
 // model body's landmark vertices where the model put them (soft markers), since the
 // registration's data term alone says nothing about tangential position.
 #pragma once
-#include <functional>
 #include <vector>
 
 #include "body/landmarks.h"
 #include "fit/fit_summary.h"
+#include "fit/registration.h"
 #include "mesh/mesh.h"
 #include "scan/markers.h"
 
 namespace bodyspace::match {
 
-struct RefineInput {
-  const mesh::Points* start = nullptr;                 ///< the model body, template topology, on the scan
-  const mesh::Triangles* triangles = nullptr;
-  const std::vector<body::Landmark>* landmarks = nullptr;  ///< the template's (or the user's) landmarks
-  std::vector<int> poor_region;  ///< faded as in the registration, with the scan's markers only (see refine.cpp)
-  const mesh::Mesh* scan = nullptr;
-  /// The scan's markers (names of `landmarks`); empty: the start body's landmark vertices are used.
-  std::vector<scan::Marker> markers;
-  bool use_soft_markers = true;  ///< false: without markers, the registration's data and smoothness alone
-  int threads = 0;
-  std::function<bool()> cancelled;
-};
-
 /// The start body's landmark vertices as markers.
 std::vector<scan::Marker> soft_markers(const mesh::Points& body, const std::vector<body::Landmark>& landmarks);
 
-/// \throw Error(usage) "the fit was cancelled"; as fit::Registration otherwise.
-fit::FitSummary refine(const RefineInput& in);
+/// Registers the template from `start` (template topology, metres, on the scan). `markers` are
+/// the scan's, named by the registration's landmarks; empty: the start body's own landmarks as
+/// soft markers (or, with a registration whose options use no markers, none). Poor regions are
+/// faded as the registration fades them with the scan's markers only (fit::poor_region_weights).
+/// A cancel is Termination::cancelled in the summary, as every fit reports it.
+/// \throw as fit::Registration::fit.
+fit::FitSummary refine(fit::Registration& registration, const mesh::Points& start, const mesh::Mesh& scan, const fit::ScanTarget& target,
+                       const std::vector<scan::Marker>& markers, const fit::FitControl& control = {});
 
 }  // namespace bodyspace::match

@@ -11,6 +11,7 @@
 #include "common/parallel.h"
 #include "common/stopwatch.h"
 #include "fit/correspondence.h"
+#include "fit/poor_regions.h"
 #include "match/sampling.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
@@ -21,7 +22,6 @@ namespace bodyspace::match {
 namespace {
 constexpr double kMinBodyHeight = 0.8, kMaxBodyHeight = 2.5;
 constexpr int kMinBodyVertices = 1000;
-constexpr double kCompatibleNormals = 0.5;  // cos 60 degrees
 constexpr double kTangential = 0.1;         // a surface term's tangential pull against its normal one
 
 Eigen::Matrix3d yaw_rotation(double yaw) { return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
@@ -42,8 +42,7 @@ double BodyMatch::pose_max_deg() const {
 }
 
 ScanFrame scan_frame(const mesh::Mesh& scan) {
-  if (scan.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
-  scan.validate("the scan");
+  fit::ScanTarget::require_fittable(scan);
   int pieces = 0;
   const std::vector<int> piece = mesh::vertex_components(scan.triangles, scan.vertex_count(), &pieces);
   std::vector<int> size(static_cast<size_t>(pieces), 0);
@@ -91,29 +90,42 @@ ScanFrame scan_frame(const mesh::Mesh& scan) {
 namespace {
 class Matcher {
  public:
-  Matcher(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh* scan, const MatchOptions& o)
+  // `triangles` is the body's, `scan` and `target` the scan's (all null for a fit to markers
+  // alone, which needs only the body).
+  Matcher(const ArticulatedBody& body, const mesh::Triangles* triangles, const mesh::Mesh* scan, const fit::ScanTarget* target,
+          const MatchOptions& o)
       : body_(body), triangles_(triangles), o_(o) {
-    region_.setOnes(body.vertex_count());
-    for (int v : o.poor_region)
-      if (v >= 0 && v < body.vertex_count()) region_(v) = 0.3;
+    if (o.region_factor.size() == body.vertex_count())
+      region_ = fit::poor_region_weights(o.region_factor, fit::kPoorRegionFloorSearch);
+    else if (o.region_factor.size() == 0)
+      region_.setOnes(body.vertex_count());
+    else
+      throw_internal("match: region factors for " + std::to_string(o.region_factor.size()) + " vertices, the body has " +
+                     std::to_string(body.vertex_count()));
+    if (!scan) return;
+    if (!triangles || !target) throw_internal("match: a scan without the body's triangles or its target");
     const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
-    Eigen::VectorXd weight = vertex_areas(mean, triangles).cwiseProduct(region_);
+    Eigen::VectorXd weight = vertex_areas(mean, *triangles).cwiseProduct(region_);
     const int wrists[2] = {body.rig().joint_index("wrist.L"), body.rig().joint_index("wrist.R")};
     const std::vector<int> part = dominant_joints(body.rig());
     for (int v = 0; v < body.vertex_count(); ++v)
       if (part[static_cast<size_t>(v)] == wrists[0] || part[static_cast<size_t>(v)] == wrists[1]) weight(v) *= o.hand_sample_boost;
     model_samples_ = weighted_samples(weight, o.model_samples, o.seed);
-    if (scan) {
-      scan_ = scan;
-      target_.emplace(*scan);
-      scan_normals_ = mesh::vertex_normals(scan->positions, scan->triangles);
-      scan_samples_ = weighted_samples(vertex_areas(scan->positions, scan->triangles), o.scan_samples, o.seed + 1);
-    }
+    scan_ = scan;
+    target_ = target;
+    scan_normals_ = mesh::vertex_normals(scan->positions, scan->triangles);
+    scan_samples_ = weighted_samples(vertex_areas(scan->positions, scan->triangles), o.scan_samples, o.seed + 1);
   }
+
+  // Once cancelled, every later round returns at once: the parameters stay where they were.
+  bool cancelled() const { return cancelled_; }
 
   // One round: correspondences at p, then the solver from p.
   void round(BodyParameters& p, const Round& r, const MarkerTargets& markers) {
-    if (o_.cancelled && o_.cancelled()) throw_usage("the fit was cancelled");
+    if (cancelled_ || (o_.cancelled && o_.cancelled())) {
+      cancelled_ = true;
+      return;
+    }
     std::vector<TermGroup> groups;
     if (scan_) {
       ArticulatedBody::State s;
@@ -129,7 +141,7 @@ class Matcher {
     so.free_components = r.components <= 0 ? -1 : r.components;
     so.threads = parallel_workers(1 << 20, o_.threads);
     so.cancelled = o_.cancelled;
-    solve_body(body_, p, groups, so);
+    if (solve_body(body_, p, groups, so).termination == fit::Termination::cancelled) cancelled_ = true;
   }
 
   // How well p fits the scan, in both directions (metres; distances capped, so that a missing
@@ -138,19 +150,19 @@ class Matcher {
     ArticulatedBody::State s;
     body_.set(p, s);
     const mesh::Points posed = body_.positions(s);
-    const mesh::Points normals = mesh::vertex_normals(posed, triangles_);
+    const mesh::Points normals = mesh::vertex_normals(posed, *triangles_);
     double sum = 0;
     for (int v : model_samples_) {
       const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), cap);
-      const bool ok = cp.found() && target_->face_normals().row(cp.triangle).dot(normals.row(v)) > kCompatibleNormals;
+      const bool ok = cp.found() && fit::compatible_normals(normals.row(v), target_->face_normals().row(cp.triangle), fit::kSearchNormalsCos);
       sum += ok ? cp.distance : cap;
     }
-    const spatial::TriangleBvh model(posed, triangles_);
-    const mesh::Points faces = mesh::face_normals(posed, triangles_);
+    const spatial::TriangleBvh model(posed, *triangles_);
+    const mesh::Points faces = mesh::face_normals(posed, *triangles_);
     double back = 0;
     for (int q : scan_samples_) {
       const auto cp = model.closest_point(scan_->positions.row(q).transpose(), cap);
-      const bool ok = cp.found() && faces.row(cp.triangle).dot(scan_normals_.row(q)) > kCompatibleNormals;
+      const bool ok = cp.found() && fit::compatible_normals(faces.row(cp.triangle), scan_normals_.row(q), fit::kSearchNormalsCos);
       back += ok ? cp.distance : cap;
     }
     return sum / static_cast<double>(std::max<size_t>(1, model_samples_.size())) +
@@ -169,14 +181,14 @@ class Matcher {
 
  private:
   TermGroup model_to_scan(const mesh::Points& posed, double max_distance) const {
-    const mesh::Points normals = mesh::vertex_normals(posed, triangles_);
+    const mesh::Points normals = mesh::vertex_normals(posed, *triangles_);
     std::vector<std::optional<PointTerm>> found(model_samples_.size());
     parallel_for(static_cast<std::int64_t>(model_samples_.size()), o_.threads, [&](std::int64_t i, int) {
       const int v = model_samples_[static_cast<size_t>(i)];
       const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), max_distance);
       if (!cp.found() || cp.on_boundary) return;  // nothing near, or a hole's rim: filled from the model
       const Eigen::Vector3d n = target_->face_normals().row(cp.triangle).transpose();
-      if (n.dot(normals.row(v)) < kCompatibleNormals) return;
+      if (!fit::compatible_normals(normals.row(v), n.transpose(), fit::kSearchNormalsCos) || region_(v) == 0) return;
       const double w = 1.0;
       found[static_cast<size_t>(i)] = surface_term(&v, &w, 1, cp.point, n, o_.data_sigma_m / region_(v), kTangential);
     }, 64);
@@ -194,18 +206,20 @@ class Matcher {
   }
 
   TermGroup scan_to_model(const mesh::Points& posed, double max_distance) const {
-    const spatial::TriangleBvh model(posed, triangles_);
-    const mesh::Points faces = mesh::face_normals(posed, triangles_);
+    const spatial::TriangleBvh model(posed, *triangles_);
+    const mesh::Points faces = mesh::face_normals(posed, *triangles_);
     std::vector<std::optional<PointTerm>> found(scan_samples_.size());
     parallel_for(static_cast<std::int64_t>(scan_samples_.size()), o_.threads, [&](std::int64_t i, int) {
       const int q = scan_samples_[static_cast<size_t>(i)];
       const Eigen::Vector3d point = scan_->positions.row(q).transpose();
       const auto cp = model.closest_point(point, max_distance);
       // A bridge (scan surface spanning two limbs) or the far side of a thin part: the normals disagree.
-      if (!cp.found() || faces.row(cp.triangle).dot(scan_normals_.row(q)) < kCompatibleNormals) return;
-      const int vs[3] = {triangles_(cp.triangle, 0), triangles_(cp.triangle, 1), triangles_(cp.triangle, 2)};
+      if (!cp.found() || !fit::compatible_normals(faces.row(cp.triangle), scan_normals_.row(q), fit::kSearchNormalsCos)) return;
+      const mesh::Triangles& tri = *triangles_;
+      const int vs[3] = {tri(cp.triangle, 0), tri(cp.triangle, 1), tri(cp.triangle, 2)};
       const double ws[3] = {cp.barycentric(0), cp.barycentric(1), cp.barycentric(2)};
       const double region = (region_(vs[0]) + region_(vs[1]) + region_(vs[2])) / 3;
+      if (region == 0) return;
       found[static_cast<size_t>(i)] = surface_term(vs, ws, 3, point, scan_normals_.row(q).transpose(), o_.data_sigma_m / region, kTangential);
     }, 64);
     return surface_group(found);
@@ -220,17 +234,19 @@ class Matcher {
   }
 
   const ArticulatedBody& body_;
-  const mesh::Triangles& triangles_;
+  const mesh::Triangles* triangles_;  // null for a fit to markers alone
   const MatchOptions& o_;
   Eigen::VectorXd region_;
   std::vector<int> model_samples_, scan_samples_;
   const mesh::Mesh* scan_ = nullptr;
-  std::optional<fit::ScanTarget> target_;
+  const fit::ScanTarget* target_ = nullptr;
   mesh::Points scan_normals_;
+  bool cancelled_ = false;
 };
 
-BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, SteadyTime t0) {
+BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, bool cancelled, SteadyTime t0) {
   BodyMatch m;
+  m.termination = cancelled ? fit::Termination::cancelled : fit::Termination::converged;
   m.parameters = p;
   m.shape_components = body.layout().components;
   ArticulatedBody::State s;
@@ -266,22 +282,25 @@ BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& marker
   const Eigen::Matrix4d motion = Eigen::umeyama(from.transpose(), to.transpose(), false);  // rigid, no scale
   p.base_rotation = motion.topLeftCorner<3, 3>();
   p.x.segment<3>(ParameterLayout::kTranslation) = motion.topRightCorner<3, 1>();
-  Matcher m(body, {}, nullptr, o);
+  Matcher m(body, nullptr, nullptr, nullptr, o);
   m.round(p, {0, 0, 10, 0.1}, markers);   // placement and the gross shape, pose held near rest
   m.round(p, {0, 0, 30, 0.35}, markers);  // then the pose
-  return finish(body, p, nullptr, t0);
+  return finish(body, p, nullptr, m.cancelled(), t0);
 }
 
-BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan, const MarkerTargets& markers,
-                     const MatchOptions& o) {
+BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan,
+                     const fit::ScanTarget& target, const MarkerTargets& markers, const MatchOptions& o) {
   const SteadyTime t0 = now();
   const ScanFrame frame = scan_frame(scan);
-  Matcher m(body, triangles, &scan, o);
+  if (target.triangles().rows() != scan.triangles.rows()) throw_internal("match_scan: the scan target is of another scan");
+  Matcher m(body, &triangles, &scan, &target, o);
   if (!markers.vertices.empty()) {
     // With markers, they place the body; the scan then refines it.
-    BodyParameters p = match_markers(body, markers, o).parameters;
+    const BodyMatch placed = match_markers(body, markers, o);
+    BodyParameters p = placed.parameters;
+    if (placed.termination == fit::Termination::cancelled) return finish(body, p, &m, true, t0);
     for (const Round& r : fine_rounds()) m.round(p, r, markers);
-    return finish(body, p, &m, t0);
+    return finish(body, p, &m, m.cancelled(), t0);
   }
   // Hypotheses: the model's lateral axis (X) along the scan's, either way, and across it.
   const double along = std::atan2(-frame.lateral.z(), frame.lateral.x());
@@ -300,6 +319,7 @@ BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangl
     t.y() = frame.floor_y - turned.col(1).minCoeff();
     p.x.segment<3>(ParameterLayout::kTranslation) = t;
     for (const Round& r : coarse) m.round(p, r, markers);
+    if (m.cancelled()) return finish(body, p, &m, true, t0);
     scores.push_back(m.score(p));
     starts.push_back(std::move(p));
   }
@@ -314,10 +334,11 @@ BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangl
   for (size_t r = 0; r < std::min<size_t>(2, order.size()); ++r) {
     BodyParameters p = starts[order[r]];
     for (const Round& fine : fine_rounds()) m.round(p, fine, markers);
+    if (m.cancelled()) return finish(body, p, &m, true, t0);
     const double score = m.score(p, 0.02);
     if (score < chosen_score) chosen_score = score, chosen = std::move(p), chosen_yaw = yaws[order[r]] * 180 / M_PI;
   }
-  BodyMatch out = finish(body, chosen, &m, t0);
+  BodyMatch out = finish(body, chosen, &m, false, t0);
   out.yaw_deg = chosen_yaw;
   out.hypothesis_scores = scores;
   return out;

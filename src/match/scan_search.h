@@ -15,9 +15,11 @@
 #include <functional>
 #include <vector>
 
+#include "fit/correspondence.h"
 #include "match/articulated_body.h"
 #include "match/body_solver.h"
 #include "mesh/mesh.h"
+#include "scan/markers.h"
 
 namespace bodyspace::match {
 
@@ -44,11 +46,13 @@ struct MatchOptions {
   /// (measured: 17-27 mm on the hands of every failed markerless fit).
   double hand_sample_boost = 4;
   double data_sigma_m = 0.01;   ///< scale of a surface residual
-  double marker_sigma_m = 0.005;
-  std::vector<int> poor_region;  ///< template vertices that scan poorly: their pull is weakened
+  double marker_sigma_m = scan::kMarkerSigma_m;
+  /// Per template vertex, the poor regions' factors (fit::Registration::poor_region_factors; empty:
+  /// none): their pull is weighted by fit::poor_region_weights at kPoorRegionFloorSearch.
+  Eigen::VectorXd region_factor;
   int threads = 0;
   std::uint64_t seed = 1;       ///< for the samples (the same seed, the same fit)
-  std::function<bool()> cancelled;
+  std::function<bool()> cancelled;  ///< polled each round and iteration: true stops the fit
 };
 
 struct BodyMatch {
@@ -59,6 +63,8 @@ struct BodyMatch {
   double yaw_deg = 0;            ///< the chosen hypothesis' start yaw
   std::vector<double> hypothesis_scores;  ///< per hypothesis (lower is better)
   double seconds = 0;
+  /// converged, or cancelled (the parameters then are where the fit had got to).
+  fit::Termination termination = fit::Termination::converged;
 
   /// The largest joint rotation of the fit, in degrees.
   double pose_max_deg() const;
@@ -71,9 +77,10 @@ struct MarkerTargets {
 };
 
 /// Fits the body to the scan (markers, when given, join the scan terms and give the start).
-/// \throw Error(input) as scan_frame; Error(usage) when cancelled.
+/// `target` is the scan prepared for closest points (metres), which the registration after the
+/// search reuses. \throw Error(input) as scan_frame.
 BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan,
-                     const MarkerTargets& markers, const MatchOptions& options);
+                     const fit::ScanTarget& target, const MarkerTargets& markers, const MatchOptions& options);
 
 /// Fits the body to markers alone: placement from the markers, then pose and shape under the
 /// prior, robust to markers put in the wrong place.

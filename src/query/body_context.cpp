@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "app/model_actions.h"
+#include "common/hash.h"
 #include "common/errors.h"
 #include "mesh/topology.h"
 
@@ -87,7 +88,7 @@ const anthropometry::Measurer& BodyContext::measurer(std::int64_t template_id) {
 }
 
 const Eigen::VectorXd& BodyContext::model_weights(const std::string& name, std::int64_t template_id, const mesh::Points& body) {
-  const std::string hash = store::fnv1a64_hex(
+  const std::string hash = fnv1a64_hex(
       std::string_view(reinterpret_cast<const char*>(body.data()), static_cast<std::size_t>(body.size()) * sizeof(double)));
   const auto key = std::make_pair(name, hash);
   if (auto it = weights_.find(key); it != weights_.end()) return it->second;

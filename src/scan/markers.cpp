@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 
 #include "common/errors.h"
 #include "common/random.h"
@@ -78,6 +79,25 @@ std::vector<Marker> parse_markers(std::string_view csv, std::string_view source)
     if (!names.insert(m.name).second) throw_input(at + "duplicate marker '" + m.name + "'");
     out.push_back(std::move(m));
   });
+  return out;
+}
+
+std::vector<ResolvedMarker> resolve_markers(const std::vector<body::Landmark>& landmarks, const std::vector<Marker>& markers,
+                                            const std::string& whose) {
+  std::unordered_map<std::string_view, int> vertex;
+  vertex.reserve(landmarks.size());
+  for (const body::Landmark& l : landmarks) vertex.emplace(l.name, l.vertex);
+  std::vector<ResolvedMarker> out;
+  out.reserve(markers.size());
+  std::string unknown;
+  for (const Marker& m : markers) {
+    const auto it = vertex.find(m.name);
+    if (it == vertex.end())
+      unknown += (unknown.empty() ? "" : ", ") + m.name;
+    else
+      out.push_back({it->second, m.position});
+  }
+  if (!unknown.empty()) throw_input("markers " + whose + " does not know: " + unknown);
   return out;
 }
 

@@ -20,8 +20,26 @@ struct Marker {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
+/// How far from its landmark an operator puts a marker on the skin (a standard deviation):
+/// about 5 mm, the scanning protocols' figure. The virtual scanner's placement noise, and the
+/// marker noise every fit assumes unless told otherwise.
+constexpr double kMarkerSigma_m = 0.005;
+
+/// A marker whose name was found among the landmarks: the template vertex it sits on.
+struct ResolvedMarker {
+  int vertex = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+/// The one place markers are named by landmarks (the registration, the articulated body's
+/// fits, every command): each marker's vertex, in the markers' order.
+/// 	hrow Error(input) "markers <whose> does not know: A, B" listing every unknown name, where
+///        `whose` names the landmark set (e.g. "the template 'makehuman'").
+std::vector<ResolvedMarker> resolve_markers(const std::vector<body::Landmark>& landmarks, const std::vector<Marker>& markers,
+                                            const std::string& whose);
+
 struct MarkerOptions {
-  double placement_noise_m = 0.005;  ///< sigma of the tangential displacement
+  double placement_noise_m = kMarkerSigma_m;  ///< sigma of the tangential displacement
   int drop = 0;                      ///< this many markers (chosen at random) are left out
   std::uint64_t seed = 1;
 };

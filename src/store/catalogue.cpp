@@ -40,17 +40,6 @@ Matrix unpack(std::string_view bytes, Eigen::Index cols, const std::string& what
 std::string triangles_hash(const mesh::Triangles& t) { return fnv1a64_hex(pack<mesh::Triangles, std::int32_t>(t)); }
 }  // namespace
 
-std::string fnv1a64_hex(std::string_view bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
   t.connectivity_hash = triangles_hash(t.triangles);
   bool stored = false;

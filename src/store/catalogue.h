@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "body/landmarks.h"
+#include "common/hash.h"
 #include "match/body_rig.h"
 #include "mesh/mesh.h"
 #include "store/body_codec.h"
@@ -56,9 +57,6 @@ struct FitRecord {
   std::string method = "imported";
   std::string metrics_json = "{}";
 };
-
-/// FNV-1a 64 of bytes, as 16 hex digits (identity, not security).
-std::string fnv1a64_hex(std::string_view bytes);
 
 /// The id of the template of that name, inserting it when absent (and storing its rig when the
 /// stored one has none).

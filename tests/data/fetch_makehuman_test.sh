@@ -66,9 +66,16 @@ else
   check "a fetch into a folder that is not empty is refused, naming it" grep -q "$out exists and is not empty" "$tmp/again.log"
 fi
 
-# 3. One file changed upstream: refused by name, nothing installed.
+# The refusals need no 130 MB fetch each: a manifest of a few of the real one's lines (the
+# base mesh, the skeleton, the target that is changed below) is fetched from the same mirror.
 victim=targets/armslegs/l-hand-fingers-diameter-decr.target
 grep -q "  $victim  " "$manifest" || victim=$(awk 'length($1) == 64 && $3 ~ /\.target$/ {print $3; exit}' "$manifest")
+small=$tmp/small.manifest
+awk -v victim="$victim" '!(length($1) == 64 && NF == 4) || $3 == "base.obj" || $3 == "rigs/default.mhskel" || $3 == victim' "$manifest" >"$small"
+check "the small manifest has its three files" test "$(awk 'length($1) == 64 && NF == 4' "$small" | wc -l)" -eq 3
+export BODYSPACE_MAKEHUMAN_MANIFEST=$small
+
+# 3. One file changed upstream: refused by name, nothing installed.
 echo "0 0.1 0.1 0.1" >>"$mirror/makehuman/data/$victim"
 bad=$(commit_all "one target changed")
 if BODYSPACE_MAKEHUMAN_COMMIT=$bad "$fetch" "$tmp/b/makehuman" >"$tmp/bad.log" 2>&1; then

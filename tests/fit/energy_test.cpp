@@ -14,15 +14,15 @@ TEST_CASE("energy gradients match finite differences", "[fit][energy]") {
   Random rng(3);
   fit::Transforms X = fit::identity_transforms(n);
   for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] += rng.normal(0, 0.05);
-  std::vector<fit::PointConstraint> cs;
+  std::vector<fit::PointTerm> cs;
   for (int i = 0; i < n; i += 3) {
-    fit::PointConstraint c;
+    fit::PointTerm c;
     c.vertex[0] = i;
     c.target = s.positions.row(i) * 1.1;
     c.weight = 0.5 + 0.1 * i;
     cs.push_back(c);
   }
-  fit::PointConstraint tri;  // a barycentric constraint over a triangle
+  fit::PointTerm tri;  // a barycentric constraint over a triangle
   tri.count = 3;
   for (int k = 0; k < 3; ++k) tri.vertex[k] = s.triangles(4, k);
   tri.coeff[0] = 0.2;

@@ -45,16 +45,16 @@ TEST_CASE("solving a subset of the transforms is the exact minimiser over them",
   const int n = s.vertex_count();
   const auto edges = mesh::unique_edges(s.triangles);
   Random rng(5);
-  std::vector<fit::PointConstraint> data, markers;
+  std::vector<fit::PointTerm> data, markers;
   for (int i = 0; i < n; ++i) {
-    fit::PointConstraint c;
+    fit::PointTerm c;
     c.vertex[0] = i;
     c.target = s.positions.row(i) * 1.05 + Eigen::RowVector3d(rng.normal(0, 0.003), rng.normal(0, 0.003), rng.normal(0, 0.003));
     c.weight = i % 7 == 0 ? 0.0 : 1.0;
     data.push_back(c);
   }
   for (int i = 0; i < n; i += 11) {
-    fit::PointConstraint c;
+    fit::PointTerm c;
     c.vertex[0] = i;
     c.target = s.positions.row(i) * 1.1;
     markers.push_back(c);

@@ -36,14 +36,7 @@ fit::FitOptions small_options(fit::SolverKind solver = fit::SolverKind::fast) {
 }
 fit::FitSummary run(const mesh::Mesh& tmpl, const std::vector<body::Landmark>& lm, const mesh::Mesh& scan,
                    const std::vector<scan::Marker>& markers, const fit::FitOptions& o, std::vector<int> region = {}) {
-  fit::FitInput in;
-  in.template_positions = &tmpl.positions;
-  in.template_triangles = &tmpl.triangles;
-  in.landmarks = &lm;
-  in.scan = &scan;
-  in.markers = &markers;
-  in.poor_region = std::move(region);
-  return fit::fit_template(in, o);
+  return fit::Registration({tmpl.positions, tmpl.triangles, lm, std::move(region)}, o).fit(scan, markers);
 }
 double max_error(const mesh::Points& a, const mesh::Points& b) { return (a - b).rowwise().norm().maxCoeff(); }
 }  // namespace

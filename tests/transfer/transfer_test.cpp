@@ -101,9 +101,12 @@ TEST_CASE("poses: BVH errors name the file and line, bones the skeleton lacks ar
 }
 
 TEST_CASE("glTF: a skinned, textured body passes the Khronos validator with no errors", "[transfer][data][gltf]") {
-  const char* validator = std::getenv("BODYSPACE_GLTF_VALIDATOR");
-  INFO("./run test installs the validator (npm gltf-validator) and sets BODYSPACE_GLTF_VALIDATOR");
-  REQUIRE(validator);
+  // Where ./run installs it (the build folder's npm/), unless BODYSPACE_GLTF_VALIDATOR says
+  // otherwise: plain ctest in the build folder finds it too.
+  const char* from_env = std::getenv("BODYSPACE_GLTF_VALIDATOR");
+  const std::string validator = from_env ? from_env : BODYSPACE_BINARY_DIR "/npm/node_modules";
+  INFO("./run check (or test) installs the validator (npm gltf-validator) into " BODYSPACE_BINARY_DIR "/npm; looked in " + validator);
+  REQUIRE(std::filesystem::exists(validator + "/gltf-validator/package.json"));
   auto& model = test::makehuman();
   test::TempDir dir;
   const auto& t = model.body_template();
@@ -112,7 +115,7 @@ TEST_CASE("glTF: a skinned, textured body passes the Khronos validator with no e
     for (int x = 0; x < 256; ++x) checker.at(x, y) = ((x / 32 + y / 32) % 2) ? Rgb{230, 230, 230} : Rgb{40, 60, 160};
   transfer::write_glb(transfer::makehuman_gltf_body(model, t.mesh.positions, encode_png(checker, "checker")), dir / "textured.glb");
   transfer::write_glb(transfer::makehuman_gltf_body(model, t.mesh.positions), dir / "plain.glb");
-  const std::string cmd = "NODE_PATH=" + std::string(validator) + " node " + std::string(BODYSPACE_SOURCE_DIR) + "/tests/gltf/validate.js " +
+  const std::string cmd = "NODE_PATH=" + validator + " node " + std::string(BODYSPACE_SOURCE_DIR) + "/tests/gltf/validate.js " +
                           (dir / "textured.glb").string() + " " + (dir / "plain.glb").string() + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
