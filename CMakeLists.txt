@@ -241,6 +241,11 @@ if(BODYSPACE_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
   set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
 
+  string(REPLACE ";" "," BODYSPACE_LAYERS_TEXT "${BODYSPACE_LAYERS}")
+  add_test(NAME "layers: docs/architecture.md's table lists the build's modules in the build's order"
+           COMMAND /usr/bin/python3 "${CMAKE_SOURCE_DIR}/tests/layers/architecture_table.py" "${CMAKE_SOURCE_DIR}/docs/architecture.md"
+                   "${CMAKE_SOURCE_DIR}/src" "${BODYSPACE_LAYERS_TEXT}")
+
   # The SQLite extension in Debian's sqlite3 shell and python3.
   add_test(NAME "sqlite extension: the sqlite3 shell and python3 load it and answer as bodyspace query does, with clear errors"
            COMMAND bash "${CMAKE_SOURCE_DIR}/tests/sqlite/extension_test.sh" "$<TARGET_FILE:bodyspace>" "$<TARGET_FILE:bodyspace_sqlite>")

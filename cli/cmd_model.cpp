@@ -281,7 +281,7 @@ void attach_model(CLI::App& app, Context& ctx) {
     const auto ms = scan::parse_markers(read_file(markers), markers);
     const app::LandmarkChoice names(db, m, landmarks);
     const app::ModelFit r = app::fit_markers_result(db, m, ms, sigma_mm / 1000, names.names());
-    mesh::write_mesh(app::model_mesh(db, m, r.positions), out);
+    mesh::write_mesh(r.mesh, out);
     std::cout << "wrote " << out << ": " << ms.size() << " markers, residual " << fixed(1000 * r.marker_rms_m, 2) << " mm RMS, pose up to "
               << fixed(r.match.pose_max_deg(), 1) << " degrees, " << fixed(r.match.seconds, 2) << " s\n";
   });
@@ -316,7 +316,7 @@ void attach_model(CLI::App& app, Context& ctx) {
                 << fixed(r.match.pose_max_deg(), 1) << " degrees, " << fixed(1000 * r.match.scan_distance_m, 2) << " mm from the scan"
                 << (no_refine ? "" : "; refined") << "\n";
     }
-    mesh::write_mesh(app::model_mesh(db, m, std::move(r.positions)), out);
+    mesh::write_mesh(r.mesh, out);
     std::cout << "wrote " << out << "\n";
   });
   CLI::App* mo = app.add_subcommand("morph", "Blend two subjects' bodies: (1 - t) A + t B");

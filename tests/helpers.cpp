@@ -1,6 +1,8 @@
 #include "helpers.h"
 
+#include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -115,6 +117,40 @@ std::string scalar_text(const std::string& db, const std::string& sql) {
   store::Statement st = c.prepare(sql);
   if (!st.step()) throw Error(ErrorKind::internal, "scalar_text: no row from " + sql);
   return st.is_null(0) ? "NULL" : st.text(0);
+}
+
+SphereTemplate::SphereTemplate() {
+  for (int i = 0; i < 12; ++i) landmarks.push_back({"l" + std::to_string(i), i, ""});  // the icosahedron's corners
+}
+
+std::vector<scan::Marker> SphereTemplate::markers_on(const mesh::Points& body) const {
+  std::vector<scan::Marker> m;
+  for (const auto& l : landmarks) m.push_back({l.name, body.row(l.vertex).transpose()});
+  return m;
+}
+
+namespace {
+bool near(const Rgb& a, const Rgb& b, int tolerance) {
+  return std::abs(a.r - b.r) <= tolerance && std::abs(a.g - b.g) <= tolerance && std::abs(a.b - b.b) <= tolerance;
+}
+template <typename Keep>
+PixelBox box_of(const Image& image, Keep keep) {
+  PixelBox out;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x)
+      if (keep(image.at(x, y))) {
+        ++out.count;
+        out.x0 = std::min(out.x0, x), out.y0 = std::min(out.y0, y), out.x1 = std::max(out.x1, x), out.y1 = std::max(out.y1, y);
+      }
+  return out;
+}
+}  // namespace
+
+PixelBox pixels_near(const Image& image, Rgb colour, int tolerance) {
+  return box_of(image, [&](const Rgb& p) { return near(p, colour, tolerance); });
+}
+PixelBox pixels_not(const Image& image, Rgb background, int tolerance) {
+  return box_of(image, [&](const Rgb& p) { return !near(p, background, tolerance); });
 }
 
 }  // namespace bodyspace::test

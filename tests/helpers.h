@@ -4,7 +4,9 @@
 #include <string>
 
 #include "body/makehuman.h"
+#include "common/image.h"
 #include "mesh/mesh.h"
+#include "scan/markers.h"
 
 namespace bodyspace::test {
 
@@ -13,6 +15,28 @@ mesh::Mesh unit_cube();
 
 /// Icosphere of radius r: 12 vertices subdivided `levels` times (level 3: 642 vertices).
 mesh::Mesh icosphere(int levels, double radius = 1.0);
+
+/// A small, body-sized template for the registration's tests: a sphere of 0.3 m radius (642
+/// vertices) whose icosahedron corners are 12 landmarks "l0".."l11".
+struct SphereTemplate {
+  mesh::Mesh tmpl = icosphere(3, 0.3);
+  std::vector<body::Landmark> landmarks;
+  SphereTemplate();
+  /// A marker on each landmark vertex of `body`.
+  std::vector<scan::Marker> markers_on(const mesh::Points& body) const;
+};
+
+/// The pixels of a picture within `tolerance` (per channel) of a colour: how many, and the box
+/// they fill (x0 > x1 when none). What a test of a picture checks: a plot's curve colours, a
+/// path drawn on a body, a body's outline against the background.
+struct PixelBox {
+  int count = 0, x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  int width() const { return x1 - x0 + 1; }
+  int height() const { return y1 - y0 + 1; }
+};
+PixelBox pixels_near(const Image& image, Rgb colour, int tolerance = 0);
+/// The same for every pixel that is not the background colour (the outline of what is drawn).
+PixelBox pixels_not(const Image& image, Rgb background, int tolerance = 0);
 
 /// A fresh empty folder under the system temp dir, removed when the object dies.
 class TempDir {

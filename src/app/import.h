@@ -27,7 +27,7 @@ struct ImportOptions {
   /// Where the models are read from: another database (a shard imported on a cluster node
   /// reads the survey's models, read-only); null: the database imported into.
   const store::Connection* models_from = nullptr;
-  double marker_sigma_m = scan::kMarkerSigma_m;  ///< the markers' noise, for fits with a model
+  double marker_sigma_m = scan::kMarkerSigmaMetres;  ///< the markers' noise, for fits with a model
   store::CodecOptions codec;
   bool progress = true;  ///< on a terminal
   /// Only this shard's rows (store::shard_rows); the others are not read, fitted or reported.

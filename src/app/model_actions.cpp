@@ -204,6 +204,7 @@ ModelFit fit_markers_result(const Connection& db, const StoredModel& m, const st
   ModelFit out = result_of(*mb.body, m, match::match_markers(*mb.body, mt, match_options(marker_sigma_m, cancelled)));
   fit::throw_if_cancelled(out.match.termination);
   out.marker_rms_m = marker_rms(out.positions, mt);
+  out.mesh = template_mesh(t, out.positions);
   return out;
 }
 
@@ -228,12 +229,18 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
 
 ModelFit fit_scan_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, bool refine,
                          const std::function<bool()>& cancelled) {
-  return fit_scan_with_model(load_template(db, m.template_id), m, scan, {}, scan::kMarkerSigma_m, {}, refine, cancelled);
+  const TemplateRecord t = load_template(db, m.template_id);
+  ModelFit out = fit_scan_with_model(t, m, scan, {}, scan::kMarkerSigmaMetres, {}, refine, cancelled);
+  out.mesh = template_mesh(t, out.positions);
+  return out;
 }
 
 ModelFit fit_scan_markers_result(const Connection& db, const StoredModel& m, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers,
                                  double marker_sigma_m, const MarkerNames& names, const std::function<bool()>& cancelled) {
-  return fit_scan_with_model(load_template(db, m.template_id), m, scan, markers, marker_sigma_m, names, true, cancelled);
+  const TemplateRecord t = load_template(db, m.template_id);
+  ModelFit out = fit_scan_with_model(t, m, scan, markers, marker_sigma_m, names, true, cancelled);
+  out.mesh = template_mesh(t, out.positions);
+  return out;
 }
 
 }  // namespace bodyspace::app

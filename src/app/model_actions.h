@@ -83,6 +83,10 @@ struct ModelFit {
   bool refined = false;
   double marker_rms_m = 0;    ///< the articulated fit's residual at the markers (0 without markers)
   Eigen::VectorXd weights;    ///< the model's shape weights (all of its components)
+  /// `positions` as a mesh of the model's template (triangles, UVs), from the template the fit
+  /// loaded: what a caller writes (the calls below that take a database fill it; the
+  /// import's fit_scan_with_model leaves it empty).
+  mesh::Mesh mesh;
 };
 
 /// Markers onto the model: pose, shape and placement under the prior, robust to markers on

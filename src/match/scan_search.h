@@ -46,7 +46,7 @@ struct MatchOptions {
   /// (measured: 17-27 mm on the hands of every failed markerless fit).
   double hand_sample_boost = 4;
   double data_sigma_m = 0.01;   ///< scale of a surface residual
-  double marker_sigma_m = scan::kMarkerSigma_m;
+  double marker_sigma_m = scan::kMarkerSigmaMetres;
   /// Per template vertex, the poor regions' factors (fit::Registration::poor_region_factors; empty:
   /// none): their pull is weighted by fit::poor_region_weights at kPoorRegionFloorSearch.
   Eigen::VectorXd region_factor;

@@ -23,7 +23,7 @@ struct Marker {
 /// How far from its landmark an operator puts a marker on the skin (a standard deviation):
 /// about 5 mm, the scanning protocols' figure. The virtual scanner's placement noise, and the
 /// marker noise every fit assumes unless told otherwise.
-constexpr double kMarkerSigma_m = 0.005;
+constexpr double kMarkerSigmaMetres = 0.005;
 
 /// A marker whose name was found among the landmarks: the template vertex it sits on.
 struct ResolvedMarker {
@@ -39,7 +39,7 @@ std::vector<ResolvedMarker> resolve_markers(const std::vector<body::Landmark>& l
                                             const std::string& whose);
 
 struct MarkerOptions {
-  double placement_noise_m = kMarkerSigma_m;  ///< sigma of the tangential displacement
+  double placement_noise_m = kMarkerSigmaMetres;  ///< sigma of the tangential displacement
   int drop = 0;                      ///< this many markers (chosen at random) are left out
   std::uint64_t seed = 1;
 };

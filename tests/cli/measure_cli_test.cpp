@@ -39,7 +39,22 @@ TEST_CASE("bodyspace measure: bodies as a table, CSV and JSON, the set listed, p
   CHECK_THAT(list.output, Contains("ISO 8559-1: waist girth") && Contains("across_back") && Contains("narrowest girth"));
   const auto pictures = test::run_cli("measure " + a + " --only waist,arm_length --pictures " + (dir / "pics").string());
   REQUIRE(pictures.code == 0);
-  CHECK(std::filesystem::file_size(dir / "pics/waist_girth.png") > 5000);
+  {
+    // The body drawn, and the waist's tape in red across it: a band far flatter than the body
+    // is tall, at about three fifths of its height from the soles.
+    const Image waist = read_png(dir / "pics/waist_girth.png");
+    const test::PixelBox body = test::pixels_not(waist, waist.at(0, waist.height() - 1), 6);
+    const test::PixelBox tape = test::pixels_near(waist, {200, 30, 30}, 10);
+    INFO("body " << body.width() << " x " << body.height() << " px at y " << body.y0 << ".." << body.y1 << "; tape " << tape.count
+                 << " px, " << tape.width() << " x " << tape.height() << " at y " << tape.y0 << ".." << tape.y1);
+    CHECK(body.height() > waist.height() / 2);
+    REQUIRE(tape.count > 50);
+    CHECK(tape.height() < body.height() / 6);
+    CHECK(tape.width() > body.width() / 5);
+    const double level = static_cast<double>(body.y1 - (tape.y0 + tape.y1) / 2) / body.height();  // from the soles
+    CHECK(level > 0.5);
+    CHECK(level < 0.7);
+  }
   CHECK(std::filesystem::exists(dir / "pics/arm_length.png"));
   CHECK_FALSE(std::filesystem::exists(dir / "pics/stature.png"));
 }

@@ -41,7 +41,14 @@ TEST_CASE("bodyspace sizes: percentiles by sex and age band, of a database and o
   const auto synth = test::run_cli("sizes " + db + " --model all --count 30 --seed 2 --csv --only inside_leg --chart " + (dir / "c.png").string());
   REQUIRE(synth.code == 0);
   CHECK_THAT(synth.output, Contains("measurement,sex,age,people,p5_m,p50_m,p95_m\ncrotch_height,all,all,30,0."));
-  CHECK(std::filesystem::file_size(dir / "c.png") > 1000);  // one panel
+  {
+    // One panel, with the population's percentile curve drawn across it (grey: no sex split).
+    const Image chart = read_png(dir / "c.png");
+    const test::PixelBox curve = test::pixels_near(chart, {60, 60, 60}, 4);
+    INFO("chart " << chart.width() << " x " << chart.height() << ", curve " << curve.count << " px, " << curve.width() << " wide");
+    CHECK(curve.count > 100);
+    CHECK(curve.width() > chart.width() / 2);
+  }
   // Refusals.
   CHECK_THAT(test::run_cli("sizes " + db + " --bands 30,18").output, Contains("the age bands' edges must increase (30, 18)"));
   CHECK_THAT(test::run_cli("sizes " + db + " --percentiles 50,101").output, Contains("percentile 101.0 is outside 0..100"));

@@ -17,18 +17,8 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-struct SphereTemplate {
-  mesh::Mesh tmpl = test::icosphere(3, 0.3);
-  std::vector<body::Landmark> landmarks;
-  SphereTemplate() {
-    for (int i = 0; i < 12; ++i) landmarks.push_back({"l" + std::to_string(i), i, ""});
-  }
+struct SphereTemplate : test::SphereTemplate {
   fit::RegistrationTemplate registration_template() const { return {tmpl.positions, tmpl.triangles, landmarks, {}, "the sphere"}; }
-  std::vector<scan::Marker> markers_on(const mesh::Points& body) const {
-    std::vector<scan::Marker> m;
-    for (const auto& l : landmarks) m.push_back({l.name, body.row(l.vertex).transpose()});
-    return m;
-  }
 };
 fit::FitOptions sphere_options() {
   fit::FitOptions o;
@@ -52,7 +42,7 @@ TEST_CASE("one point term: a surface term's cost is its distance across the surf
   CHECK((A * Eigen::Vector3d(0, 0.01, 0)).squaredNorm() == Approx(1.0));
   CHECK((A * Eigen::Vector3d(0.01, 0, 0)).squaredNorm() == Approx(0.01));
   CHECK_FALSE(t.isotropic());
-  const fit::PointTerm m = fit::marker_term(3, Eigen::Vector3d(1, 2, 3), scan::kMarkerSigma_m);
+  const fit::PointTerm m = fit::marker_term(3, Eigen::Vector3d(1, 2, 3), scan::kMarkerSigmaMetres);
   CHECK(m.isotropic());
   CHECK((m.metric() * Eigen::Vector3d(0.005, 0, 0)).squaredNorm() == Approx(1.0));  // 5 mm off is one sigma
   CHECK(m.target.isApprox(Eigen::RowVector3d(1, 2, 3)));

@@ -15,19 +15,7 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-// A small, body-sized template: a sphere of 0.3 m radius with 12 "landmarks".
-struct Small {
-  mesh::Mesh tmpl = test::icosphere(3, 0.3);
-  std::vector<body::Landmark> landmarks;
-  Small() {
-    for (int i = 0; i < 12; ++i) landmarks.push_back({"l" + std::to_string(i), i, ""});  // the icosahedron's corners
-  }
-  std::vector<scan::Marker> markers_on(const mesh::Points& body) const {
-    std::vector<scan::Marker> m;
-    for (const auto& l : landmarks) m.push_back({l.name, body.row(l.vertex).transpose()});
-    return m;
-  }
-};
+using Small = test::SphereTemplate;
 fit::FitOptions small_options(fit::SolverKind solver = fit::SolverKind::fast) {
   fit::FitOptions o;
   o.schedule.low_resolution_vertices = 162;

@@ -93,7 +93,20 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
                                 " --plot " + (dir / "ev.png").string());
   CHECK(ev.code == 0);
   CHECK(read_file(dir / "ev.csv").rfind("k,compactness,generalisation_mm", 0) == 0);
-  CHECK(std::filesystem::file_size(dir / "ev.png") > 1000);
+  {
+    // The plot's three panels side by side, each with its curve: compactness (blue),
+    // generalisation (red) and specificity (green), left to right.
+    const Image plot = read_png(dir / "ev.png");
+    const test::PixelBox compact = test::pixels_near(plot, {30, 90, 200}, 8), general = test::pixels_near(plot, {200, 60, 40}, 8),
+                         specific = test::pixels_near(plot, {40, 150, 60}, 8);
+    INFO("curve pixels: compactness " << compact.count << ", generalisation " << general.count << ", specificity " << specific.count);
+    CHECK(compact.count > 100);
+    CHECK(general.count > 100);
+    CHECK(specific.count > 100);
+    CHECK(compact.x1 < general.x0);
+    CHECK(general.x1 < specific.x0);
+    CHECK(compact.width() > plot.width() / 6);  // a curve across its panel, not a dot
+  }
   CHECK_THAT(ev.output, !Contains("even sample"));
   // A large model is evaluated on an even sample of its members, and says so.
   const auto sampled = test::run_cli("model evaluate " + db + " all --max-components 3 --samples 20 --bodies 6 --out " +

@@ -183,9 +183,12 @@ def test_edit_fit_markers_fit_scan_and_build(db, scan):
     edited = db.edit("everyone", subject, height_m=0.05, weight_kg=0)
     assert len(edited) == 1 and edited[0]["subject"] == subject
     grown = edited[0]["mesh"][:, 1].ptp() - edited[0]["original"][:, 1].ptp()
-    assert 0.02 < grown < 0.08  # 5 cm taller, as far as 8 bodies' map carries it
+    # 5 cm taller: docs/performance.md's +5 cm edits move stature by 4.95-5.06 cm (this
+    # fixture's 8 bodies give 5.00-5.05).
+    assert 0.0495 < grown < 0.0506
     m = db.fit_markers("everyone", str(scan / "scan" / "markers.csv"))
-    assert m["mesh"].shape == (13380, 3) and m["rms_mm"] < 30
+    # The 116 markers' residual on this 4-component model of 8 people: 9.8 mm when written.
+    assert m["mesh"].shape == (13380, 3) and m["rms_mm"] < 11
     s = db.fit_scan("everyone", str(scan / "scan" / "scan.ply"), refine=False)
     assert s["mesh"].shape == (13380, 3) and s["refined"] == 0
     summary = db.build_model("tall", where="height_m > 1.7", components=2)

@@ -19,13 +19,28 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-// Subjects and fit bytes in id order: what a merge of shards must reproduce.
+// Every row of every table, every column (blobs as hex, through quote()), in their text's order: what
+// a merge of shards must reproduce. Only the times rows were written (columns *_at) may differ.
 std::string contents(const std::string& db) {
   const store::Connection c = store::open_database(db, false);
-  store::Statement st = c.prepare(
-      "SELECT s.external_id, s.sex, s.age_years, hex(f.positions) FROM subjects s JOIN fits f ON f.subject_id = s.id ORDER BY s.id, f.id");
   std::string out;
-  while (st.step()) out += st.text(0) + "," + st.text(1) + "," + st.text(2) + "," + st.text(3) + "\n";
+  store::Statement tables = c.prepare("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name");
+  while (tables.step()) {
+    const std::string table = tables.text(0);
+    store::Statement columns = c.prepare("SELECT name FROM pragma_table_info(?) ORDER BY cid");
+    columns.bind(1, table);
+    std::string row = "'" + table + "'";
+    int n = 0;
+    while (columns.step()) {
+      const std::string col = columns.text(0);
+      if (col.size() > 3 && col.compare(col.size() - 3, 3, "_at") == 0) continue;
+      row += " || ',' || quote(\"" + col + "\")";
+      ++n;
+    }
+    REQUIRE(n > 0);
+    store::Statement rows = c.prepare("SELECT " + row + " FROM \"" + table + "\" ORDER BY 1");  // some have no rowid
+    while (rows.step()) out += rows.text(0) + "\n";
+  }
   return out;
 }
 }  // namespace
