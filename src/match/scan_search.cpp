@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include <Eigen/Eigenvalues>
@@ -33,6 +34,15 @@ struct Round {
   double pose_sigma;    // radians
 };
 }  // namespace
+
+void MatchOptions::validate() const {
+  for (const auto& [name, sigma] : {std::pair<const char*, double>{"the markers' noise", marker_sigma_m}, {"the scan's noise", data_sigma_m}})
+    if (!(sigma >= 1e-4 && sigma <= 1.0)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s (sigma) must be between 0.1 and 1000 mm, got %g mm", name, 1000 * sigma);
+      throw_usage(buf);
+    }
+}
 
 double BodyMatch::pose_max_deg() const {
   double m = 0;
@@ -265,6 +275,7 @@ const std::vector<Round>& fine_rounds() {
 
 BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& markers, const MatchOptions& o) {
   const SteadyTime t0 = now();
+  o.validate();
   if (markers.vertices.size() != markers.positions.size()) throw_internal("match_markers: sizes differ");
   if (markers.vertices.size() < 3)
     throw_usage("a marker-only fit needs at least 3 markers, got " + std::to_string(markers.vertices.size()));
@@ -291,6 +302,7 @@ BodyMatch match_markers(const ArticulatedBody& body, const MarkerTargets& marker
 BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangles, const mesh::Mesh& scan,
                      const fit::ScanTarget& target, const MarkerTargets& markers, const MatchOptions& o) {
   const SteadyTime t0 = now();
+  o.validate();
   const ScanFrame frame = scan_frame(scan);
   if (target.triangles().rows() != scan.triangles.rows()) throw_internal("match_scan: the scan target is of another scan");
   Matcher m(body, &triangles, &scan, &target, o);

@@ -53,6 +53,10 @@ struct MatchOptions {
   int threads = 0;
   std::uint64_t seed = 1;       ///< for the samples (the same seed, the same fit)
   std::function<bool()> cancelled;  ///< polled each round and iteration: true stops the fit
+
+  /// \throw Error(usage) for a sigma that is not between 0.1 mm and 1 m (0, NaN or 1e-300
+  ///        made the solver's residuals overflow: Ceres gave up and the fit was kept).
+  void validate() const;
 };
 
 struct BodyMatch {

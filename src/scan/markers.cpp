@@ -79,6 +79,9 @@ std::vector<Marker> parse_markers(std::string_view csv, std::string_view source)
     if (!names.insert(m.name).second) throw_input(at + "duplicate marker '" + m.name + "'");
     out.push_back(std::move(m));
   });
+  // Every caller was given the file to fit with markers: an empty one is a mistake, not a
+  // markerless fit in disguise.
+  if (out.empty()) throw_input(std::string(source) + ": no markers (a markers file has a name,x,y,z row for each)");
   return out;
 }
 

@@ -54,7 +54,8 @@ std::vector<Marker> place_markers(const mesh::Points& body, const mesh::Points& 
 /// `name,x,y,z` with a header line.
 std::string markers_to_csv(const std::vector<Marker>& markers);
 
-/// Parses a markers CSV. \throw Error(input) naming the source and line.
+/// Parses a markers CSV. \throw Error(input) naming the source and line, or the source when it
+/// holds no marker.
 std::vector<Marker> parse_markers(std::string_view csv, std::string_view source);
 
 }  // namespace bodyspace::scan

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include <Eigen/SVD>
 
 #include "body/measurements.h"
@@ -201,4 +203,12 @@ TEST_CASE("a marker-only fit of the articulated model beats the mean body by far
   CHECK(fit_err < 0.5 * mean_err);
   CHECK_THROWS_WITH(match::match_markers(body, {{1, 2}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}, {}),
                     Catch::Contains("at least 3 markers"));
+  // A sigma of 0, NaN or 1e-300 overflowed the solver's residuals (Ceres gave up, the fit was
+  // kept): refused, as negative and absurdly large ones are.
+  for (double sigma : {0.0, std::nan(""), 1e-300, -0.005, 5.0}) {
+    match::MatchOptions bad;
+    bad.marker_sigma_m = sigma;
+    CHECK_THROWS_WITH(match::match_markers(body, {{1, 2, 3}, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}, bad),
+                      Catch::Contains("the markers' noise (sigma) must be between 0.1 and 1000 mm"));
+  }
 }

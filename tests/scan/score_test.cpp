@@ -46,4 +46,7 @@ TEST_CASE("marker files round-trip and bad lines name the line", "[scan][markers
   CHECK_THROWS_WITH(scan::parse_markers("name,x,y,z\na,1,2\n", "m.csv"), Contains("m.csv:2") && Contains("4 fields"));
   CHECK_THROWS_WITH(scan::parse_markers("name,x,y,z\na,1,2,nan\n", "m.csv"), Contains("m.csv:2") && Contains("'nan'"));
   CHECK_THROWS_WITH(scan::parse_markers("name,x,y,z\na,1,2,3\na,1,2,3\n", "m.csv"), Contains("m.csv:3") && Contains("duplicate"));
+  // A header alone is no markerless fit in disguise: every caller was given the file to fit with.
+  CHECK_THROWS_WITH(scan::parse_markers("name,x,y,z\n", "m.csv"), Contains("m.csv: no markers"));
+  CHECK_THROWS_WITH(scan::parse_markers("", "m.csv"), Contains("m.csv: no markers"));
 }
