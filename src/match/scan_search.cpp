@@ -37,7 +37,7 @@ struct Round {
 
 void MatchOptions::validate() const {
   for (const auto& [name, sigma] : {std::pair<const char*, double>{"the markers' noise", marker_sigma_m}, {"the scan's noise", data_sigma_m}})
-    if (!(sigma >= 1e-4 && sigma <= 1.0)) {
+    if (!std::isfinite(sigma) || sigma < 1e-4 || sigma > 1.0) {  // isfinite first: a NaN compared raises FE_INVALID
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s (sigma) must be between 0.1 and 1000 mm, got %g mm", name, 1000 * sigma);
       throw_usage(buf);
