@@ -28,13 +28,7 @@ void closest_points(const ScanTarget& scan, const mesh::Points& deformed, int th
                     double scale) {
   const auto n = static_cast<int>(deformed.rows());
   out.resize(static_cast<size_t>(n));
-  if (scale == 1) {
-    parallel_for(
-        n, threads, [&](std::int64_t i, int) { out[static_cast<size_t>(i)] = scan.bvh().closest_point(deformed.row(i).transpose()); },
-        /*min_items_per_worker=*/1000);
-    return;
-  }
-  const double to_scan = 1 / scale;
+  const double to_scan = 1 / scale;  // exact at scale 1: the query and its answer are unchanged
   parallel_for(
       n, threads,
       [&](std::int64_t i, int) {
