@@ -118,7 +118,7 @@ configure_file("${CMAKE_SOURCE_DIR}/src/store/migrations.cpp.in" "${CMAKE_BINARY
 # the headers of its own folder and of the modules before it only, through a folder of links
 # in the build tree (build/layers/<module>/), not the whole of src/. An include against the
 # order is "No such file" (tests/layers/ checks that it is).
-set(BODYSPACE_LAYERS common mesh spatial body scan fit model transfer anthropometry match store app query render)
+set(BODYSPACE_LAYERS common mesh spatial body store scan fit model transfer anthropometry match app query render)
 # What each module links: the modules it uses and the packages behind it.
 set(BODYSPACE_LINK_common PRIVATE PNG::PNG)
 set(BODYSPACE_LINK_mesh PUBLIC bodyspace_common PRIVATE OpenMeshCore OpenMeshTools draco::draco)
@@ -126,14 +126,14 @@ set(BODYSPACE_LINK_spatial PUBLIC bodyspace_mesh PRIVATE embree)
 set(BODYSPACE_LINK_body PUBLIC bodyspace_mesh PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
-set(BODYSPACE_LINK_model PUBLIC bodyspace_mesh PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
+set(BODYSPACE_LINK_model PUBLIC bodyspace_body PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
 set(BODYSPACE_LINK_anthropometry PUBLIC bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
-set(BODYSPACE_LINK_store PUBLIC bodyspace_fit bodyspace_model bodyspace_match bodyspace_anthropometry PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco ZLIB::ZLIB)
-set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
+set(BODYSPACE_LINK_store PUBLIC bodyspace_body PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco ZLIB::ZLIB)
+set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_match bodyspace_anthropometry PRIVATE nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_query PUBLIC bodyspace_app PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 ${EDIT_LIBRARY})
-set(BODYSPACE_LINK_render PUBLIC bodyspace_model PRIVATE PNG::PNG)
+set(BODYSPACE_LINK_render PUBLIC bodyspace_app PRIVATE PNG::PNG)
 # Sources generated into the build tree, by module.
 set(BODYSPACE_GENERATED_body "${CMAKE_BINARY_DIR}/generated/landmarks_csv.cpp" "${CMAKE_BINARY_DIR}/generated/landmark_rules_csv.cpp")
 set(BODYSPACE_GENERATED_transfer "${CMAKE_BINARY_DIR}/generated/joint_regressor_csv.cpp")
@@ -225,21 +225,21 @@ if(BODYSPACE_BUILD_TESTS)
   add_dependencies(bodyspace_tests bodyspace)
   catch_discover_tests(bodyspace_tests)
 
-  # The layer order, tested: compiled with fit/'s view of the headers, an include of store/
-  # (after fit/) does not build, and one of scan/ (before it) does. The probes are built by
-  # the tests, not by default; one at a time (two builds in one folder would race).
-  foreach(probe fit_includes_store fit_includes_scan)
+  # The layer order, tested: compiled with store/'s view of the headers, an include of fit/
+  # (an algorithm module, after store/) does not build, and one of body/ (before it) does. The
+  # probes are built by the tests, not by default; one at a time (two builds in one folder would race).
+  foreach(probe store_includes_fit store_includes_body)
     add_library(layer_probe_${probe} OBJECT EXCLUDE_FROM_ALL "${CMAKE_SOURCE_DIR}/tests/layers/${probe}.cpp")
-    target_include_directories(layer_probe_${probe} PRIVATE "${CMAKE_BINARY_DIR}/layers/fit")
+    target_include_directories(layer_probe_${probe} PRIVATE "${CMAKE_BINARY_DIR}/layers/store")
     target_link_libraries(layer_probe_${probe} PRIVATE Eigen3::Eigen)
   endforeach()
-  add_test(NAME "layers: fit/ including a header of store/ fails to build"
-           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_store)
-  set_tests_properties("layers: fit/ including a header of store/ fails to build" PROPERTIES
-    PASS_REGULAR_EXPRESSION "store/models\\.h'?:? ?(No such file|file not found)" RESOURCE_LOCK build_tree)
-  add_test(NAME "layers: fit/ including a header of scan/ builds"
-           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_fit_includes_scan)
-  set_tests_properties("layers: fit/ including a header of scan/ builds" PROPERTIES RESOURCE_LOCK build_tree)
+  add_test(NAME "layers: store/ including a header of fit/ fails to build"
+           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_store_includes_fit)
+  set_tests_properties("layers: store/ including a header of fit/ fails to build" PROPERTIES
+    PASS_REGULAR_EXPRESSION "fit/registration\\.h'?:? ?(No such file|file not found)" RESOURCE_LOCK build_tree)
+  add_test(NAME "layers: store/ including a header of body/ builds"
+           COMMAND ${CMAKE_COMMAND} --build "${CMAKE_BINARY_DIR}" --target layer_probe_store_includes_body)
+  set_tests_properties("layers: store/ including a header of body/ builds" PROPERTIES RESOURCE_LOCK build_tree)
 
   string(REPLACE ";" "," BODYSPACE_LAYERS_TEXT "${BODYSPACE_LAYERS}")
   add_test(NAME "layers: docs/architecture.md's table lists the build's modules in the build's order"

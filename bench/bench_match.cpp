@@ -167,7 +167,7 @@ double off_scan_mm(const spatial::TriangleBvh& bvh, const mesh::Points& fitted) 
 }
 
 // Body parts by the rig joint that carries most of a vertex's skin weight.
-std::vector<int> body_parts(const match::BodyRig& rig, std::vector<std::string>& names) {
+std::vector<int> body_parts(const body::BodyRig& rig, std::vector<std::string>& names) {
   names = {"torso", "head", "arms", "hands", "legs", "feet"};
   auto part_of = [](const std::string& j) {
     if (j.rfind("neck", 0) == 0 || j == "head") return 1;
@@ -177,7 +177,7 @@ std::vector<int> body_parts(const match::BodyRig& rig, std::vector<std::string>&
     if (j.rfind("foot", 0) == 0) return 5;
     return 0;
   };
-  std::vector<int> part = match::dominant_joints(rig);
+  std::vector<int> part = body::dominant_joints(rig);
   for (int& p : part) p = part_of(rig.joints[static_cast<size_t>(p)]);
   return part;
 }
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
   const auto& tmpl = mh.body_template();
   const mesh::Triangles& tri = tmpl.mesh.triangles;
   const std::vector<int> region = fit::default_poor_regions(mh);
-  const match::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  const body::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
   std::vector<std::string> part_names;
   const std::vector<int> part = body_parts(rig, part_names);
   // The registration from the template with the scan's markers (threads 0: one a core), on a
@@ -249,27 +249,27 @@ int main(int argc, char** argv) {
   // Models per sex: from the generator's rest-pose bodies (truth), or from the registration's
   // fits of scans of posed people, unposed by their estimated poses (fits).
   SteadyTime t0 = now();
-  std::map<char, model::ShapeModel> models;
-  match::BodyRig estimation_rig = rig;
-  match::set_shape_basis(estimation_rig, body::shape_directions(mh));
+  std::map<char, body::ShapeModel> models;
+  body::BodyRig estimation_rig = rig;
+  body::set_shape_basis(estimation_rig, body::shape_directions(mh));
   for (char sex : {'F', 'M'}) {
     body::PopulationOptions po;
     po.seed = 1;
     po.sex = sex == 'F' ? body::SexChoice::female : body::SexChoice::male;
     po.pose_deg = kind == "fits" ? 5 : 0;
-    model::BodyMatrix X(train, 3 * tmpl.vertex_count());
+    body::BodyMatrix X(train, 3 * tmpl.vertex_count());
     TrainingFits fits;
     const bool cached = kind == "fits" && !fits_cache.empty() && read_fits(fits_cache, sex, train, X.cols(), fits);
     if (kind == "fits" && !cached) fits.rows.resize(train, X.cols()), fits.errors.assign(static_cast<size_t>(train), 0);
     parallel_for(train, 0, [&](std::int64_t i, int) {
       body::Person p = body::draw_person(po, static_cast<int>(i));
       if (kind != "fits") {
-        X.row(i) = model::as_row(body::realise_person(mh, p));
+        X.row(i) = body::as_row(body::realise_person(mh, p));
         return;
       }
       mesh::Points fitted;
       if (cached) {
-        fitted = model::as_body(fits.rows.row(i).transpose());
+        fitted = body::as_body(fits.rows.row(i).transpose());
       } else {
         const mesh::Points truth = body::realise_person(mh, p);
         scan::ScanOptions so;
@@ -278,10 +278,10 @@ int main(int argc, char** argv) {
         const scan::Scan s = scan::scan_body(truth, tmpl, scan::ScanTexture::checkerboard(), so);
         fitted = template_fit(s, 1).positions;
         fits.errors[static_cast<size_t>(i)] = 1000 * (fitted - truth).rowwise().norm().mean();
-        fits.rows.row(i) = model::as_row(fitted);
+        fits.rows.row(i) = body::as_row(fitted);
       }
-      match::BodyPose pose = match::estimate_pose(estimation_rig, tmpl.mesh.positions, tri, fitted);
-      X.row(i) = model::as_row(match::unpose(estimation_rig, fitted, pose, tmpl.mesh.positions));
+      body::BodyPose pose = match::estimate_pose(estimation_rig, tmpl.mesh.positions, tri, fitted);
+      X.row(i) = body::as_row(match::unpose(estimation_rig, fitted, pose, tmpl.mesh.positions));
     });
     if (kind == "fits" && !cached && !fits_cache.empty()) write_fits(fits_cache, sex, fits);
     const std::vector<double>& fit_errors = fits.errors;
@@ -299,7 +299,7 @@ int main(int argc, char** argv) {
     for (int i = 0; i < cases; ++i) {
       if (!only.empty() && only.find("," + std::string(group == 0 ? "rest" : "posed") + std::to_string(i) + ",") == std::string::npos) continue;
       const TestPerson person = other_person(mh, seed, group * 1000 + i, lo, hi);
-      const model::ShapeModel& m = models.at(person.sex);
+      const body::ShapeModel& m = models.at(person.sex);
       const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
       const match::ArticulatedBody body(space, rig);
       scan::ScanOptions so;

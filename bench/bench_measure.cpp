@@ -101,12 +101,12 @@ mesh::Points drawn_person(body::MakeHuman& model, std::uint64_t seed, bool male)
 
 void run_synthesis(body::MakeHuman& model, fit::Registration& registration, const anthropometry::Measurer& measurer, int count) {
   const std::vector<std::string> names = {"stature", "chest_girth", "waist_girth", "hip_girth", "crotch_height"};
-  model::BodyMatrix fits(count, 3 * model.body_template().vertex_count());
+  body::BodyMatrix fits(count, 3 * model.body_template().vertex_count());
   Eigen::MatrixXd features(count, static_cast<Eigen::Index>(names.size()));
   for (int i = 0; i < count; ++i) {
     const mesh::Points truth = drawn_person(model, 9000 + static_cast<std::uint64_t>(i), i % 2);
     const mesh::Points fit = fit_scan(model, registration, truth, 9000 + 100000 + static_cast<std::uint64_t>(i));
-    fits.row(i) = model::as_row(fit);
+    fits.row(i) = body::as_row(fit);
     const auto v = measurer.measure_some(fit, names);
     for (std::size_t j = 0; j < names.size(); ++j) features(i, static_cast<Eigen::Index>(j)) = v[j];
     std::fprintf(stderr, "training fit %d/%d\n", i + 1, count);
@@ -114,11 +114,11 @@ void run_synthesis(body::MakeHuman& model, fit::Registration& registration, cons
   model::PcaOptions po;
   po.components = std::min(30, count - 1);
   Eigen::MatrixXd training;
-  model::BodyMatrix copy = fits;
-  const model::ShapeModel m = model::build_model_in_place(copy, po, &training);
+  body::BodyMatrix copy = fits;
+  const body::ShapeModel m = model::build_model_in_place(copy, po, &training);
   std::vector<std::string> columns;
   for (const auto& n : names) columns.push_back(n + "_m");
-  const model::FeatureMap f = model::fit_feature_map(training, features, columns);
+  const body::FeatureMap f = model::fit_feature_map(training, features, columns);
   const auto which = app::measured_features(f);
   // The training fits' 5-95 % range of each feature.
   Eigen::VectorXd lo(features.cols()), hi(features.cols());

@@ -18,6 +18,7 @@
 #include "body/population.h"
 #include "common/file_util.h"
 #include "common/image.h"
+#include "match/body_rig.h"
 #include "match/refine.h"
 #include "match/scan_search.h"
 #include "transfer/joint_regressor.h"
@@ -52,7 +53,7 @@ double p95_error_mm(const mesh::Points& a, const mesh::Points& b) {
   return 1000 * d(static_cast<Eigen::Index>(0.95 * static_cast<double>(d.size() - 1)));
 }
 // The fits' bodies as stored, in one matrix.
-model::BodyMatrix stored_bodies(const store::Connection& db, const store::Selection& s) {
+body::BodyMatrix stored_bodies(const store::Connection& db, const store::Selection& s) {
   return model::read_all(app::MemberBodies(db, s.template_id, s.fit_ids, false));
 }
 double median(std::vector<double> v) {
@@ -93,22 +94,22 @@ int main(int argc, char** argv) {
   // PCA of all of them, k = 50, reading included.
   t0 = std::chrono::steady_clock::now();
   store::Selection sel = store::read_selection(db, query::select_fit_ids(db.path(), ""), {"height", "weight"});
-  model::BodyMatrix sel_bodies = stored_bodies(db, sel);
+  body::BodyMatrix sel_bodies = stored_bodies(db, sel);
   const double read_s = since(t0);
-  const model::BodyMatrix first200 = sel_bodies.topRows(200);  // for the SVD check below (outside the timing)
+  const body::BodyMatrix first200 = sel_bodies.topRows(200);  // for the SVD check below (outside the timing)
   t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(read_s));
   model::PcaOptions pca;
   pca.components = 50;
-  const model::ShapeModel m = model::build_model_in_place(sel_bodies, pca);
+  const body::ShapeModel m = model::build_model_in_place(sel_bodies, pca);
   std::printf("PCA of %ld bodies, k = 50: %.2f s (reading %.2f s, PCA %.2f s); the first 5 components hold %.1f %% of the variance\n",
               static_cast<long>(m.training_count), since(t0), read_s, since(t0) - read_s,
               100 * m.variances.head(5).sum() / m.total_variance);
   {
     // Against a dense SVD (of 200 bodies: the full one would take minutes).
-    const model::BodyMatrix& some = first200;
+    const body::BodyMatrix& some = first200;
     model::PcaOptions p20;
     p20.components = 20;
-    const model::ShapeModel small = model::build_model(some, p20);
+    const body::ShapeModel small = model::build_model(some, p20);
     Eigen::MatrixXd xc = some;
     xc.rowwise() -= xc.colwise().mean();
     const Eigen::BDCSVD<Eigen::MatrixXd> svd(xc, Eigen::ComputeThinV);
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
   // Synthesis of 10,000 bodies, in blocks of 1000 (all 10,000 at once would be 3.2 GB).
   t0 = std::chrono::steady_clock::now();
   double stature_sum = 0;
-  model::BodyMatrix block_bodies;
+  body::BodyMatrix block_bodies;
   for (int block = 0; block < 10; ++block) {
     model::SynthesisOptions so;
     so.count = 1000;
@@ -139,13 +140,13 @@ int main(int argc, char** argv) {
   // Feature analysis, per sex (as the paper does).
   for (const char* sex : {"F", "M"}) {
     const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), std::string("sex = '") + sex + "'"), {"height", "weight"});
-    const model::BodyMatrix s_bodies = stored_bodies(db, s);
+    const body::BodyMatrix s_bodies = stored_bodies(db, s);
     model::PcaOptions p40;
     p40.components = 40;
-    const model::ShapeModel sm = model::build_model(s_bodies, p40);
+    const body::ShapeModel sm = model::build_model(s_bodies, p40);
     Eigen::MatrixXd w(s_bodies.rows(), 40);
-    for (Eigen::Index i = 0; i < w.rows(); ++i) w.row(i) = sm.project(model::as_body(s_bodies.row(i).transpose())).transpose();
-    const model::FeatureMap f = model::fit_feature_map(w, s.features, {"height", "weight"});
+    for (Eigen::Index i = 0; i < w.rows(); ++i) w.row(i) = sm.project(body::as_body(s_bodies.row(i).transpose())).transpose();
+    const body::FeatureMap f = model::fit_feature_map(w, s.features, {"height", "weight"});
     double err = 0, worst = 0;
     int n = 0;
     for (double h = 1.55; h <= 1.951; h += 0.05)
@@ -159,8 +160,8 @@ int main(int argc, char** argv) {
     std::vector<double> moves;
     const Eigen::VectorXd dp = model::delta_weights(f, Eigen::Vector2d(0.05, 0));
     for (int i = 0; i < 20; ++i) {
-      const mesh::Points b = model::as_body(s_bodies.row(i).transpose());
-      const mesh::Points e = b + model::as_body(sm.components * dp);
+      const mesh::Points b = body::as_body(s_bodies.row(i).transpose());
+      const mesh::Points e = b + body::as_body(sm.components * dp);
       moves.push_back(100 * (body::measure(e, tmpl.mesh.triangles).stature_m - body::measure(b, tmpl.mesh.triangles).stature_m));
     }
     std::printf("features (%s, %ld bodies, k = 40): R^2 height %.3f, cbrt(weight) %.3f; stature asked 1.55-1.95 m x BMI 20/25/30: "
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
   // Marker-only fits of held-out bodies (new seeds), markers with 5 mm noise along the skin:
   // with all 116 landmarks, and with 70 of them spread over the list (the paper had ~70).
   const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
-  const match::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
+  const body::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
   const match::ArticulatedBody articulated(space, rig);
   for (const size_t use : {tmpl.landmarks.size(), size_t{70}}) {
     std::vector<double> fit_mean, fit_p95, mean_mean;
@@ -247,7 +248,7 @@ int main(int argc, char** argv) {
   {
     t0 = std::chrono::steady_clock::now();
     const store::Selection s = store::read_selection(db, query::select_fit_ids(db.path(), "subject_id <= 300"), {});
-    const model::BodyMatrix s_bodies = stored_bodies(db, s);
+    const body::BodyMatrix s_bodies = stored_bodies(db, s);
     model::EvaluationOptions eo;
     eo.max_components = 40;
     const model::Evaluation e = model::evaluate_model(s_bodies, eo);

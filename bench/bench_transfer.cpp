@@ -14,6 +14,7 @@
 
 #include "body/data_dir.h"
 #include "body/population.h"
+#include "match/body_rig.h"
 #include "match/refine.h"
 #include "match/scan_search.h"
 #include "fit/registration_cache.h"
@@ -51,16 +52,16 @@ int main(int argc, char** argv) {
   po.count = 200;
   po.seed = 21;
   po.pose_deg = 5;
-  model::BodyMatrix train(po.count, 3 * t.vertex_count());
+  body::BodyMatrix train(po.count, 3 * t.vertex_count());
   for (int i = 0; i < po.count; ++i) {
     body::Person p = body::draw_person(po, i);
-    train.row(i) = model::as_row(body::realise_person(model, p));
+    train.row(i) = body::as_row(body::realise_person(model, p));
   }
   model::PcaOptions pca;
   pca.components = 40;
-  const model::ShapeModel shape = model::build_model_in_place(train, pca);
+  const body::ShapeModel shape = model::build_model_in_place(train, pca);
   const match::ShapeSpace space{&shape.mean, &shape.components, &shape.variances};
-  const match::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), t.vertex_count());
+  const body::BodyRig rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), t.vertex_count());
   const match::ArticulatedBody articulated(space, rig);
   std::printf("model: 200 bodies (poses within 5 degrees), k = 40, made in %.1f s\n\n", since(t0));
   std::printf("%-6s %-4s | %-34s | %-34s\n", "case", "sex", "registration from the template", "registration with the model prior");

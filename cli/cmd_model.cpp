@@ -233,13 +233,13 @@ void attach_model(CLI::App& app, Context& ctx) {
     o.count = count;
     o.seed = seed;
     o.truncate_sigma = truncate;
-    const model::BodyMatrix bodies = model::synthesize(m.model, model::sample_weights(m.model, o));
+    const body::BodyMatrix bodies = model::synthesize(m.model, model::sample_weights(m.model, o));
     std::filesystem::create_directories(out);
     const store::TemplateRecord t = store::load_template(db, m.template_id);
     mesh::Mesh mm;
     mm.triangles = t.triangles;
     for (Eigen::Index i = 0; i < bodies.rows(); ++i) {
-      mm.positions = model::as_body(bodies.row(i).transpose());
+      mm.positions = body::as_body(bodies.row(i).transpose());
       char file[32];
       std::snprintf(file, sizeof file, "synth_%04ld.ply", static_cast<long>(i + 1));
       mesh::write_mesh(mm, std::filesystem::path(out) / file);

@@ -21,6 +21,15 @@ const std::vector<MeasurementColumn>& measurement_columns() {
   return columns;
 }
 
+const std::vector<std::string>& measurement_column_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const MeasurementColumn& c : measurement_columns()) n.push_back(c.column);
+    return n;
+  }();
+  return names;
+}
+
 std::size_t measurement_column_index(const std::string& column) {
   const auto& c = measurement_columns();
   for (std::size_t i = 0; i < c.size(); ++i)

@@ -21,6 +21,9 @@ struct MeasurementColumn {
 /// surface_area_m2, volume_m3, then `<name>_m` for each of default_definitions(), in order.
 const std::vector<MeasurementColumn>& measurement_columns();
 
+/// The columns' names alone, in the same order (what store::save_measurements takes).
+const std::vector<std::string>& measurement_column_names();
+
 /// The index of a column in measurement_columns(). \throw Error(internal) when there is none.
 std::size_t measurement_column_index(const std::string& column);
 

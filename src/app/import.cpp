@@ -34,7 +34,7 @@ struct Prepared {
   std::string method = "imported";
   std::string metrics = "{}";
   std::optional<ScanRecord> scan;
-  std::optional<match::BodyPose> pose;  ///< the fit's estimated pose (with the template's rig)
+  std::optional<body::BodyPose> pose;  ///< the fit's estimated pose (with the template's rig)
 };
 
 // What every fit is stored with, made on the worker: the codec's bytes, the measurements of
@@ -242,7 +242,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
       }
       const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
       if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
-      save_measurements(db, fit_id, p.measurements);
+      save_measurements(db, fit_id, anthropometry::measurement_column_names(), p.measurements);
       tx.commit();
       ++summary.imported;
     } catch (const Error& e) {

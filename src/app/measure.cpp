@@ -26,7 +26,7 @@ MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
     const store::TemplateRecord& t = fits.template_record();
     const anthropometry::StoredMeasurements measuring(t.triangles, static_cast<int>(t.rest_positions.rows()), t.landmarks);
     const Eigen::Index n = t.rest_positions.rows();
-    model::BodyMatrix block;
+    body::BodyMatrix block;
     std::vector<std::vector<double>> values;
     for (Eigen::Index first = 0; first < fits.count(); first += kBlock) {
       const Eigen::Index rows = std::min(kBlock, fits.count() - first);
@@ -39,7 +39,7 @@ MeasureSummary measure_fits(store::Connection& db, const MeasureOptions& o) {
       });
       store::Transaction tx(db);
       for (Eigen::Index r = 0; r < rows; ++r)
-        store::save_measurements(db, group.fit_ids[static_cast<std::size_t>(first + r)], values[static_cast<std::size_t>(r)]);
+        store::save_measurements(db, group.fit_ids[static_cast<std::size_t>(first + r)], anthropometry::measurement_column_names(), values[static_cast<std::size_t>(r)]);
       tx.commit();
       out.measured += rows;
       for (Eigen::Index r = 0; r < rows; ++r) progress.tick();

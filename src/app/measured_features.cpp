@@ -10,7 +10,7 @@
 
 namespace bodyspace::app {
 
-std::vector<MeasuredFeature> measured_features(const model::FeatureMap& f) {
+std::vector<MeasuredFeature> measured_features(const body::FeatureMap& f) {
   std::vector<MeasuredFeature> out;
   for (std::size_t i = 0; i < f.names.size(); ++i)
     for (const auto& d : anthropometry::default_definitions())
@@ -24,7 +24,7 @@ double Conformed::worst_miss() const {
   return worst;
 }
 
-Conformed conform_to_measurements(const model::ShapeModel& m, const model::FeatureMap& f, const anthropometry::Measurer& measurer,
+Conformed conform_to_measurements(const body::ShapeModel& m, const body::FeatureMap& f, const anthropometry::Measurer& measurer,
                                   const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, Eigen::VectorXd weights,
                                   int rounds, double tolerance_m) {
   std::vector<std::string> names;
@@ -49,7 +49,7 @@ Conformed conform_to_measurements(const model::ShapeModel& m, const model::Featu
 
 Conformed made_to_measure(const store::Connection& db, const store::StoredModel& m, const anthropometry::Measurer& measurer,
                           const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, const std::string& who) {
-  const model::FeatureMap& f = *m.features;
+  const body::FeatureMap& f = *m.features;
   Conformed c = conform_to_measurements(m.model, f, measurer, which, features, model::weights_for(f, features));
   // How far out along its components the made body lies.
   Eigen::Index worst_component = 0;

@@ -30,7 +30,7 @@ struct MeasuredFeature {
 };
 /// The features whose name is a stored measurement column (`waist_girth_m`: the measurement
 /// `waist_girth`); the others (age, weight) are predicted and left as they come.
-std::vector<MeasuredFeature> measured_features(const model::FeatureMap& f);
+std::vector<MeasuredFeature> measured_features(const body::FeatureMap& f);
 
 struct Conformed {
   Eigen::VectorXd weights;
@@ -44,7 +44,7 @@ struct Conformed {
 /// the map's order) until its measured features lie within `tolerance_m` of the request, or
 /// `rounds` rounds have passed: each round measures the body and adds the map's change in
 /// weights for the features it misses (delta w = M delta f, Allen et al. 2003, 4.2).
-Conformed conform_to_measurements(const model::ShapeModel& m, const model::FeatureMap& f, const anthropometry::Measurer& measurer,
+Conformed conform_to_measurements(const body::ShapeModel& m, const body::FeatureMap& f, const anthropometry::Measurer& measurer,
                                   const std::vector<MeasuredFeature>& which, const Eigen::VectorXd& features, Eigen::VectorXd weights,
                                   int rounds = 8, double tolerance_m = 0.001);
 

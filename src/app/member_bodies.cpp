@@ -44,7 +44,7 @@ std::string MemberBodies::what(Eigen::Index i, const std::string& subject) const
   return "the mesh of row " + std::to_string(i + 1);
 }
 
-void MemberBodies::decode(Eigen::Index first, Eigen::Index rows, model::BodyMatrix& out) const {
+void MemberBodies::decode(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const {
   if (first < 0 || rows < 0 || first + rows > count()) throw_internal("MemberBodies::read: rows out of range");
   std::vector<store::BodyBytes> views(static_cast<size_t>(rows));
   std::vector<std::string> blobs, subjects(static_cast<size_t>(rows));
@@ -75,7 +75,7 @@ void MemberBodies::decode(Eigen::Index first, Eigen::Index rows, model::BodyMatr
 int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
   poses_ready_ = true;
   if (!unposed_) return 0;
-  const match::BodyRig& rig = template_.require_rig();
+  const body::BodyRig& rig = template_.require_rig();
   const Eigen::Index n = template_.rest_positions.rows();
   // The members whose pose must be estimated, and where each goes.
   std::vector<Eigen::Index> todo;
@@ -90,17 +90,17 @@ int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
   }
   const bool stored = held_poses_.empty();
   constexpr Eigen::Index kBlock = 64;
-  model::BodyMatrix one;
-  std::vector<match::BodyPose> poses;
+  body::BodyMatrix one;
+  std::vector<body::BodyPose> poses;
   Progress shown("estimating the members' poses", static_cast<long>(todo.size()), progress);
   for (std::size_t at = 0; at < todo.size(); at += kBlock) {
     const std::size_t rows = std::min<std::size_t>(kBlock, todo.size() - at);
-    model::BodyMatrix block(static_cast<Eigen::Index>(rows), dimension());
+    body::BodyMatrix block(static_cast<Eigen::Index>(rows), dimension());
     for (std::size_t r = 0; r < rows; ++r) {
       decode(todo[at + r], 1, one);
       block.row(static_cast<Eigen::Index>(r)) = one.row(0);
     }
-    poses.assign(rows, match::BodyPose());
+    poses.assign(rows, body::BodyPose());
     parallel_for(static_cast<std::int64_t>(rows), 0, [&](std::int64_t r, int) {
       const auto row = block.row(r);
       const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
@@ -119,16 +119,16 @@ int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
   return static_cast<int>(todo.size());
 }
 
-void MemberBodies::read(Eigen::Index first, Eigen::Index rows, model::BodyMatrix& out) const {
+void MemberBodies::read(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const {
   decode(first, rows, out);
   if (!unposed_) return;
   if (!poses_ready_) throw_internal("MemberBodies::read: prepare_poses was not called");
-  const match::BodyRig& rig = template_.require_rig();
+  const body::BodyRig& rig = template_.require_rig();
   const Eigen::Index n = template_.rest_positions.rows();
   // The block's poses in two statements (not two a body).
-  std::vector<std::optional<match::BodyPose>> poses =
+  std::vector<std::optional<body::BodyPose>> poses =
       held_poses_.empty() ? store::load_fit_poses(db_, fit_ids_.data() + first, static_cast<std::size_t>(rows), rig)
-                          : std::vector<std::optional<match::BodyPose>>(held_poses_.begin() + first, held_poses_.begin() + first + rows);
+                          : std::vector<std::optional<body::BodyPose>>(held_poses_.begin() + first, held_poses_.begin() + first + rows);
   for (const auto& p : poses)
     if (!p) throw_internal("MemberBodies::read: a member has no pose");
   parallel_for(rows, 0, [&](std::int64_t r, int) {

@@ -32,13 +32,13 @@ class MemberBodies : public model::BodySource {
 
   Eigen::Index count() const override;
   Eigen::Index dimension() const override { return 3 * static_cast<Eigen::Index>(template_.rest_positions.rows()); }
-  void read(Eigen::Index first, Eigen::Index rows, model::BodyMatrix& out) const override;
+  void read(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const override;
 
   const store::TemplateRecord& template_record() const { return template_; }
 
  private:
   // The bodies of [first, first + rows) as stored or given (not unposed).
-  void decode(Eigen::Index first, Eigen::Index rows, model::BodyMatrix& out) const;
+  void decode(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const;
   // What a member is called in errors: "DB: fit 12 (subject S0003)" or "the mesh of row 4".
   std::string what(Eigen::Index i, const std::string& subject) const;
 
@@ -50,7 +50,7 @@ class MemberBodies : public model::BodySource {
   std::vector<char> raw_;
   bool unposed_ = false;
   bool poses_ready_ = false;
-  std::vector<std::optional<match::BodyPose>> held_poses_;  // for bodies that are not stored fits
+  std::vector<std::optional<body::BodyPose>> held_poses_;  // for bodies that are not stored fits
 };
 
 }  // namespace bodyspace::app

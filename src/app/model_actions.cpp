@@ -20,15 +20,15 @@ namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
 using namespace store;
 namespace {
-const model::FeatureMap& feature_map(const StoredModel& m) {
+const body::FeatureMap& feature_map(const StoredModel& m) {
   if (!m.features) throw_usage("model '" + m.name + "' has no feature map (build it with --features)");
   return *m.features;
 }
 
 // The body unposed by its pose estimated against the template (as an unposed model's members
 // were); `pose` is set to that pose, which reposes the result onto the body.
-mesh::Points unposed_against_template(const TemplateRecord& t, const mesh::Points& body, match::BodyPose& pose) {
-  const match::BodyRig& rig = t.require_rig();
+mesh::Points unposed_against_template(const TemplateRecord& t, const mesh::Points& body, body::BodyPose& pose) {
+  const body::BodyRig& rig = t.require_rig();
   pose = match::estimate_pose(rig, t.rest_positions, t.triangles, body);
   return match::unpose(rig, body, pose, t.rest_positions);
 }
@@ -40,21 +40,21 @@ Eigen::VectorXd model_weights(const TemplateRecord& t, const StoredModel& m, con
   if (body.rows() != m.model.vertex_count() || t.id != m.template_id)
     throw_usage("the body is not of model '" + m.name + "''s template");
   if (!model_is_unposed(m)) return m.model.project(body);
-  match::BodyPose pose;
+  body::BodyPose pose;
   return m.model.project(unposed_against_template(t, body, pose));
 }
 
 ModelMove move_along_model(const TemplateRecord& t, const StoredModel& m, const mesh::Points& body, const Eigen::VectorXd& dp) {
   if (body.rows() != m.model.vertex_count() || t.id != m.template_id)
     throw_usage("the body is not of model '" + m.name + "''s template");
-  const mesh::Points delta = model::as_body(m.model.components.leftCols(dp.size()) * dp);
+  const mesh::Points delta = body::as_body(m.model.components.leftCols(dp.size()) * dp);
   ModelMove out;
   if (!model_is_unposed(m)) {
     out.positions = body + delta;
     out.weights = m.model.project(out.positions);
     return out;
   }
-  match::BodyPose pose;
+  body::BodyPose pose;
   const mesh::Points rest = unposed_against_template(t, body, pose) + delta;
   out.weights = m.model.project(rest);
   out.positions = match::repose(t.require_rig(), rest, pose);
@@ -67,7 +67,7 @@ mesh::Mesh model_mesh(const Connection& db, const StoredModel& m, mesh::Points p
 
 mesh::Mesh person_with_features(const Connection& db, const StoredModel& m,
                                 const std::map<std::string, double>& features) {
-  const model::FeatureMap& f = feature_map(m);
+  const body::FeatureMap& f = feature_map(m);
   for (const auto& [name, value] : features)
     if (std::find(f.names.begin(), f.names.end(), name) == f.names.end())
       throw_usage("model '" + m.name + "' has no feature '" + name + "'");
@@ -76,7 +76,7 @@ mesh::Mesh person_with_features(const Connection& db, const StoredModel& m,
     const auto it = features.find(f.names[i]);
     if (it == features.end())
       throw_usage("give a value for the feature '" + f.names[i] + "' of model '" + m.name + "'");
-    x(static_cast<Eigen::Index>(i)) = model::feature_value(it->first, it->second);
+    x(static_cast<Eigen::Index>(i)) = body::feature_value(it->first, it->second);
   }
   Eigen::VectorXd w = model::weights_for(f, x);
   const auto which = measured_features(f);
@@ -91,7 +91,7 @@ mesh::Mesh person_with_features(const Connection& db, const StoredModel& m,
 
 EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::string& subject,
                         const std::map<std::string, double>& changes) {
-  const model::FeatureMap& f = feature_map(m);
+  const body::FeatureMap& f = feature_map(m);
   CodecCache codecs(db);
   EditedBody out;
   out.before = subject_body(db, codecs, subject);
@@ -100,12 +100,12 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
     const auto it = std::find(f.names.begin(), f.names.end(), feature);
     if (it == f.names.end()) throw_usage("model '" + m.name + "' has no feature '" + feature + "'");
     // The feature's current value, to turn a change in kilograms into one of cube roots.
-    Statement st = db.prepare("SELECT " + feature_sql(db, model::feature_column(feature), "s") +
+    Statement st = db.prepare("SELECT " + feature_sql(db, body::feature_column(feature), "s") +
                               " FROM subjects s WHERE s.external_id = ?");
     st.bind(1, subject);
     if (!st.step() || st.is_null(0)) throw_usage("subject '" + subject + "' has no value for '" + feature + "'");
     const double now = st.real(0);
-    df(it - f.names.begin()) = model::feature_value(feature, now + change) - model::feature_value(feature, now);
+    df(it - f.names.begin()) = body::feature_value(feature, now + change) - body::feature_value(feature, now);
   }
   out.after = out.before;
   out.after.positions = move_along_model(codecs.template_record(m.template_id), m, out.before.positions, model::delta_weights(f, df)).positions;

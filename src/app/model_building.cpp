@@ -71,10 +71,10 @@ ComponentChoice choose_components(const model::BodySource& bodies) {
   if (m < 4) throw_usage("a model needs at least 4 bodies to choose its component count, got " + std::to_string(m));
   // Up to 200 bodies, drawn evenly: the leave-one-out evaluation costs m eigen decompositions of m x m.
   constexpr Eigen::Index kMaxEvaluated = 200;
-  model::BodyMatrix some;
+  body::BodyMatrix some;
   if (m > kMaxEvaluated) {
     some.resize(kMaxEvaluated, bodies.dimension());
-    model::BodyMatrix one;
+    body::BodyMatrix one;
     for (Eigen::Index i = 0; i < kMaxEvaluated; ++i) {
       bodies.read(i * m / kMaxEvaluated, 1, one);
       some.row(i) = one.row(0);

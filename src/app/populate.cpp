@@ -154,7 +154,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
   const Eigen::Index n = t.rest_positions.rows();
   const anthropometry::StoredMeasurements measuring(t.triangles, static_cast<int>(n), t.landmarks);
   Progress progress("populate", count, o.progress);
-  model::BodyMatrix bodies;
+  body::BodyMatrix bodies;
   Eigen::MatrixXd w;
   Eigen::VectorXd draw(k);
   std::vector<store::EncodedBody> encoded;
@@ -210,7 +210,7 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
       f.metrics_json = nlohmann::json{{"model", m.name}}.dump();
       const std::int64_t fit = store::insert_encoded_fit(db, f, encoded[static_cast<std::size_t>(r)]);
       if (at_rest) store::save_rest_pose(db, fit);
-      store::save_measurements(db, fit, me);
+      store::save_measurements(db, fit, anthropometry::measurement_column_names(), me);
       if (first_id.empty()) first_id = s.external_id;
       last_id = s.external_id;
       ++made;

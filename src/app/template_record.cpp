@@ -19,7 +19,7 @@ TemplateRecord makehuman_template_record(body::MakeHuman& model) {
   r.landmarks = t.landmarks;
   r.poor_region = fit::default_poor_regions(model);
   r.rig = match::make_rig(model.skeleton(), model.skin_weights(), transfer::default_joint_regressor(), t.vertex_count());
-  match::set_shape_basis(*r.rig, body::shape_directions(model));
+  body::set_shape_basis(*r.rig, body::shape_directions(model));
   return r;
 }
 

@@ -73,7 +73,7 @@ std::vector<Person> generate_population(MakeHuman& model, const PopulationOption
 /// rest body): each macro parameter (gender, weight, muscle, height, proportions, age) to
 /// either end from the neutral body, per sex, and one end of each of population_modifiers()
 /// (without them a rest body's upper arms were estimated 17 degrees off, measured). What pose
-/// estimation lets a reference body's shape follow (match::set_shape_basis).
+/// estimation lets a reference body's shape follow (body::set_shape_basis).
 Eigen::MatrixXd shape_directions(MakeHuman& model);
 
 /// Min, median and max of measured stature and weight, per sex.

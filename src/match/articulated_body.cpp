@@ -15,12 +15,6 @@ Eigen::Matrix3d hat(const Eigen::Vector3d& v) {
 }
 }  // namespace
 
-Eigen::Matrix3d rotation_of(const Eigen::Vector3d& axis_angle) {
-  const double angle = axis_angle.norm();
-  if (angle < 1e-12) return Eigen::Matrix3d::Identity() + hat(axis_angle);
-  return Eigen::AngleAxisd(angle, axis_angle / angle).toRotationMatrix();
-}
-
 Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) {
   const double t = phi.norm();
   const Eigen::Matrix3d K = hat(phi);
@@ -28,21 +22,16 @@ Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& phi) {
   return Eigen::Matrix3d::Identity() + (1 - std::cos(t)) / (t * t) * K + (t - std::sin(t)) / (t * t * t) * K * K;
 }
 
-Eigen::Vector3d axis_angle_of(const Eigen::Matrix3d& rotation) {
-  const Eigen::AngleAxisd aa(rotation);
-  return aa.angle() * aa.axis();
-}
-
 Eigen::Matrix3d BodyParameters::global_rotation() const {
-  return rotation_of(x.segment<3>(ParameterLayout::kRotation)) * base_rotation;
+  return body::rotation_of(x.segment<3>(ParameterLayout::kRotation)) * base_rotation;
 }
 
 Eigen::Matrix3d BodyParameters::joint_rotation(int j) const {
   if (j == 0) return Eigen::Matrix3d::Identity();
-  return rotation_of(x.segment<3>(ParameterLayout::kPose + 3 * (j - 1)));
+  return body::rotation_of(x.segment<3>(ParameterLayout::kPose + 3 * (j - 1)));
 }
 
-ArticulatedBody::ArticulatedBody(const ShapeSpace& model, const BodyRig& rig, int components)
+ArticulatedBody::ArticulatedBody(const ShapeSpace& model, const body::BodyRig& rig, int components)
     : mean_(model.mean), components_(model.components), rig_(&rig) {
   if (!model.mean || !model.components || !model.variances || model.components->rows() != model.mean->size() ||
       model.variances->size() != model.components->cols())
@@ -84,7 +73,7 @@ void ArticulatedBody::set(const BodyParameters& p, State& s) const {
   const int J = layout_.joints, k = layout_.components;
   const Eigen::Vector3d rg = p.x.segment<3>(ParameterLayout::kRotation);
   s.scale = p.scale();
-  s.global = s.scale * rotation_of(rg) * p.base_rotation;
+  s.global = s.scale * body::rotation_of(rg) * p.base_rotation;
   s.global_jacobian = left_jacobian(rg);
   s.translation = p.translation();
   s.shape = p.x.segment(layout_.shape(), k);
@@ -106,7 +95,7 @@ void ArticulatedBody::set(const BodyParameters& p, State& s) const {
     }
     const auto pi = static_cast<size_t>(rig_->parent[bi]);
     const Eigen::Vector3d theta = p.x.segment<3>(layout_.pose(b));
-    const Eigen::Matrix3d R = rotation_of(theta);
+    const Eigen::Matrix3d R = body::rotation_of(theta);
     const Eigen::Matrix3d& Mp = s.linear[pi];
     s.linear[bi] = Mp * R;
     s.offset[bi] = s.offset[pi] + Mp * (h - R * h);

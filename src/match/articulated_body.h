@@ -17,7 +17,8 @@
 
 #include <Eigen/Core>
 
-#include "match/body_rig.h"
+#include "body/pose.h"
+#include "body/rig.h"
 #include "mesh/mesh.h"
 
 namespace bodyspace::match {
@@ -51,20 +52,18 @@ struct BodyParameters {
   Eigen::Matrix3d joint_rotation(int j) const;
 };
 
-/// Rotation of an axis-angle vector, and SO(3)'s left Jacobian J_l (exp(phi + e) ~ exp(J_l e) exp(phi)).
-Eigen::Matrix3d rotation_of(const Eigen::Vector3d& axis_angle);
+/// SO(3)'s left Jacobian J_l (exp(phi + e) ~ exp(J_l e) exp(phi)); rotations of axis-angle
+/// vectors are body::rotation_of (body/pose.h).
 Eigen::Matrix3d left_jacobian(const Eigen::Vector3d& axis_angle);
-/// The axis-angle vector of a rotation (angle in [0, pi]).
-Eigen::Vector3d axis_angle_of(const Eigen::Matrix3d& rotation);
 
 class ArticulatedBody {
  public:
   /// \throw Error(usage) when the model and the rig have different vertex counts, or
   /// `components` exceeds the model's (0: all of them).
-  ArticulatedBody(const ShapeSpace& model, const BodyRig& rig, int components = 0);
+  ArticulatedBody(const ShapeSpace& model, const body::BodyRig& rig, int components = 0);
 
   const ParameterLayout& layout() const { return layout_; }
-  const BodyRig& rig() const { return *rig_; }
+  const body::BodyRig& rig() const { return *rig_; }
   int vertex_count() const { return rig_->vertex_count(); }
   const Eigen::VectorXd& variances() const { return variances_; }  ///< the leading k
   /// Parameters at the mean shape, rest pose, identity placement.
@@ -98,7 +97,7 @@ class ArticulatedBody {
   const Eigen::VectorXd* mean_;
   const Eigen::MatrixXd* components_;  ///< 3n x K; the leading k are used
   Eigen::VectorXd variances_;          ///< the leading k
-  const BodyRig* rig_;
+  const body::BodyRig* rig_;
   ParameterLayout layout_;
   Eigen::MatrixXd centre_mean_;       ///< 3 x joints: h_b at the mean
   std::vector<Eigen::MatrixXd> centre_shape_;  ///< d h_b / d p (3 x k)

@@ -12,38 +12,32 @@
 
 namespace bodyspace::match {
 
-double BodyPose::max_angle_deg() const {
-  double m = 0;
-  for (const Eigen::Vector3d& j : joints) m = std::max(m, j.norm());
-  return m * 180 / M_PI;
-}
-
 namespace {
 constexpr int kPoseSamples = 700;
 constexpr int kFixedPointRounds = 8;
 
 // Each joint's motion G_b = G_parent * T(h_b) R_b T(-h_b) for these joint centres.
-std::vector<Eigen::Affine3d> joint_motions(const BodyRig& rig, const mesh::Points& heads, const std::vector<Eigen::Vector3d>& joints) {
+std::vector<Eigen::Affine3d> joint_motions(const body::BodyRig& rig, const mesh::Points& heads, const std::vector<Eigen::Vector3d>& joints) {
   std::vector<Eigen::Affine3d> g(static_cast<size_t>(rig.joint_count()), Eigen::Affine3d::Identity());
   for (int b = 1; b < rig.joint_count(); ++b) {
     const Eigen::Vector3d h = heads.row(b).transpose();
     Eigen::Affine3d local = Eigen::Affine3d::Identity();
     local.translate(h);
-    local.rotate(rotation_of(joints[static_cast<size_t>(b)]));
+    local.rotate(body::rotation_of(joints[static_cast<size_t>(b)]));
     local.translate(-h);
     g[static_cast<size_t>(b)] = g[static_cast<size_t>(rig.parent[static_cast<size_t>(b)])] * local;
   }
   return g;
 }
 
-void check_topology(const BodyRig& rig, const mesh::Points& body, const char* what) {
+void check_topology(const body::BodyRig& rig, const mesh::Points& body, const char* what) {
   if (body.rows() != rig.vertex_count())
     throw_usage(std::string(what) + " has " + std::to_string(body.rows()) + " vertices; the template has " +
                 std::to_string(rig.vertex_count()) + " (only bodies in template topology have a pose)");
 }
 }  // namespace
 
-BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
+body::BodyPose estimate_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
                        const ShapeSpace* space) {
   check_topology(rig, body, "the body");
   check_topology(rig, reference, "the reference body");
@@ -92,8 +86,8 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   o.parameter_tolerance = 1e-12;
   solve_body(model, p, {g}, o);
 
-  BodyPose out;
-  out.rotation = rotation_of(p.x.segment<3>(ParameterLayout::kRotation)) * p.base_rotation;
+  body::BodyPose out;
+  out.rotation = body::rotation_of(p.x.segment<3>(ParameterLayout::kRotation)) * p.base_rotation;
   out.translation = p.translation();
   out.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
   for (int j = 1; j < rig.joint_count(); ++j) out.joints[static_cast<size_t>(j)] = p.x.segment<3>(model.layout().pose(j));
@@ -106,7 +100,7 @@ BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const 
   return out;
 }
 
-mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose, const mesh::Points& reference) {
+mesh::Points unpose(const body::BodyRig& rig, const mesh::Points& body, body::BodyPose& pose, const mesh::Points& reference) {
   check_topology(rig, body, "the body");
   if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("unpose: a pose of another rig");
   // Into the body's own frame, then each vertex through the inverse of its blended motion; the
@@ -119,7 +113,7 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
   // motion is the identity.
   const bool at_rest = std::all_of(pose.joints.begin(), pose.joints.end(), [](const Eigen::Vector3d& a) { return a.isZero(0); });
   for (int round = 0; round < (at_rest ? 0 : kFixedPointRounds); ++round) {
-    const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_centres(rig, rest), pose.joints);
+    const std::vector<Eigen::Affine3d> g = joint_motions(rig, body::joint_centres(rig, rest), pose.joints);
     for (int v = 0; v < n; ++v) {
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d a = Eigen::Vector3d::Zero();
@@ -133,17 +127,17 @@ mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose
     }
   }
   // Placed as the reference stands: root joint over the reference's, soles on its floor.
-  const Eigen::RowVector3d root = joint_centres(rig, rest).row(0), ref_root = joint_centres(rig, reference).row(0);
+  const Eigen::RowVector3d root = body::joint_centres(rig, rest).row(0), ref_root = body::joint_centres(rig, reference).row(0);
   const Eigen::Vector3d d(ref_root.x() - root.x(), reference.col(1).minCoeff() - rest.col(1).minCoeff(), ref_root.z() - root.z());
   rest.rowwise() += d.transpose();
   pose.translation -= pose.rotation * d;
   return rest;
 }
 
-mesh::Points repose(const BodyRig& rig, const mesh::Points& rest, const BodyPose& pose) {
+mesh::Points repose(const body::BodyRig& rig, const mesh::Points& rest, const body::BodyPose& pose) {
   check_topology(rig, rest, "the body");
   if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("repose: a pose of another rig");
-  const std::vector<Eigen::Affine3d> g = joint_motions(rig, joint_centres(rig, rest), pose.joints);
+  const std::vector<Eigen::Affine3d> g = joint_motions(rig, body::joint_centres(rig, rest), pose.joints);
   mesh::Points out(rest.rows(), 3);
   for (int v = 0; v < rig.vertex_count(); ++v) {
     Eigen::Vector3d x = Eigen::Vector3d::Zero();

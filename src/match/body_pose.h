@@ -13,35 +13,26 @@
 #include <Eigen/Core>
 
 #include "match/articulated_body.h"
-#include "match/body_rig.h"
+#include "body/pose.h"
+#include "body/rig.h"
 #include "mesh/mesh.h"
 
 namespace bodyspace::match {
-
-struct BodyPose {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the body's global rotation
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3d> joints;  ///< per rig joint, axis-angle (radians, rest world axes); the root's is zero
-  double residual_m = 0;                ///< RMS distance of the posed reference to the body (its shape left over)
-
-  /// The largest joint rotation, in degrees.
-  double max_angle_deg() const;
-};
 
 /// Estimates the pose of `body` (template topology) against `reference` (a rest-pose body in
 /// the same topology: the template, or a model's mean; `space`, when given, lets the
 /// reference's shape follow the body's, which takes shape out of the estimate).
 /// The placement returned is the one that reposes unpose(body) onto the body.
 /// \throw Error(usage) when the body is not in the rig's topology.
-BodyPose estimate_pose(const BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
+body::BodyPose estimate_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
                        const ShapeSpace* space = nullptr);
 
 /// The body in the rig's rest pose, placed as the template stands (its root joint over the
 /// reference's, its soles on the reference's floor); `pose.translation` is updated so that
 /// repose(rest, pose) returns the body.
-mesh::Points unpose(const BodyRig& rig, const mesh::Points& body, BodyPose& pose, const mesh::Points& reference);
+mesh::Points unpose(const body::BodyRig& rig, const mesh::Points& body, body::BodyPose& pose, const mesh::Points& reference);
 
 /// A rest-pose body moved into a pose (joints regressed from the body itself).
-mesh::Points repose(const BodyRig& rig, const mesh::Points& rest, const BodyPose& pose);
+mesh::Points repose(const body::BodyRig& rig, const mesh::Points& rest, const body::BodyPose& pose);
 
 }  // namespace bodyspace::match

@@ -117,7 +117,7 @@ class Matcher {
     const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
     Eigen::VectorXd weight = vertex_areas(mean, *triangles).cwiseProduct(region_);
     const int wrists[2] = {body.rig().joint_index("wrist.L"), body.rig().joint_index("wrist.R")};
-    const std::vector<int> part = dominant_joints(body.rig());
+    const std::vector<int> part = body::dominant_joints(body.rig());
     for (int v = 0; v < body.vertex_count(); ++v)
       if (part[static_cast<size_t>(v)] == wrists[0] || part[static_cast<size_t>(v)] == wrists[1]) weight(v) *= o.hand_sample_boost;
     model_samples_ = weighted_samples(weight, o.model_samples, o.seed);

@@ -5,15 +5,15 @@
 
 namespace bodyspace::model {
 
-void MatrixBodies::read(Eigen::Index first, Eigen::Index rows, BodyMatrix& out) const {
+void MatrixBodies::read(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const {
   if (first < 0 || rows < 0 || first + rows > bodies_.rows()) throw_internal("MatrixBodies::read: rows out of range");
   out = bodies_.middleRows(first, rows);
 }
 
 void for_each_block(const BodySource& source, Eigen::Index block_rows,
-                    const std::function<void(Eigen::Index first, const BodyMatrix& block)>& visit) {
+                    const std::function<void(Eigen::Index first, const body::BodyMatrix& block)>& visit) {
   if (block_rows < 1) throw_internal("for_each_block: a block needs a row");
-  BodyMatrix block;
+  body::BodyMatrix block;
   const Eigen::Index m = source.count();
   for (Eigen::Index first = 0; first < m; first += block_rows) {
     source.read(first, std::min(block_rows, m - first), block);
@@ -21,8 +21,8 @@ void for_each_block(const BodySource& source, Eigen::Index block_rows,
   }
 }
 
-BodyMatrix read_all(const BodySource& source) {
-  BodyMatrix all;
+body::BodyMatrix read_all(const BodySource& source) {
+  body::BodyMatrix all;
   source.read(0, source.count(), all);
   return all;
 }
@@ -33,11 +33,11 @@ Eigen::MatrixXd centred_gram(const BodySource& source, Eigen::Index block_rows) 
   block_rows = std::max<Eigen::Index>(1, block_rows);
   // Every body less the first: the products are then of displacements of centimetres, not
   // of positions of metres, which would cancel most of their digits when centred.
-  BodyMatrix first;
+  body::BodyMatrix first;
   source.read(0, 1, first);
   const Eigen::RowVectorXd shift = first.row(0);
   Eigen::MatrixXd g(m, m), part;
-  BodyMatrix a, b;
+  body::BodyMatrix a, b;
   const int ld = static_cast<int>(d);
   const double one = 1, zero = 0;
   for (Eigen::Index i = 0; i < m; i += block_rows) {

@@ -17,28 +17,28 @@ class BodySource {
   /// Rows [first, first + rows) into `out`, resized to rows x dimension() (a caller that reuses
   /// `out` for blocks of one size allocates once). Reading the same rows twice gives the same
   /// values. \throw what the source meets (a body that does not decode names itself).
-  virtual void read(Eigen::Index first, Eigen::Index rows, BodyMatrix& out) const = 0;
+  virtual void read(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const = 0;
 };
 
 /// A source over a matrix in memory (rows are bodies); the matrix must outlive it.
 class MatrixBodies : public BodySource {
  public:
-  explicit MatrixBodies(const BodyMatrix& bodies) : bodies_(bodies) {}
+  explicit MatrixBodies(const body::BodyMatrix& bodies) : bodies_(bodies) {}
   Eigen::Index count() const override { return bodies_.rows(); }
   Eigen::Index dimension() const override { return bodies_.cols(); }
-  void read(Eigen::Index first, Eigen::Index rows, BodyMatrix& out) const override;
+  void read(Eigen::Index first, Eigen::Index rows, body::BodyMatrix& out) const override;
 
  private:
-  const BodyMatrix& bodies_;
+  const body::BodyMatrix& bodies_;
 };
 
 /// Calls visit(first, block) for consecutive blocks of at most block_rows rows, in order, each
 /// row once; `block` is reused from one call to the next.
 void for_each_block(const BodySource& source, Eigen::Index block_rows,
-                    const std::function<void(Eigen::Index first, const BodyMatrix& block)>& visit);
+                    const std::function<void(Eigen::Index first, const body::BodyMatrix& block)>& visit);
 
 /// Every row in one matrix (what the exact Gram method needs).
-BodyMatrix read_all(const BodySource& source);
+body::BodyMatrix read_all(const BodySource& source);
 
 /// The m x m Gram matrix of the centred bodies, (x_i - mean) . (x_j - mean), from blocks of
 /// `block_rows` bodies: only it and two blocks are held, never m x 3n. Each block is read

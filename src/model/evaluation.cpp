@@ -102,7 +102,7 @@ Evaluation evaluate_gram(const Eigen::MatrixXd& G, double n, const EvaluationOpt
 }
 }  // namespace
 
-Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& o) {
+Evaluation evaluate_model(const body::BodyMatrix& bodies, const EvaluationOptions& o) {
   check_sizes(bodies.rows(), o);
   Eigen::VectorXd mu;
   return evaluate_gram(centred_gram(bodies, mu), static_cast<double>(bodies.cols()) / 3.0, o);

@@ -33,7 +33,7 @@ struct Evaluation {
 };
 
 /// \throw Error(usage) with fewer than 3 bodies or max_components >= bodies - 1.
-Evaluation evaluate_model(const BodyMatrix& bodies, const EvaluationOptions& options = {});
+Evaluation evaluate_model(const body::BodyMatrix& bodies, const EvaluationOptions& options = {});
 /// The same, streamed: the bodies are read in blocks (model/body_source.h) into the Gram
 /// matrix, so m x m doubles are held, not m x 3n. The leave-one-out costs m eigen
 /// decompositions of (m - 1) x (m - 1), so evaluate a few hundred bodies (an even sample of a

@@ -8,23 +8,8 @@
 
 namespace bodyspace::model {
 
-double feature_value(const std::string& name, double v) { return name == "weight" ? std::cbrt(v) : v; }
 
-std::string feature_column(const std::string& name) {
-  if (name == "height") return "height_m";
-  if (name == "weight") return "weight_kg";
-  if (name == "age") return "age_years";
-  return name;
-}
-
-std::string feature_expression(const std::string& name) {
-  if (name == "height") return "height_m";
-  if (name == "weight") return "cbrt(weight_kg)";
-  if (name == "age") return "age_years";
-  return name;
-}
-
-FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& features, std::vector<std::string> names) {
+body::FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd& features, std::vector<std::string> names) {
   const auto m = weights.rows(), f = features.cols();
   if (features.rows() != m) throw_internal("fit_feature_map: rows differ");
   if (static_cast<Eigen::Index>(names.size()) != f) throw_internal("fit_feature_map: names differ");
@@ -38,7 +23,7 @@ FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd
     if (!(sd > 1e-12 * std::max(1.0, std::abs(F.col(j).mean()))))
       throw_usage("feature '" + names[static_cast<size_t>(j)] + "' is the same for every body: it explains nothing");
   }
-  FeatureMap out;
+  body::FeatureMap out;
   out.names = std::move(names);
   // M = P F+, in least squares: minimise ||F M^T - P|| (column-pivoting QR is the stable pseudoinverse here).
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(F);
@@ -62,7 +47,7 @@ FeatureMap fit_feature_map(const Eigen::MatrixXd& weights, const Eigen::MatrixXd
   return out;
 }
 
-Eigen::VectorXd weights_for(const FeatureMap& f, const Eigen::VectorXd& features) {
+Eigen::VectorXd weights_for(const body::FeatureMap& f, const Eigen::VectorXd& features) {
   if (features.size() + 1 != f.map.cols())
     throw_usage(std::to_string(features.size()) + " features given, the model's map has " + std::to_string(f.map.cols() - 1));
   Eigen::VectorXd x(features.size() + 1);
@@ -70,7 +55,7 @@ Eigen::VectorXd weights_for(const FeatureMap& f, const Eigen::VectorXd& features
   return f.map * x;
 }
 
-Eigen::VectorXd delta_weights(const FeatureMap& f, const Eigen::VectorXd& df) {
+Eigen::VectorXd delta_weights(const body::FeatureMap& f, const Eigen::VectorXd& df) {
   if (df.size() + 1 != f.map.cols())
     throw_usage(std::to_string(df.size()) + " feature changes given, the model's map has " + std::to_string(f.map.cols() - 1));
   return f.map.leftCols(df.size()) * df;

@@ -44,9 +44,9 @@ PcaResult principal_components(const BodySource& bodies, const PcaOptions& o, bo
   if (out.method == PcaMethod::gram) {
     // Read a block at a time into the one matrix the exact method needs, so that the read,
     // most of its time, shows progress.
-    BodyMatrix all(bodies.count(), bodies.dimension());
+    body::BodyMatrix all(bodies.count(), bodies.dimension());
     Progress shown("PCA (exact): reading the bodies", static_cast<long>(bodies.count()), o.progress);
-    for_each_block(bodies, 256, [&](Eigen::Index first, const BodyMatrix& block) {
+    for_each_block(bodies, 256, [&](Eigen::Index first, const body::BodyMatrix& block) {
       all.middleRows(first, block.rows()) = block;
       for (Eigen::Index r = 0; r < block.rows(); ++r) shown.tick();
     });

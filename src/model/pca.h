@@ -25,7 +25,7 @@ std::string pca_method_name(PcaMethod method);
 PcaMethod parse_pca_method(const std::string& name);
 
 struct PcaResult {
-  ShapeModel model;
+  body::ShapeModel model;
   Eigen::MatrixXd training_weights;  ///< m x k, when asked for
   PcaMethod method = PcaMethod::gram;  ///< the one that ran
 };

@@ -30,7 +30,7 @@ Eigen::MatrixXd orthonormal(const Eigen::MatrixXd& w) {
 
 // For one block X' (b x d, row-major, shifted): Z = X' Q (b x l) and W += X'^T Z. A row-major
 // b x d block is, in memory, the column-major d x b matrix A = X'^T that BLAS takes.
-void accumulate(const BodyMatrix& x, const Eigen::MatrixXd& q, Eigen::MatrixXd& z, Eigen::MatrixXd& w) {
+void accumulate(const body::BodyMatrix& x, const Eigen::MatrixXd& q, Eigen::MatrixXd& z, Eigen::MatrixXd& w) {
   const int b = static_cast<int>(x.rows()), d = static_cast<int>(x.cols()), l = static_cast<int>(q.cols());
   z.resize(b, l);
   const double one = 1, zero = 0;
@@ -40,7 +40,7 @@ void accumulate(const BodyMatrix& x, const Eigen::MatrixXd& q, Eigen::MatrixXd& 
 
 }  // namespace
 
-ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
+body::ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
   const Eigen::Index m = bodies.count(), d = bodies.dimension();
   if (m < 2) throw_usage("a shape model needs at least 2 bodies, got " + std::to_string(m));
   if (d % 3 != 0 || d == 0) throw_usage("bodies must be 3n coordinates");
@@ -71,14 +71,14 @@ ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& o, Eigen
   Eigen::VectorXd delta;                         // mean - shift
   Eigen::MatrixXd w(d, l), z, y;                 // y: the last pass's X' Q, for the weights
   const bool want_weights = training_weights != nullptr;
-  ShapeModel model;
+  body::ShapeModel model;
   model.training_count = static_cast<int>(m);
   // The next block is read (decoded, on every core) while this one is multiplied: decoding is
   // most of a pass, and BLAS on one thread leaves the cores to it (measured on 2 cores, 9000
   // stored bodies, k = 50: 33.7 s with the two in turn and OpenBLAS's threads spinning
   // between its calls, 25.6 s overlapped).
   const ScopedBlasThreads one_blas_thread(1);
-  BodyMatrix block, next;
+  body::BodyMatrix block, next;
   std::future<void> reading;
   auto start_reading = [&](Eigen::Index first) {
     if (first < m) reading = std::async(std::launch::async, [&bodies, &next, first, block_rows, m] { bodies.read(first, std::min(block_rows, m - first), next); });

@@ -26,6 +26,6 @@ namespace bodyspace::model {
 /// `training_weights`, when given, receives the bodies' weights (m x k).
 /// \throw Error(usage) with fewer than 2 bodies, k outside [1, m - 1], a negative
 /// oversampling or iteration count, or a coordinate that is not finite (naming the row).
-ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& options, Eigen::MatrixXd* training_weights = nullptr);
+body::ShapeModel randomized_model(const BodySource& bodies, const PcaOptions& options, Eigen::MatrixXd* training_weights = nullptr);
 
 }  // namespace bodyspace::model

@@ -13,32 +13,10 @@
 
 namespace bodyspace::model {
 
-Eigen::RowVectorXd as_row(const mesh::Points& body) { return Eigen::Map<const Eigen::RowVectorXd>(body.data(), body.size()); }
-
-mesh::Points as_body(const Eigen::Ref<const Eigen::VectorXd>& c) {
-  mesh::Points p(c.size() / 3, 3);
-  std::memcpy(p.data(), c.data(), sizeof(double) * static_cast<size_t>(c.size()));
-  return p;
-}
-
-mesh::Points ShapeModel::body(const Eigen::VectorXd& weights) const {
-  if (weights.size() > components.cols())
-    throw_usage(std::to_string(weights.size()) + " weights for a model of " + std::to_string(components.cols()) + " components");
-  const Eigen::VectorXd x = mean + components.leftCols(weights.size()) * weights;
-  return as_body(x);
-}
-
-Eigen::VectorXd ShapeModel::project(const mesh::Points& b) const {
-  if (b.size() != mean.size())
-    throw_usage("a body of " + std::to_string(b.rows()) + " vertices does not fit a model of " + std::to_string(vertex_count()));
-  const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(b.data(), b.size());
-  return components.transpose() * (x - mean);
-}
-
 namespace {
 // G = Xc Xc^T for the centred rows, read in place: a row-major m x d matrix is, in memory,
 // the column-major d x m matrix BLAS takes as A^T.
-Eigen::MatrixXd gram_of_centred(const BodyMatrix& xc) {
+Eigen::MatrixXd gram_of_centred(const body::BodyMatrix& xc) {
   const auto m = xc.rows(), d = xc.cols();
   Eigen::MatrixXd g(m, m);
   const int n = static_cast<int>(m), k = static_cast<int>(d), lda = static_cast<int>(d), ldc = static_cast<int>(m);
@@ -49,19 +27,19 @@ Eigen::MatrixXd gram_of_centred(const BodyMatrix& xc) {
 }
 }  // namespace
 
-Eigen::MatrixXd centred_gram(const BodyMatrix& bodies, Eigen::VectorXd& mean) {
+Eigen::MatrixXd centred_gram(const body::BodyMatrix& bodies, Eigen::VectorXd& mean) {
   mean = bodies.colwise().mean().transpose();
-  BodyMatrix xc = bodies;
+  body::BodyMatrix xc = bodies;
   xc.rowwise() -= mean.transpose();
   return gram_of_centred(xc);
 }
 
-ShapeModel build_model(const BodyMatrix& bodies, const PcaOptions& o) {
-  BodyMatrix copy = bodies;
+body::ShapeModel build_model(const body::BodyMatrix& bodies, const PcaOptions& o) {
+  body::BodyMatrix copy = bodies;
   return build_model_in_place(copy, o);
 }
 
-ShapeModel build_model_in_place(BodyMatrix& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
+body::ShapeModel build_model_in_place(body::BodyMatrix& bodies, const PcaOptions& o, Eigen::MatrixXd* training_weights) {
   const auto m = bodies.rows(), d = bodies.cols();
   if (m < 2) throw_usage("a shape model needs at least 2 bodies, got " + std::to_string(m));
   if (d % 3 != 0 || d == 0) throw_usage("bodies must be 3n coordinates");
@@ -72,7 +50,7 @@ ShapeModel build_model_in_place(BodyMatrix& bodies, const PcaOptions& o, Eigen::
                 std::to_string(max_k) + " (one fewer than the bodies)");
   if (o.components == 0 && !(o.variance_fraction > 0 && o.variance_fraction <= 1))
     throw_usage("the variance fraction must lie in (0, 1]");
-  ShapeModel model;
+  body::ShapeModel model;
   model.training_count = static_cast<int>(m);
   model.mean = bodies.colwise().mean().transpose();
   bodies.rowwise() -= model.mean.transpose();  // centred in place: no second 3n x m copy

@@ -17,12 +17,12 @@ void check(const SynthesisOptions& o) {
   if (o.count < 0) throw_usage("--count must be >= 0");
   if (o.truncate_sigma < 0) throw_usage("--truncate must be >= 0");
 }
-int components_of(const ShapeModel& m, const SynthesisOptions& o) {
+int components_of(const body::ShapeModel& m, const SynthesisOptions& o) {
   return o.components > 0 ? std::min(o.components, m.component_count()) : m.component_count();
 }
 }  // namespace
 
-WeightSampler::WeightSampler(const ShapeModel& m, const SynthesisOptions& o) : rng_(o.seed), truncate_(o.truncate_sigma) {
+WeightSampler::WeightSampler(const body::ShapeModel& m, const SynthesisOptions& o) : rng_(o.seed), truncate_(o.truncate_sigma) {
   check(o);
   const int k = components_of(m, o);
   mean_ = Eigen::VectorXd::Zero(k);
@@ -30,7 +30,7 @@ WeightSampler::WeightSampler(const ShapeModel& m, const SynthesisOptions& o) : r
   z_.resize(k);
 }
 
-WeightSampler::WeightSampler(const ShapeModel& m, const FeatureMap& f, const Eigen::VectorXd& features, const SynthesisOptions& o)
+WeightSampler::WeightSampler(const body::ShapeModel& m, const body::FeatureMap& f, const Eigen::VectorXd& features, const SynthesisOptions& o)
     : rng_(o.seed), truncate_(o.truncate_sigma), diagonal_(false) {
   check(o);
   if (f.residual_covariance.size() == 0)
@@ -57,7 +57,7 @@ void WeightSampler::next(Eigen::Ref<Eigen::VectorXd> out) {
   else out = mean_ + scale_ * z_;
 }
 
-Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o) {
+Eigen::MatrixXd sample_weights(const body::ShapeModel& m, const SynthesisOptions& o) {
   WeightSampler s(m, o);
   Eigen::MatrixXd w(o.count, s.components());
   Eigen::VectorXd row(s.components());
@@ -68,13 +68,13 @@ Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o) {
   return w;
 }
 
-BodyMatrix synthesize(const ShapeModel& m, const Eigen::MatrixXd& weights) {
-  BodyMatrix out;
+body::BodyMatrix synthesize(const body::ShapeModel& m, const Eigen::MatrixXd& weights) {
+  body::BodyMatrix out;
   synthesize_into(m, weights, out);
   return out;
 }
 
-void synthesize_into(const ShapeModel& m, const Eigen::MatrixXd& weights, BodyMatrix& out) {
+void synthesize_into(const body::ShapeModel& m, const Eigen::MatrixXd& weights, body::BodyMatrix& out) {
   if (weights.cols() > m.component_count()) throw_usage("more weights than the model has components");
   const auto count = weights.rows(), d = m.mean.size(), k = weights.cols();
   if (out.rows() != count || out.cols() != d) out.resize(count, d);

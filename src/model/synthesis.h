@@ -17,7 +17,7 @@ struct SynthesisOptions {
 };
 
 /// count x k weights (seeded: the same seed gives the same weights).
-Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o);
+Eigen::MatrixXd sample_weights(const body::ShapeModel& m, const SynthesisOptions& o);
 
 /// Draws weights one body at a time (for streams of any length): unconditioned, the same
 /// sequence sample_weights gives; conditioned on features (section 4.2), the map's
@@ -25,9 +25,9 @@ Eigen::MatrixXd sample_weights(const ShapeModel& m, const SynthesisOptions& o);
 /// residual covariance of the map), so that the bodies vary but keep the features.
 class WeightSampler {
  public:
-  WeightSampler(const ShapeModel& m, const SynthesisOptions& o);
+  WeightSampler(const body::ShapeModel& m, const SynthesisOptions& o);
   /// \throw Error(usage) when the map keeps no residual covariance (an older model).
-  WeightSampler(const ShapeModel& m, const FeatureMap& f, const Eigen::VectorXd& features, const SynthesisOptions& o);
+  WeightSampler(const body::ShapeModel& m, const body::FeatureMap& f, const Eigen::VectorXd& features, const SynthesisOptions& o);
   int components() const { return static_cast<int>(scale_.rows()); }
   /// The next body's k weights into `out` (size components()).
   void next(Eigen::Ref<Eigen::VectorXd> out);
@@ -42,9 +42,9 @@ class WeightSampler {
   Eigen::VectorXd z_;
 };
 /// count x 3n bodies: mean + U w for each row of the weights (one matrix product).
-BodyMatrix synthesize(const ShapeModel& m, const Eigen::MatrixXd& weights);
+body::BodyMatrix synthesize(const body::ShapeModel& m, const Eigen::MatrixXd& weights);
 /// The same into `out`, reusing its memory when the size matches (for many blocks).
-void synthesize_into(const ShapeModel& m, const Eigen::MatrixXd& weights, BodyMatrix& out);
+void synthesize_into(const body::ShapeModel& m, const Eigen::MatrixXd& weights, body::BodyMatrix& out);
 
 /// (1 - t) a + t b, vertex by vertex (t may lie outside [0, 1] to extrapolate).
 mesh::Points morph(const mesh::Points& a, const mesh::Points& b, double t);

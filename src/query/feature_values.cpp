@@ -12,21 +12,21 @@
 namespace bodyspace::query {
 namespace {
 
-const model::FeatureMap& map_of(const store::StoredModel& m, const std::string& function) {
+const body::FeatureMap& map_of(const store::StoredModel& m, const std::string& function) {
   if (!m.features)
     throw_usage(function + "(): model '" + m.name + "' has no features (CREATE MODEL ... OPTIONS (features = (height_m, ...)))");
   return *m.features;
 }
 
-std::string feature_list(const model::FeatureMap& f) {
+std::string feature_list(const body::FeatureMap& f) {
   std::string list;
-  for (const auto& n : f.names) list += (list.empty() ? "" : ", ") + model::feature_expression(n);
+  for (const auto& n : f.names) list += (list.empty() ? "" : ", ") + body::feature_expression(n);
   return list;
 }
 
-std::string select_features(const model::FeatureMap& f) {
+std::string select_features(const body::FeatureMap& f) {
   std::string sql = "SELECT ";
-  for (std::size_t i = 0; i < f.names.size(); ++i) sql += (i ? ", (" : "(") + model::feature_expression(f.names[i]) + ")";
+  for (std::size_t i = 0; i < f.names.size(); ++i) sql += (i ? ", (" : "(") + body::feature_expression(f.names[i]) + ")";
   return sql;
 }
 
@@ -36,7 +36,7 @@ Eigen::VectorXd read_row(store::Statement& st, const store::StoredModel& m, cons
   Eigen::VectorXd out(static_cast<Eigen::Index>(f.names.size()));
   for (std::size_t i = 0; i < f.names.size(); ++i) {
     if (st.is_null(static_cast<int>(i)))
-      throw_usage(function + "(): the feature " + model::feature_expression(f.names[i]) + " of model '" + m.name + "' is NULL here");
+      throw_usage(function + "(): the feature " + body::feature_expression(f.names[i]) + " of model '" + m.name + "' is NULL here");
     out(static_cast<Eigen::Index>(i)) = st.real(static_cast<int>(i));
   }
   return out;
@@ -120,7 +120,7 @@ FeatureChange features_changed(const store::Connection& db, const store::StoredM
 Eigen::MatrixXd features_of_people(const std::filesystem::path& database, const store::StoredModel& m, const app::People& people) {
   if (!m.features)
     throw_usage("model '" + m.name + "' has no features to condition on (build it with features, e.g. height_m, cbrt(weight_kg))");
-  const model::FeatureMap& f = *m.features;
+  const body::FeatureMap& f = *m.features;
   const store::Connection db = store::open_database(database, false);
   BodyContext context(db);
   register_functions(db.handle(), context);
@@ -148,7 +148,7 @@ Eigen::MatrixXd features_of_people(const std::filesystem::path& database, const 
     if (!st->step()) throw_internal("features_of_people: no row");
     for (std::size_t j = 0; j < f.names.size(); ++j) {
       if (st->is_null(static_cast<int>(j)))
-        throw_input(people.path.string() + ":" + std::to_string(p.line) + ": the feature " + model::feature_expression(f.names[j]) +
+        throw_input(people.path.string() + ":" + std::to_string(p.line) + ": the feature " + body::feature_expression(f.names[j]) +
                     " of model '" + m.name + "' is NULL here");
       out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j)) = st->real(static_cast<int>(j));
     }

@@ -94,7 +94,7 @@ class Synthesis : public RowSource {
   model::WeightSampler sampler_;
   Conform conform_;
   Eigen::MatrixXd weights_;
-  model::BodyMatrix bodies_;
+  body::BodyMatrix bodies_;
   Eigen::Index row_ = 0;
 };
 
@@ -136,7 +136,7 @@ class SynthesizeTable : public ModelTable {
     // person with them first: if even it cannot be made, the request is outside the model.
     const anthropometry::Measurer& measurer = c_.measurer(m.template_id);
     const app::Conformed mean = app::made_to_measure(c_.db(), m, measurer, which, f, "synthesize()");
-    const model::FeatureMap& map = *m.features;
+    const body::FeatureMap& map = *m.features;
     auto conform = [&m, &map, &measurer, which, f, fallback = mean.weights](const Eigen::VectorXd& w) {
       const app::Conformed c = app::conform_to_measurements(m.model, map, measurer, which, f, w);
       // A person drawn far out among those of these features may not come within reach:

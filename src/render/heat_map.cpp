@@ -60,7 +60,7 @@ Image error_heat_map(const mesh::Points& body, const mesh::Points& truth, const 
   return with_colour_bar(render_bodies({body}, triangles, options, {value_colors(d, max_mm)}), max_mm);
 }
 
-Image model_sheet(const model::ShapeModel& m, const mesh::Triangles& triangles, int components, double k, int row_height) {
+Image model_sheet(const body::ShapeModel& m, const mesh::Triangles& triangles, int components, double k, int row_height) {
   components = std::min(components, m.component_count());
   if (components < 1) throw_usage("the model has no components to show");
   std::vector<Image> rows;

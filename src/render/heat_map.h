@@ -23,6 +23,6 @@ Image error_heat_map(const mesh::Points& body, const mesh::Points& truth, const 
                      const ViewOptions& options = {});
 
 /// Rows of (mean - k sigma, mean, mean + k sigma), front view, one row a component.
-Image model_sheet(const model::ShapeModel& m, const mesh::Triangles& triangles, int components = 5, double k = 3, int row_height = 300);
+Image model_sheet(const body::ShapeModel& m, const mesh::Triangles& triangles, int components = 5, double k = 3, int row_height = 300);
 
 }  // namespace bodyspace::render

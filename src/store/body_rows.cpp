@@ -7,7 +7,7 @@
 
 namespace bodyspace::store {
 
-void decode_bodies(const BodyCodec& codec, const std::vector<BodyBytes>& rows, model::BodyMatrix& out,
+void decode_bodies(const BodyCodec& codec, const std::vector<BodyBytes>& rows, body::BodyMatrix& out,
                    const std::function<std::string(std::size_t)>& what) {
   const int n = codec.vertex_count();
   const auto count = static_cast<std::int64_t>(rows.size());

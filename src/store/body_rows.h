@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "model/shape_model.h"
+#include "body/shape_model.h"
 #include "store/body_codec.h"
 
 namespace bodyspace::store {
@@ -22,7 +22,7 @@ struct BodyBytes {
 /// out.row(i) = the body of rows[i] (out is resized to rows.size() x 3n). The views must stay
 /// valid during the call. \throw the codec's Error(database) naming what(i) for a row that
 /// does not decode; Error(usage) naming it for raw positions of the wrong size.
-void decode_bodies(const BodyCodec& codec, const std::vector<BodyBytes>& rows, model::BodyMatrix& out,
+void decode_bodies(const BodyCodec& codec, const std::vector<BodyBytes>& rows, body::BodyMatrix& out,
                    const std::function<std::string(std::size_t)>& what);
 
 }  // namespace bodyspace::store

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/errors.h"
+#include "store/rig_codec.h"
 
 namespace bodyspace::store {
 namespace {
@@ -57,7 +58,7 @@ std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
   if (stored) {
     if (t.rig) {
       Statement up = db.prepare("UPDATE templates SET rig = ? WHERE id = ? AND rig IS NULL");
-      up.bind_blob(1, match::encode_rig(*t.rig)).bind(2, t.id);
+      up.bind_blob(1, store::encode_rig(*t.rig)).bind(2, t.id);
       up.run("storing the rig of template '" + t.name + "'");
     }
     return t.id;
@@ -75,7 +76,7 @@ std::int64_t ensure_template(Connection& db, TemplateRecord& t) {
   if (t.uvs.rows() == t.rest_positions.rows()) st.bind_blob(7, pack<mesh::Uvs, float>(t.uvs));
   else st.bind_null(7);
   st.bind(8, landmarks.dump()).bind(9, regions.dump());
-  if (t.rig) st.bind_blob(10, match::encode_rig(*t.rig));
+  if (t.rig) st.bind_blob(10, store::encode_rig(*t.rig));
   else st.bind_null(10);
   st.run("storing template '" + t.name + "'");
   t.id = db.last_insert_id();
@@ -108,7 +109,7 @@ TemplateRecord load_template(const Connection& db, std::int64_t id) {
   }
   if (!st.is_null(9)) {
     try {
-      t.rig = match::decode_rig(st.blob(9), what + "'s rig");
+      t.rig = store::decode_rig(st.blob(9), what + "'s rig");
     } catch (const Error& e) {
       throw Error(ErrorKind::database, e.message());
     }
@@ -117,7 +118,7 @@ TemplateRecord load_template(const Connection& db, std::int64_t id) {
   return t;
 }
 
-const match::BodyRig& TemplateRecord::require_rig() const {
+const body::BodyRig& TemplateRecord::require_rig() const {
   if (!rig)
     throw_usage("template '" + name + "' has no rig (the database was made before rigs were stored; an import with the MakeHuman data stores it: "
                 "bodyspace import DB MANIFEST)");

@@ -10,7 +10,7 @@
 
 #include "body/landmarks.h"
 #include "common/hash.h"
-#include "match/body_rig.h"
+#include "body/rig.h"
 #include "mesh/mesh.h"
 #include "store/body_codec.h"
 #include "store/sqlite.h"
@@ -26,11 +26,11 @@ struct TemplateRecord {
   std::vector<body::Landmark> landmarks;
   std::vector<int> poor_region;
   std::string connectivity_hash;  ///< filled by the store
-  std::optional<match::BodyRig> rig;  ///< the articulated rig (absent for templates stored before migration 0003)
+  std::optional<body::BodyRig> rig;  ///< the articulated rig (absent for templates stored before migration 0003)
 
   /// \throw Error(usage) naming the template when it has no rig (a database made before
   /// rigs: an import with the MakeHuman data stores it).
-  const match::BodyRig& require_rig() const;
+  const body::BodyRig& require_rig() const;
 };
 
 struct SubjectRecord {

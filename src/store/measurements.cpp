@@ -4,17 +4,15 @@
 #include <map>
 #include <string>
 
-#include "anthropometry/stored_measurements.h"
 #include "common/errors.h"
 
 namespace bodyspace::store {
 
-void save_measurements(Connection& db, std::int64_t fit_id, const std::vector<double>& values) {
-  const auto& columns = anthropometry::measurement_columns();
+void save_measurements(Connection& db, std::int64_t fit_id, const std::vector<std::string>& columns, const std::vector<double>& values) {
   if (values.size() != columns.size()) throw_internal("save_measurements: " + std::to_string(values.size()) + " values");
-  // The column names are the program's own (measurement_columns), never a user's.
+  // The column names are the program's own (the measurement set's), never a user's.
   std::string names = "fit_id", marks = "?";
-  for (const auto& c : columns) names += ", " + c.column, marks += ", ?";
+  for (const auto& c : columns) names += ", " + c, marks += ", ?";
   Statement st = db.prepare("INSERT OR REPLACE INTO fit_measurements (" + names + ") VALUES (" + marks + ")");
   st.bind(1, fit_id);
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -36,9 +34,11 @@ std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all) {
   return out;
 }
 
-std::string measurement_column_list() {
+std::string measurement_column_list(const Connection& db) {
+  // From the schema (the migrations made the columns), so that store/ needs no measurement set.
+  Statement st = db.prepare("SELECT name FROM pragma_table_info('fit_measurements') WHERE name NOT IN ('fit_id', 'measured_at') ORDER BY cid");
   std::string list;
-  for (const auto& c : anthropometry::measurement_columns()) list += (list.empty() ? "" : ", ") + c.column;
+  while (st.step()) list += (list.empty() ? "" : ", ") + st.text(0);
   return list;
 }
 

@@ -1,5 +1,5 @@
-// Fits' stored measurements (migration 0004): one row a fit, one column a measurement of
-// anthropometry::measurement_columns().
+// Fits' stored measurements (migrations 0004 and 0005): one row a fit, one column a measurement
+// (anthropometry::measurement_columns() names them; the schema has them).
 #pragma once
 #include <cstdint>
 #include <string>
@@ -9,9 +9,9 @@
 
 namespace bodyspace::store {
 
-/// Stores (replaces) a fit's measurements, in measurement_columns()' order; NaN is stored as
-/// NULL. \throw Error(internal) for the wrong count; Error(database) when the fit is not there.
-void save_measurements(Connection& db, std::int64_t fit_id, const std::vector<double>& values);
+/// Stores (replaces) a fit's measurements, values[i] in columns[i]; NaN is stored as NULL.
+/// \throw Error(internal) for counts that differ; Error(database) when the fit or a column is not there.
+void save_measurements(Connection& db, std::int64_t fit_id, const std::vector<std::string>& columns, const std::vector<double>& values);
 
 /// The fits with no stored measurements (every fit when `all`), by template and id.
 struct FitsToMeasure {
@@ -20,8 +20,8 @@ struct FitsToMeasure {
 };
 std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all);
 
-/// "stature_m, surface_area_m2, ...": the measurement columns, for SQL that copies them.
-std::string measurement_column_list();
+/// "surface_area_m2, volume_m3, ...": the measurement columns the schema has, for SQL that copies them.
+std::string measurement_column_list(const Connection& db);
 
 /// How many fits have no stored measurements.
 std::int64_t fits_without_measurements(const Connection& db);

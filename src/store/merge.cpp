@@ -93,7 +93,7 @@ void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& su
     }
   }
   {
-    const std::string columns = measurement_column_list();
+    const std::string columns = measurement_column_list(db);
     Statement st = db.prepare("SELECT id, subject_id, template_id, scan_id FROM src.fits ORDER BY id");
     while (st.step()) {
       Statement ins = db.prepare(

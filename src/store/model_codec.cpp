@@ -16,7 +16,7 @@ T take(std::string_view bytes, std::size_t& at, const std::string& what) {
 }
 }  // namespace
 
-std::string encode_model(const model::ShapeModel& m) {
+std::string encode_model(const body::ShapeModel& m) {
   std::string out(kModelMagic, 4);
   out.reserve(4 + 12 + 8 * static_cast<std::size_t>(1 + m.mean.size() + m.variances.size()) +
               4 * static_cast<std::size_t>(m.components.size()));
@@ -31,12 +31,12 @@ std::string encode_model(const model::ShapeModel& m) {
   return out;
 }
 
-model::ShapeModel decode_model(std::string_view bytes, const std::string& what) {
+body::ShapeModel decode_model(std::string_view bytes, const std::string& what) {
   if (bytes.size() < 4 || std::memcmp(bytes.data(), kModelMagic, 4) != 0)
     throw Error(ErrorKind::database, what + ": not a bodyspace shape model");
   std::size_t at = 4;
   const auto d = take<std::uint32_t>(bytes, at, what), k = take<std::uint32_t>(bytes, at, what);
-  model::ShapeModel m;
+  body::ShapeModel m;
   m.training_count = static_cast<int>(take<std::uint32_t>(bytes, at, what));
   m.total_variance = take<double>(bytes, at, what);
   if (static_cast<std::uint64_t>(d) * k * 4 + (static_cast<std::uint64_t>(d) + k) * 8 + at != bytes.size())

@@ -6,14 +6,14 @@
 #include <string>
 #include <string_view>
 
-#include "model/shape_model.h"
+#include "body/shape_model.h"
 
 namespace bodyspace::store {
 
-std::string encode_model(const model::ShapeModel& m);
+std::string encode_model(const body::ShapeModel& m);
 
 /// \throw Error(database) naming `what` for bytes that are not a model, are truncated, or whose
 ///        size does not match their dimensions.
-model::ShapeModel decode_model(std::string_view bytes, const std::string& what);
+body::ShapeModel decode_model(std::string_view bytes, const std::string& what);
 
 }  // namespace bodyspace::store

@@ -28,7 +28,7 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   std::string sql = "SELECT f.id, s.external_id, f.template_id";
   for (const auto& name : features) {
     // A stored measurement of the fit (stature_m, waist_girth_m, ...), or a subject's column.
-    const std::string column = model::feature_column(name);
+    const std::string column = body::feature_column(name);
     const bool measured = db.scalar("SELECT count(*) FROM pragma_table_info('fit_measurements') WHERE name = '" + column +
                                     "' AND name NOT IN ('fit_id', 'measured_at')") > 0;
     sql += ", " + (measured ? "m." + column : feature_sql(db, column, "s"));
@@ -55,7 +55,7 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
         missing.push_back(st.text(1) + " (" + features[j] + ")");
         f(static_cast<Eigen::Index>(j)) = 0;
       } else {
-        f(static_cast<Eigen::Index>(j)) = model::feature_value(features[j], st.real(col));
+        f(static_cast<Eigen::Index>(j)) = body::feature_value(features[j], st.real(col));
       }
     }
     feats.push_back(f);
@@ -138,7 +138,7 @@ StoredModel load_model(const Connection& db, const std::string& name) {
     m.members = nlohmann::json::parse(st.text(3)).get<std::vector<std::int64_t>>();
     const auto f = nlohmann::json::parse(st.text(5));
     if (f.contains("map")) {
-      model::FeatureMap fm;
+      body::FeatureMap fm;
       fm.names = f.at("names").get<std::vector<std::string>>();
       const auto& map = f.at("map");
       fm.map.resize(static_cast<Eigen::Index>(map.size()), static_cast<Eigen::Index>(fm.names.size() + 1));

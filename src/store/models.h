@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "model/features.h"
-#include "model/shape_model.h"
+#include "body/features.h"
+#include "body/shape_model.h"
 #include "store/catalogue.h"
 #include "store/sqlite.h"
 
@@ -40,8 +40,8 @@ struct StoredModel {
   std::string options_json = "{}";  ///< how it was built (components, variance, features), a JSON object
   std::int64_t template_id = 0;
   std::vector<std::int64_t> members;
-  model::ShapeModel model;
-  std::optional<model::FeatureMap> features;
+  body::ShapeModel model;
+  std::optional<body::FeatureMap> features;
 };
 
 /// \throw Error(database) when a model of that name exists.

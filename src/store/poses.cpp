@@ -10,9 +10,9 @@
 
 namespace bodyspace::store {
 
-void save_fit_pose(Connection& db, std::int64_t fit_id, const match::BodyRig& rig, const match::BodyPose& pose) {
+void save_fit_pose(Connection& db, std::int64_t fit_id, const body::BodyRig& rig, const body::BodyPose& pose) {
   if (pose.joints.size() != static_cast<size_t>(rig.joint_count())) throw_internal("save_fit_pose: a pose of another rig");
-  const Eigen::Vector3d r = match::axis_angle_of(pose.rotation);
+  const Eigen::Vector3d r = body::axis_angle_of(pose.rotation);
   Statement st = db.prepare(
       "INSERT OR REPLACE INTO fit_poses (fit_id, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
       "max_angle_deg, residual_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -40,21 +40,21 @@ void save_rest_pose(Connection& db, std::int64_t fit_id) {
   st.run("storing the pose of fit " + std::to_string(fit_id));
 }
 
-std::optional<match::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const match::BodyRig& rig) {
+std::optional<body::BodyPose> load_fit_pose(const Connection& db, std::int64_t fit_id, const body::BodyRig& rig) {
   return load_fit_poses(db, &fit_id, 1, rig).front();
 }
 
-std::vector<std::optional<match::BodyPose>> load_fit_poses(const Connection& db, const std::int64_t* ids, std::size_t count,
-                                                           const match::BodyRig& rig) {
-  std::vector<std::optional<match::BodyPose>> out(count);
+std::vector<std::optional<body::BodyPose>> load_fit_poses(const Connection& db, const std::int64_t* ids, std::size_t count,
+                                                           const body::BodyRig& rig) {
+  std::vector<std::optional<body::BodyPose>> out(count);
   const std::string list = nlohmann::json(std::vector<std::int64_t>(ids, ids + count)).dump();
   Statement st = db.prepare(
       "SELECT j.key, p.rotation_x, p.rotation_y, p.rotation_z, p.translation_x, p.translation_y, p.translation_z, p.residual_m "
       "FROM json_each(?) j JOIN fit_poses p ON p.fit_id = j.value");
   st.bind(1, list);
   while (st.step()) {
-    match::BodyPose p;
-    p.rotation = match::rotation_of(Eigen::Vector3d(st.real(1), st.real(2), st.real(3)));
+    body::BodyPose p;
+    p.rotation = body::rotation_of(Eigen::Vector3d(st.real(1), st.real(2), st.real(3)));
     p.translation = Eigen::Vector3d(st.real(4), st.real(5), st.real(6));
     p.residual_m = st.real(7);
     p.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());

@@ -1,5 +1,5 @@
 // The articulated body model: its analytic Jacobian against central differences, its
-// skinning against the full skeleton's, the rig's storage form, and the solver recovering a
+// skinning against the full skeleton's, the rig's storage form (store/rig_codec.h), and the solver recovering a
 // known pose and shape from markers.
 #include <catch2/catch.hpp>
 
@@ -11,6 +11,7 @@
 #include "match/body_rig.h"
 #include "match/body_pose.h"
 #include "match/body_solver.h"
+#include "store/rig_codec.h"
 #include "body/population.h"
 #include "transfer/joint_regressor.h"
 
@@ -43,11 +44,11 @@ TestSpace test_space(const mesh::Points& rest) {
   return s;
 }
 
-const match::BodyRig& rig() {
-  static const match::BodyRig r = [] {
-    match::BodyRig out = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(), transfer::default_joint_regressor(),
+const body::BodyRig& rig() {
+  static const body::BodyRig r = [] {
+    body::BodyRig out = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(), transfer::default_joint_regressor(),
                                          static_cast<int>(test::makehuman().body_template().mesh.positions.rows()));
-    match::set_shape_basis(out, body::shape_directions(test::makehuman()));
+    body::set_shape_basis(out, body::shape_directions(test::makehuman()));
     return out;
   }();
   return r;
@@ -108,7 +109,7 @@ TEST_CASE("articulated body: skinning on the major joints equals the full skelet
   for (int j = 1; j < rig().joint_count(); ++j) {
     const Eigen::Vector3d aa(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
     p.x.segment<3>(body.layout().pose(j)) = aa;
-    rotations[static_cast<size_t>(sk.bone_index(rig().joints[static_cast<size_t>(j)]))] = match::rotation_of(aa);
+    rotations[static_cast<size_t>(sk.bone_index(rig().joints[static_cast<size_t>(j)]))] = body::rotation_of(aa);
   }
   body.set(p, s);
   const auto joints = transfer::default_joint_regressor().apply(rest);
@@ -124,17 +125,17 @@ TEST_CASE("articulated body: skinning on the major joints equals the full skelet
 }
 
 TEST_CASE("body rig: stored and read back unchanged, and a damaged blob names what is wrong", "[match]") {
-  const std::string bytes = match::encode_rig(rig());
-  const match::BodyRig back = match::decode_rig(bytes, "template 1's rig");
+  const std::string bytes = store::encode_rig(rig());
+  const body::BodyRig back = store::decode_rig(bytes, "template 1's rig");
   CHECK(back.joints == rig().joints);
   CHECK(back.parent == rig().parent);
   CHECK(back.skin_weight == rig().skin_weight);
   CHECK(back.head_vertex == rig().head_vertex);
-  CHECK(rig().joint_count() == static_cast<int>(match::major_joints().size()));
-  CHECK_THROWS_WITH(match::decode_rig(bytes.substr(0, bytes.size() / 2), "template 1's rig"),
+  CHECK(rig().joint_count() == static_cast<int>(body::major_joints().size()));
+  CHECK_THROWS_WITH(store::decode_rig(bytes.substr(0, bytes.size() / 2), "template 1's rig"),
                     Catch::Contains("template 1's rig") && Catch::Contains("truncated"));
   // A damaged column count cannot wrap the size check (a two-vertex rig, its count set to 2^32 - 1).
-  match::BodyRig tiny;
+  body::BodyRig tiny;
   tiny.joints = {"root"};
   tiny.parent = {-1};
   tiny.head_offsets = {0, 1};
@@ -143,10 +144,10 @@ TEST_CASE("body rig: stored and read back unchanged, and a damaged blob names wh
   tiny.skin_offsets = {0, 1, 2};
   tiny.skin_joint = {0, 0};
   tiny.skin_weight = {1, 1};
-  std::string damaged = match::encode_rig(tiny);
-  CHECK_NOTHROW(match::decode_rig(damaged, "tiny"));
+  std::string damaged = store::encode_rig(tiny);
+  CHECK_NOTHROW(store::decode_rig(damaged, "tiny"));
   damaged.replace(damaged.size() - 4, 4, std::string(4, '\xff'));
-  CHECK_THROWS_WITH(match::decode_rig(damaged, "tiny"), Catch::Contains("tiny: a shape basis of 4294967295 columns"));
+  CHECK_THROWS_WITH(store::decode_rig(damaged, "tiny"), Catch::Contains("tiny: a shape basis of 4294967295 columns"));
   CHECK_THROWS_WITH(rig().require_joint("elbow.L"), Catch::Contains("unknown joint 'elbow.L'") && Catch::Contains("lowerarm01.L"));
 }
 
@@ -193,8 +194,8 @@ TEST_CASE("body pose: unposing takes the stance out of a body, and reposing retu
     body::Person still = person;
     still.pose.clear();
     const mesh::Points rest_truth = body::realise_person(mh, still);
-    match::BodyPose pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, posed);
-    match::BodyPose rest_pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, rest_truth);
+    body::BodyPose pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, posed);
+    body::BodyPose rest_pose = match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, rest_truth);
     const mesh::Points unposed = match::unpose(rig(), posed, pose, tmpl.mesh.positions);
     const mesh::Points unposed_rest = match::unpose(rig(), rest_truth, rest_pose, tmpl.mesh.positions);
     // A body at rest keeps its stature when unposed: its shape is not taken for a pose.

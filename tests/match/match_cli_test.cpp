@@ -188,7 +188,7 @@ TEST_CASE("an edit along an unposed model happens in the rest pose: a posed pers
   m.name = "taller";
   m.template_id = t.id;
   m.options_json = R"({"pose":"unposed"})";
-  m.model.mean = model::as_row(rest).transpose();
+  m.model.mean = body::as_row(rest).transpose();
   m.model.components = Eigen::MatrixXd::Zero(3 * rest.rows(), 1);
   const double floor = rest.col(1).minCoeff();
   for (Eigen::Index v = 0; v < rest.rows(); ++v) m.model.components(3 * v + 1, 0) = rest(v, 1) - floor;
@@ -207,16 +207,16 @@ TEST_CASE("an edit along an unposed model happens in the rest pose: a posed pers
   // are the unposed person's moved along the component (not those of a posed body).
   const Eigen::VectorXd dp = Eigen::VectorXd::Constant(1, 3.0);  // some 4 cm taller
   const app::ModelMove taller = app::move_along_model(t, m, posed, dp);
-  const match::BodyRig& rig = t.require_rig();
-  match::BodyPose before = match::estimate_pose(rig, rest, t.triangles, posed);
-  const match::BodyPose after = match::estimate_pose(rig, rest, t.triangles, taller.positions);
+  const body::BodyRig& rig = t.require_rig();
+  body::BodyPose before = match::estimate_pose(rig, rest, t.triangles, posed);
+  const body::BodyPose after = match::estimate_pose(rig, rest, t.triangles, taller.positions);
   CHECK(taller.positions.col(1).maxCoeff() - taller.positions.col(1).minCoeff() >
         posed.col(1).maxCoeff() - posed.col(1).minCoeff() + 0.03);
   // The stance is each body segment's orientation: the joints' rotations composed down the
   // chain (adjacent spine segments may share a bend differently between two estimates).
-  auto orientations = [&](const match::BodyPose& p) {
+  auto orientations = [&](const body::BodyPose& p) {
     std::vector<Eigen::Matrix3d> g(p.joints.size(), Eigen::Matrix3d::Identity());
-    for (size_t j = 1; j < p.joints.size(); ++j) g[j] = g[static_cast<size_t>(rig.parent[j])] * match::rotation_of(p.joints[j]);
+    for (size_t j = 1; j < p.joints.size(); ++j) g[j] = g[static_cast<size_t>(rig.parent[j])] * body::rotation_of(p.joints[j]);
     return g;
   };
   const std::vector<Eigen::Matrix3d> g0 = orientations(before), g1 = orientations(after);

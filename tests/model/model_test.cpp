@@ -7,6 +7,7 @@
 #include "body/measurements.h"
 #include "body/population.h"
 #include "common/errors.h"
+#include "match/body_rig.h"
 #include "match/scan_search.h"
 #include "transfer/joint_regressor.h"
 #include "helpers.h"
@@ -20,7 +21,7 @@ using namespace bodyspace;
 
 namespace {
 struct Population {
-  model::BodyMatrix bodies;
+  body::BodyMatrix bodies;
   Eigen::MatrixXd features;  // height, cbrt(weight)
   std::vector<mesh::Points> positions;
 };
@@ -35,7 +36,7 @@ Population population(int count, std::uint64_t seed) {
   for (int i = 0; i < count; ++i) {
     body::Person person = body::draw_person(po, i);
     const mesh::Points b = body::realise_person(test::makehuman(), person);
-    p.bodies.row(i) = model::as_row(b);
+    p.bodies.row(i) = body::as_row(b);
     p.features(i, 0) = person.measured.stature_m;
     p.features(i, 1) = std::cbrt(person.measured.mosteller_weight_kg);
     p.positions.push_back(b);
@@ -53,7 +54,7 @@ TEST_CASE("PCA through the Gram matrix matches a dense SVD of the same data", "[
   const Population& p = shared_population();
   model::PcaOptions o;
   o.components = 10;
-  const model::ShapeModel m = model::build_model(p.bodies, o);
+  const body::ShapeModel m = model::build_model(p.bodies, o);
   Eigen::MatrixXd xc = p.bodies;
   xc.rowwise() -= xc.colwise().mean();
   const Eigen::BDCSVD<Eigen::MatrixXd> svd(xc, Eigen::ComputeThinV);
@@ -71,7 +72,7 @@ TEST_CASE("PCA through the Gram matrix matches a dense SVD of the same data", "[
   // Chosen by variance: the fewest components that keep 99 %.
   model::PcaOptions f;
   f.variance_fraction = 0.99;
-  const model::ShapeModel by_fraction = model::build_model(p.bodies, f);
+  const body::ShapeModel by_fraction = model::build_model(p.bodies, f);
   CHECK(by_fraction.variances.sum() >= 0.99 * by_fraction.total_variance);
   CHECK(by_fraction.variances.head(by_fraction.component_count() - 1).sum() < 0.99 * by_fraction.total_variance);
 }
@@ -82,7 +83,7 @@ TEST_CASE("models refuse too few bodies and too many components", "[model][pca][
   model::PcaOptions o;
   o.components = 60;
   CHECK_THROWS_WITH(model::build_model(p.bodies, o), Catch::Contains("at most 59"));
-  model::BodyMatrix same(3, 9);
+  body::BodyMatrix same(3, 9);
   same.setOnes();
   o.components = 1;
   CHECK_THROWS_WITH(model::build_model(same, o), Catch::Contains("span only 0"));
@@ -91,7 +92,7 @@ TEST_CASE("models refuse too few bodies and too many components", "[model][pca][
 TEST_CASE("synthesis is seeded, and truncation bounds the weights", "[model][synthesis][data]") {
   model::PcaOptions o;
   o.components = 8;
-  const model::ShapeModel m = model::build_model(shared_population().bodies, o);
+  const body::ShapeModel m = model::build_model(shared_population().bodies, o);
   model::SynthesisOptions s;
   s.count = 200;
   s.seed = 3;
@@ -99,8 +100,8 @@ TEST_CASE("synthesis is seeded, and truncation bounds the weights", "[model][syn
   const Eigen::MatrixXd w = model::sample_weights(m, s), again = model::sample_weights(m, s);
   CHECK(w == again);
   for (int j = 0; j < 8; ++j) CHECK(w.col(j).cwiseAbs().maxCoeff() <= 2 * std::sqrt(m.variances(j)) + 1e-12);
-  const model::BodyMatrix b = model::synthesize(m, w.topRows(3));
-  CHECK((model::as_body(b.row(1).transpose()) - m.body(w.row(1).transpose())).cwiseAbs().maxCoeff() < 1e-12);
+  const body::BodyMatrix b = model::synthesize(m, w.topRows(3));
+  CHECK((body::as_body(b.row(1).transpose()) - m.body(w.row(1).transpose())).cwiseAbs().maxCoeff() < 1e-12);
   const mesh::Points half = model::morph(shared_population().positions[0], shared_population().positions[1], 0.5);
   CHECK((half - 0.5 * (shared_population().positions[0] + shared_population().positions[1])).cwiseAbs().maxCoeff() < 1e-15);
 }
@@ -109,10 +110,10 @@ TEST_CASE("the feature map makes people of the height asked for, and edits them 
   const Population& p = shared_population();
   model::PcaOptions o;
   o.components = 20;
-  const model::ShapeModel m = model::build_model(p.bodies, o);
+  const body::ShapeModel m = model::build_model(p.bodies, o);
   Eigen::MatrixXd w(p.bodies.rows(), 20);
   for (Eigen::Index i = 0; i < w.rows(); ++i) w.row(i) = m.project(p.positions[static_cast<size_t>(i)]).transpose();
-  const model::FeatureMap f = model::fit_feature_map(w, p.features, {"height", "weight"});
+  const body::FeatureMap f = model::fit_feature_map(w, p.features, {"height", "weight"});
   CHECK(f.r2(0) > 0.95);
   const auto& tris = test::makehuman().body_template().mesh.triangles;
   double err = 0;
@@ -126,7 +127,7 @@ TEST_CASE("the feature map makes people of the height asked for, and edits them 
   CHECK(err / count < 0.015);
   // +5 cm on a training body.
   const Eigen::VectorXd dp = model::delta_weights(f, Eigen::Vector2d(0.05, 0));
-  const mesh::Points taller = p.positions[3] + model::as_body(m.components * dp);
+  const mesh::Points taller = p.positions[3] + body::as_body(m.components * dp);
   const double d = body::measure(taller, tris).stature_m - body::measure(p.positions[3], tris).stature_m;
   CHECK(d == Approx(0.05).margin(0.01));
   Eigen::MatrixXd constant = p.features;
@@ -136,7 +137,7 @@ TEST_CASE("the feature map makes people of the height asked for, and edits them 
 
 TEST_CASE("the Gram-matrix evaluation agrees with explicit leave-one-out models", "[model][evaluation][data]") {
   const Population& p = shared_population();
-  const model::BodyMatrix few = p.bodies.topRows(8);
+  const body::BodyMatrix few = p.bodies.topRows(8);
   model::EvaluationOptions o;
   o.max_components = 3;
   o.samples = 50;
@@ -145,13 +146,13 @@ TEST_CASE("the Gram-matrix evaluation agrees with explicit leave-one-out models"
   // Brute force for k = 2: build on 7, reconstruct the 8th, RMS per-vertex error.
   double sum = 0;
   for (int i = 0; i < 8; ++i) {
-    model::BodyMatrix rest(7, few.cols());
+    body::BodyMatrix rest(7, few.cols());
     for (int j = 0, r = 0; j < 8; ++j)
       if (j != i) rest.row(r++) = few.row(j);
     model::PcaOptions po;
     po.components = 2;
-    const model::ShapeModel m = model::build_model(rest, po);
-    const mesh::Points x = model::as_body(few.row(i).transpose());
+    const body::ShapeModel m = model::build_model(rest, po);
+    const mesh::Points x = body::as_body(few.row(i).transpose());
     const mesh::Points rec = m.body(m.project(x));
     sum += 1000 * std::sqrt((rec - x).squaredNorm() / 13380.0);
   }
@@ -180,10 +181,10 @@ TEST_CASE("a marker-only fit of the articulated model beats the mean body by far
   const Population& p = shared_population();
   model::PcaOptions o;
   o.components = 30;
-  const model::ShapeModel m = model::build_model(p.bodies.topRows(50), o);
+  const body::ShapeModel m = model::build_model(p.bodies.topRows(50), o);
   const auto& t = test::makehuman().body_template();
   const match::ShapeSpace space{&m.mean, &m.components, &m.variances};
-  const match::BodyRig rig = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(),
+  const body::BodyRig rig = match::make_rig(test::makehuman().skeleton(), test::makehuman().skin_weights(),
                                              transfer::default_joint_regressor(), t.vertex_count());
   const match::ArticulatedBody body(space, rig);
   double fit_err = 0, mean_err = 0;

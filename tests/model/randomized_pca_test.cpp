@@ -18,13 +18,13 @@ namespace {
 // and change nothing the PCA sees), with the codec's quantisation noise. (On bench_match's 300
 // registration fits, whose spectrum is flatter, the same settings gave 1e-5 and 0.22 degrees;
 // 2 power iterations gave 1.6 degrees, hence 3.)
-const model::BodyMatrix& thousand_bodies() {
-  static const model::BodyMatrix bodies = [] {
+const body::BodyMatrix& thousand_bodies() {
+  static const body::BodyMatrix bodies = [] {
     body::MakeHuman& mh = test::makehuman();
     const int count = 1000, n = 13380;
     body::PopulationOptions po;
     po.seed = 1701;
-    model::BodyMatrix out(count, 3 * n);
+    body::BodyMatrix out(count, 3 * n);
     const auto& mods = body::population_modifiers();
     for (int i = 0; i < count; ++i) {
       body::Person person = body::draw_person(po, i);
@@ -35,7 +35,7 @@ const model::BodyMatrix& thousand_bodies() {
       for (size_t k = 0; k < mods.size(); ++k)
         for (const body::LocalTarget& t : mh.find_modifier(mods[k])->targets_for(person.modifier_values[k])) locals.push_back(t);
       const mesh::Points p = mh.body_positions(mh.compose(person.macro, locals).full);
-      out.row(i) = model::as_row(p);
+      out.row(i) = body::as_row(p);
       // What the database's codec leaves on every stored body: an error of up to 0.1 mm a
       // coordinate (MakeHuman's units are decimetres), a floor under the spectrum.
       for (Eigen::Index c = 0; c < out.cols(); ++c) out(i, c) += r.uniform(-0.001, 0.001);
@@ -54,7 +54,7 @@ double largest_angle_deg(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int
 }  // namespace
 
 TEST_CASE("the randomized PCA streamed in blocks agrees with the exact Gram method on 1000 bodies", "[model][pca][data]") {
-  const model::BodyMatrix& x = thousand_bodies();
+  const body::BodyMatrix& x = thousand_bodies();
   const model::MatrixBodies source(x);
   model::PcaOptions o;
   o.components = 50;
@@ -107,7 +107,7 @@ TEST_CASE("the automatic choice keeps the exact method for few bodies and stream
 }
 
 TEST_CASE("the randomized PCA refuses what it cannot do, naming the body", "[model][pca]") {
-  model::BodyMatrix x = model::BodyMatrix::Random(20, 30);
+  body::BodyMatrix x = body::BodyMatrix::Random(20, 30);
   model::PcaOptions o;
   o.method = model::PcaMethod::randomized;
   o.components = 20;

@@ -154,7 +154,7 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
     const store::Connection merged_db = store::open_database(all, false);
     CHECK(merged_db.scalar("SELECT count(*) FROM fit_poses") == 4);
     // One row a joint other than the root (the body's own rotation), for each fit.
-    const auto turned_joints = static_cast<std::int64_t>(match::major_joints().size()) - 1;
+    const auto turned_joints = static_cast<std::int64_t>(body::major_joints().size()) - 1;
     CHECK(merged_db.scalar("SELECT count(*) FROM fit_joint_rotations") == 4 * turned_joints);
     CHECK(merged_db.scalar("SELECT count(*) FROM fits f JOIN fit_poses p ON p.fit_id = f.id") == 4);
     CHECK(merged_db.scalar("SELECT count(*) FROM templates WHERE rig IS NOT NULL") == 1);

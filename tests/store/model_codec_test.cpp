@@ -7,8 +7,8 @@ using namespace bodyspace;
 using Catch::Matchers::Contains;
 
 namespace {
-model::ShapeModel tiny() {
-  model::ShapeModel m;
+body::ShapeModel tiny() {
+  body::ShapeModel m;
   m.mean = Eigen::VectorXd::LinSpaced(6, -1.5, 2.5);
   m.components = Eigen::MatrixXd::Random(6, 2);
   m.variances = Eigen::Vector2d(0.25, 1e-3);
@@ -19,8 +19,8 @@ model::ShapeModel tiny() {
 }  // namespace
 
 TEST_CASE("a stored shape model reads back the same (components as float)", "[store][model]") {
-  const model::ShapeModel m = tiny();
-  const model::ShapeModel back = store::decode_model(store::encode_model(m), "test");
+  const body::ShapeModel m = tiny();
+  const body::ShapeModel back = store::decode_model(store::encode_model(m), "test");
   CHECK(back.mean == m.mean);
   CHECK(back.variances == m.variances);
   CHECK(back.total_variance == m.total_variance);

@@ -20,7 +20,7 @@ TEST_CASE("a block's stored poses read at once equal each read alone, and a fit 
   store::Connection c = store::open_database(db, true);
   c.exec("DELETE FROM fit_poses WHERE fit_id = 2");
   const store::TemplateRecord t = store::load_template(c, 1);
-  const match::BodyRig& rig = t.require_rig();
+  const body::BodyRig& rig = t.require_rig();
   const std::vector<std::int64_t> ids = {3, 2, 1};
   const auto block = store::load_fit_poses(c, ids.data(), ids.size(), rig);
   REQUIRE(block.size() == 3);

@@ -200,7 +200,7 @@ TEST_CASE("render: the heat map carries its colour bar, the model sheet has a ro
   const mesh::Colors c = render::value_colors((Eigen::VectorXd(3) << 0, 10, 40).finished(), 20);
   CHECK(int(c(0, 2)) > int(c(0, 0)));  // low values blue
   CHECK(int(c(2, 0)) > int(c(2, 2)));  // beyond the top red
-  model::ShapeModel m;
+  body::ShapeModel m;
   m.mean = Eigen::Map<const Eigen::VectorXd>(s.positions.data(), s.positions.size());
   m.components = Eigen::MatrixXd::Zero(m.mean.size(), 2);
   m.components(0, 0) = 1;
