@@ -4,7 +4,7 @@
 #include "app/export.h"
 #include "common/errors.h"
 #include "context.h"
-#include "query/selection.h"
+#include "query/database_conditions.h"
 #include "store/database.h"
 #include "transfer/gltf_export.h"
 
@@ -42,7 +42,7 @@ void attach_export(CLI::App& sub, Context& ctx) {
       return;
     }
     // The condition runs through the query engine (read-only, one statement).
-    const app::ExportSummary s = app::export_fits(db, query::select_fit_ids(path, where), out, "." + format, skip_damaged);
+    const app::ExportSummary s = app::export_fits(db, query::DatabaseConditions(path), where, out, "." + format, skip_damaged);
     for (const auto& d : s.skipped) std::cerr << path << ": skipped damaged " << d.description() << "\n";
     std::cout << "wrote " << s.written << " bodies to " << out << (s.skipped.empty() ? "" : ", skipped " + std::to_string(s.skipped.size()) + " damaged")
               << "\n";

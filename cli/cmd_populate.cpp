@@ -5,7 +5,7 @@
 #include "common/errors.h"
 #include "common/table.h"
 #include "context.h"
-#include "query/feature_values.h"
+#include "query/database_conditions.h"
 #include "store/models.h"
 #include "store/database.h"
 
@@ -33,6 +33,7 @@ void attach_populate(CLI::App& sub, Context& ctx) {
   sub.callback([&ctx] {
     if (count == 0 && features.empty()) throw_usage("give --count, or --features with a CSV of people");
     store::Connection db = store::open_database(path, true);
+    const query::DatabaseConditions conditions(path);
     app::PopulateOptions o;
     o.model = model;
     o.count = count;
@@ -42,13 +43,12 @@ void attach_populate(CLI::App& sub, Context& ctx) {
     if (!features.empty()) {
       people = app::read_people_csv(features);
       o.people = &*people;
-      o.features = query::features_of_people(path, store::load_model(db, model), *people);
     }
     if (!sex.empty()) o.sex = sex[0];
     o.prefix = prefix;
     o.resume = resume;
     o.progress = !ctx.quiet;
-    const app::PopulateSummary s = app::populate(db, o);
+    const app::PopulateSummary s = app::populate(db, o, &conditions);
     std::cout << "populated " << s.created << " people from model '" << model << "'";
     if (s.created > 0) std::cout << " (" << s.first_id << " to " << s.last_id << ")";
     if (s.skipped > 0) std::cout << ", skipped " << s.skipped << " already there";

@@ -38,12 +38,12 @@ void export_subject(const Connection& db, const std::string& subject, const std:
   mesh::write_mesh(subject_body(db, codecs, subject), out);
 }
 
-ExportSummary export_fits(const Connection& db, const std::vector<std::int64_t>& selected, const std::filesystem::path& dir,
-                          const std::string& extension, bool skip_damaged) {
+ExportSummary export_fits(const Connection& db, const Conditions& conditions, const std::string& where,
+                          const std::filesystem::path& dir, const std::string& extension, bool skip_damaged) {
   if (extension != ".ply" && extension != ".obj" && extension != ".drc")
     throw_usage("unknown export format '" + extension + "' (expected .ply, .obj or .drc)");
   ExportSummary summary;
-  const std::vector<std::int64_t> fit_ids = sound_fits(db, selected, skip_damaged, summary.skipped);
+  const std::vector<std::int64_t> fit_ids = sound_fits(db, conditions.fit_ids_where(where), skip_damaged, summary.skipped);
   // The ids are bound as one JSON array: no text of the caller's becomes SQL here.
   Statement st = db.prepare(
       "SELECT s.external_id, f.id, f.template_id FROM json_each(?) j JOIN fits f ON f.id = j.value "

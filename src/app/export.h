@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/conditions.h"
 #include "mesh/mesh.h"
 #include "store/catalogue.h"
 #include "store/fit_screening.h"
@@ -23,12 +24,12 @@ struct ExportSummary {
   std::vector<store::DamagedFit> skipped;  ///< damaged fits left out (skip_damaged)
 };
 
-/// Writes `<dir>/<subject><extension>` for each of these fits (a selection the query engine
-/// chose: query/selection.h). Damaged fits are found first (app/sound_fits.h): without
+/// Writes `<dir>/<subject><extension>` for each body for which `where` holds (every body when
+/// it is empty; `conditions` evaluates it). Damaged fits are found first (app/sound_fits.h): without
 /// `skip_damaged` nothing is written when there is one.
 /// \throw Error(usage) for another extension; Error(database) for ids that are not there, or
 /// naming the damaged fits.
-ExportSummary export_fits(const store::Connection& db, const std::vector<std::int64_t>& fit_ids, const std::filesystem::path& dir,
-                          const std::string& extension, bool skip_damaged = false);
+ExportSummary export_fits(const store::Connection& db, const Conditions& conditions, const std::string& where,
+                          const std::filesystem::path& dir, const std::string& extension, bool skip_damaged = false);
 
 }  // namespace bodyspace::app

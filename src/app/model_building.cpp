@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/member_bodies.h"
+#include "app/sound_fits.h"
 #include "common/errors.h"
 #include "common/stopwatch.h"
 #include "common/table.h"
@@ -106,16 +107,21 @@ std::string ModelSpec::pca_description() const {
   return "the fewest components that keep " + fixed(100 * variance.value_or(0.95), 1) + " % of the variance";
 }
 
-bool model_exists(const store::Connection& db, const std::string& name) {
-  store::Statement st = db.prepare("SELECT 1 FROM models WHERE name = ?");
-  st.bind(1, name);
-  return st.step();
+BuiltModel build_model_where(store::Connection& writer, const Conditions& conditions, const std::string& where, const ModelSpec& spec,
+                             bool skip_damaged, std::vector<store::DamagedFit>& skipped) {
+  const std::vector<std::int64_t> ids = sound_fits(writer, conditions.fit_ids_where(where), skip_damaged, skipped);
+  store::Selection selection = store::read_selection(writer, ids, spec.features);
+  ModelMembers members;
+  members.template_id = selection.template_id;
+  members.fit_ids = std::move(selection.fit_ids);
+  members.features = std::move(selection.features);
+  return build_model(writer, spec, std::move(members));
 }
 
 BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMembers members) {
   const SteadyTime t0 = now();
   BuiltModel out;
-  const bool exists = model_exists(writer, spec.name);
+  const bool exists = store::model_exists(writer, spec.name);
   if (exists && spec.if_exists == ModelSpec::IfExists::keep) return out;
   if (exists && spec.if_exists == ModelSpec::IfExists::fail)
     throw_usage("a model named '" + spec.name + "' exists (replace it, or drop it first)");
@@ -162,9 +168,7 @@ BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMe
   if (!spec.features.empty()) m.features = model::fit_feature_map(pca.training_weights, members.features, spec.features);
   {
     store::Transaction tx(writer);
-    store::Statement del = writer.prepare("DELETE FROM models WHERE name = ?");
-    del.bind(1, spec.name);
-    del.run("replacing model '" + spec.name + "'");
+    if (store::model_exists(writer, spec.name)) store::drop_model(writer, spec.name);  // replacing it
     store::save_model(writer, m);
     tx.commit();
   }

@@ -1,16 +1,18 @@
 // The application layer's model building: a PCA model with its feature map, made from members
-// and stored with how it was made, in one transaction. `bodyspace model build` and CREATE MODEL
-// both end here; they differ only in how they choose the members (a --where condition, or a
-// query's rows).
+// and stored with how it was made, in one transaction. `bodyspace model build`
+// (build_model_where), CREATE MODEL and the Python module all end in build_model; they differ
+// only in how they choose the members (a --where condition, or a query's rows).
 #pragma once
 #include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "app/conditions.h"
 #include "model/body_source.h"
 #include "model/pca.h"
 #include "model/shape_model.h"
+#include "store/fit_screening.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::app {
@@ -94,6 +96,13 @@ struct BuiltModel {
 /// the database refuses.
 BuiltModel build_model(store::Connection& writer, const ModelSpec& spec, ModelMembers members);
 
+/// `bodyspace model build`'s use case: the bodies for which `where` holds (every body when it
+/// is empty), without the damaged fits (app/sound_fits.h: they go to `skipped` when
+/// `skip_damaged`, else they stop the build), their features read from the database, built and
+/// stored by build_model. CREATE MODEL chooses its members by its query and calls build_model.
+BuiltModel build_model_where(store::Connection& writer, const Conditions& conditions, const std::string& where, const ModelSpec& spec,
+                             bool skip_damaged, std::vector<store::DamagedFit>& skipped);
+
 /// Whether a model's recorded options say its bodies were unposed (models built before
 /// pose-normalised models, and unreadable options, are "as fitted").
 bool options_unposed(const std::string& options_json);
@@ -102,8 +111,5 @@ std::string model_pose_description(const std::string& options_json);
 /// The PCA method a model's recorded options name, in words ("exact (Gram)" for models made
 /// before the choice was recorded).
 std::string model_pca_description(const std::string& options_json);
-
-/// Whether a model of that name is stored.
-bool model_exists(const store::Connection& db, const std::string& name);
 
 }  // namespace bodyspace::app

@@ -98,7 +98,7 @@ People read_people_csv(const std::filesystem::path& path) {
   return csv;
 }
 
-PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
+PopulateSummary populate(store::Connection& db, const PopulateOptions& o, const Conditions* conditions) {
   const SteadyTime t0 = now();
   const store::StoredModel m = store::load_model(db, o.model);
   const store::TemplateRecord t = store::load_template(db, m.template_id);
@@ -106,10 +106,11 @@ PopulateSummary populate(store::Connection& db, const PopulateOptions& o) {
   const bool at_rest = options_unposed(m.options_json);
 
   const People* csv = o.people;
-  const Eigen::MatrixXd& features = o.features;
   const long count = csv ? static_cast<long>(csv->rows.size()) : o.count;
-  if (csv && features.rows() != count) throw_internal("populate: the features do not match the people");
   if (csv && !m.features) throw_usage("model '" + m.name + "' has no feature map to condition on");
+  if (csv && !conditions) throw_internal("populate: people to condition on, and nothing to evaluate their features");
+  const Eigen::MatrixXd features = csv ? conditions->features_of_people(m, *csv) : Eigen::MatrixXd();
+  if (csv && features.rows() != count) throw_internal("populate: the features do not match the people");
   if (csv && o.count > 0 && o.count != count)
     throw_usage("--count " + std::to_string(o.count) + " but " + csv->path.string() + " has " + std::to_string(count) + " people");
   if (count < 1 || count > kMaxPeople) throw_usage("the count must be from 1 to " + std::to_string(kMaxPeople) + ", not " + std::to_string(count));

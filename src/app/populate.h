@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "app/conditions.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::app {
@@ -45,10 +46,9 @@ struct PopulateOptions {
   std::uint64_t seed = 1;  ///< the same seed, the same people
   double truncate_sigma = 3;  ///< each weight redrawn beyond this many standard deviations (0: never)
   /// Optional: the people to make, one a row; each body is drawn conditioned on the model's
-  /// features at its row (`features`, one row a person, as query::features_of_people
-  /// evaluates them), and the row's values are the subject's demographics.
+  /// features at its row (evaluated by the Conditions handed to populate), and the row's values
+  /// are the subject's demographics.
   const People* people = nullptr;
-  Eigen::MatrixXd features;
   std::optional<char> sex;  ///< for every person (else the CSV's, or the members' when they share one)
   std::string prefix;       ///< external ids are prefix + a 1-based index; default "<model>-s<seed>-"
   bool resume = false;      ///< skip people whose subject exists (a run that was stopped)
@@ -65,6 +65,8 @@ struct PopulateSummary {
 /// cannot give, subjects that exist already (without resume); Error(input) naming the CSV's
 /// file and line for a malformed value; Error(database) when the database refuses (whole
 /// blocks already committed stay).
-PopulateSummary populate(store::Connection& db, const PopulateOptions& options);
+/// `conditions` evaluates the model's features at the people's rows; it is needed only with
+/// `options.people`.
+PopulateSummary populate(store::Connection& db, const PopulateOptions& options, const Conditions* conditions = nullptr);
 
 }  // namespace bodyspace::app

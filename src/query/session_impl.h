@@ -245,7 +245,7 @@ struct Session::Impl {
     return rows;
   }
 
-  bool model_exists(const std::string& name) { return app::model_exists(db, name); }
+  bool model_exists(const std::string& name) { return store::model_exists(db, name); }
   /// CREATE MODEL's execution (model_statements.cpp), from what its plan found.
   void create_model(const CreateModel& c, const Source& src, std::size_t at, const SqlText& members, bool has_fit_id,
                     bool exists, ResultSink& sink);

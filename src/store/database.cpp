@@ -162,4 +162,17 @@ void copy_database(const std::filesystem::path& from, const std::filesystem::pat
   }
 }
 
+std::string migrations_schema_text() {
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("bodyspace-schema-" + std::to_string(::getpid()) + ".bodydb");
+  std::string text;
+  {
+    const Connection c = create_database(tmp);
+    text = schema_text(c);
+  }
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(tmp.string() + suffix, ec);
+  return text;
+}
+
 }  // namespace bodyspace::store

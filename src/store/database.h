@@ -58,5 +58,8 @@ void remove_abandoned_temporaries(const std::filesystem::path& target, const std
 /// The schema as SQLite holds it: every table, index, view and trigger, one statement each
 /// ending in ";", in type-then-name order (what schema/schema.sql records).
 std::string schema_text(const Connection& db);
+/// The same for the schema the migrations make (`bodyspace db schema`), read off a new database
+/// made in the temporary folder and removed.
+std::string migrations_schema_text();
 
 }  // namespace bodyspace::store

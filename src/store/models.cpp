@@ -100,9 +100,7 @@ std::int64_t save_model(Connection& db, StoredModel& m) {
                 {"r2", std::vector<double>(m.features->r2.data(), m.features->r2.data() + m.features->r2.size())},
                 {"weights_r2", m.features->weights_r2}};
   }
-  Statement clash = db.prepare("SELECT 1 FROM models WHERE name = ?");
-  clash.bind(1, m.name);
-  if (clash.step())
+  if (model_exists(db, m.name))
     throw Error(ErrorKind::database, db.path().string() + ": a model named '" + m.name + "' exists (drop it first)");
   Statement st = db.prepare(
       "INSERT INTO models (name, template_id, selection, options, members, data, features, component_count, "
@@ -173,6 +171,12 @@ std::vector<ModelSummary> list_models(const Connection& db) {
   std::vector<ModelSummary> out;
   while (st.step()) out.push_back({st.text(0), st.text(1), st.text(2), st.int64(3), st.int64(4), st.int64(5)});
   return out;
+}
+
+bool model_exists(const Connection& db, const std::string& name) {
+  Statement st = db.prepare("SELECT 1 FROM models WHERE name = ?");
+  st.bind(1, name);
+  return st.step();
 }
 
 void drop_model(Connection& db, const std::string& name) {

@@ -56,4 +56,7 @@ std::vector<ModelSummary> list_models(const Connection& db);
 /// \throw Error(usage) naming the model when there is none.
 void drop_model(Connection& db, const std::string& name);
 
+/// Whether a model of that name is stored.
+bool model_exists(const Connection& db, const std::string& name);
+
 }  // namespace bodyspace::store
