@@ -72,114 +72,137 @@ int ObjFile::find_group(std::string_view name) const {
   return -1;
 }
 
-ObjFile parse_obj(std::string_view bytes, std::string_view source) {
-  const std::string src(source);
-  std::vector<double> pos, uv, nrm;
-  std::vector<std::uint8_t> col;
-  std::vector<int> tri, tri_uv;
-  ObjFile obj;
-  int current_group = -1;
-  int polygon_count = 0;
-  bool any_color = false;
-  std::vector<int> poly_v, poly_t;
+namespace {
 
-  auto group_index = [&](std::string_view name) {
-    int g = obj.find_group(name);
-    if (g < 0) {
-      obj.group_names.emplace_back(name);
-      g = static_cast<int>(obj.group_names.size()) - 1;
-    }
-    return g;
-  };
+// One pass over an OBJ's lines: the tables (v, vt, vn) and the fan-triangulated faces are
+// gathered in flat arrays and moved into an ObjFile at the end.
+class ObjParser {
+ public:
+  explicit ObjParser(std::string_view source) : src_(source), limits_(read_limits()) {}
 
-  const ReadLimits limits = read_limits();
-  for_each_line(bytes, [&](std::string_view line, int line_no) {
-    LineParser lp(line, src, line_no);
+  void parse_line(std::string_view line, int line_no) {
+    LineParser lp(line, src_, line_no);
     const std::string_view key = lp.word();
     if (key.empty() || key[0] == '#') return;
     if (key == "v") {
-      if (pos.size() / 3 == limits.vertices) check_vertex_count(limits.vertices + 1, limits, src + ":" + std::to_string(line_no));
-      for (const char* c : {"x", "y", "z"}) pos.push_back(lp.number(c));
-      // Optional: w (ignored) or an r g b colour extension.
-      std::vector<double> extra;
-      while (!lp.at_end()) extra.push_back(lp.number("extra vertex value"));
-      if (extra.size() >= 3) {
-        any_color = true;
-        for (int k = 0; k < 3; ++k) {
-          const double c = extra[static_cast<size_t>(k)];
-          col.push_back(static_cast<std::uint8_t>(std::lround(std::clamp(c <= 1.0 ? c * 255.0 : c, 0.0, 255.0))));
-        }
-      } else {
-        col.insert(col.end(), {0, 0, 0});
-      }
+      parse_vertex(lp, line_no);
     } else if (key == "vt") {
-      uv.push_back(lp.number("u"));
-      uv.push_back(lp.at_end() ? 0.0 : lp.number("v"));
+      uv_.push_back(lp.number("u"));
+      uv_.push_back(lp.at_end() ? 0.0 : lp.number("v"));
     } else if (key == "vn") {
-      for (const char* c : {"nx", "ny", "nz"}) nrm.push_back(lp.number(c));
+      for (const char* c : {"nx", "ny", "nz"}) nrm_.push_back(lp.number(c));
     } else if (key == "f") {
-      poly_v.clear();
-      poly_t.clear();
-      const auto nv = static_cast<long long>(pos.size() / 3);
-      const auto nt = static_cast<long long>(uv.size() / 2);
-      const auto nn = static_cast<long long>(nrm.size() / 3);
-      while (!lp.at_end()) {
-        const std::string_view corner = lp.word();
-        const size_t s1 = corner.find('/');
-        const std::string_view vtext = corner.substr(0, s1);
-        poly_v.push_back(resolve_index(vtext, nv, "vertex", lp));
-        int t = -1;
-        if (s1 != std::string_view::npos) {
-          const std::string_view rest = corner.substr(s1 + 1);
-          const size_t s2 = rest.find('/');
-          const std::string_view ttext = rest.substr(0, s2);
-          if (!ttext.empty()) t = resolve_index(ttext, nt, "texture coordinate", lp);
-          if (s2 != std::string_view::npos && s2 + 1 < rest.size())
-            (void)resolve_index(rest.substr(s2 + 1), nn, "normal", lp);
-        }
-        poly_t.push_back(t);
-      }
-      if (poly_v.size() < 3)
-        lp.fail("a face needs at least 3 corners, this one has " + std::to_string(poly_v.size()));
-      if (current_group < 0) current_group = group_index("");
-      if (tri.size() / 3 + poly_v.size() - 2 > limits.triangles)
-        check_triangle_count(tri.size() / 3 + poly_v.size() - 2, limits, src + ":" + std::to_string(line_no));
-      for (size_t k = 1; k + 1 < poly_v.size(); ++k) {
-        tri.insert(tri.end(), {poly_v[0], poly_v[k], poly_v[k + 1]});
-        tri_uv.insert(tri_uv.end(), {poly_t[0], poly_t[k], poly_t[k + 1]});
-        obj.triangle_group.push_back(current_group);
-        obj.triangle_polygon.push_back(polygon_count);
-      }
-      ++polygon_count;
+      parse_face(lp, line_no);
     } else if (key == "g" || key == "o") {
       const std::string_view name = lp.word();
-      current_group = group_index(name);
+      current_group_ = group_index(name);
     }
     // usemtl, mtllib, s, l, p and others carry nothing the mesh keeps.
-  });
+  }
 
-  const auto n = static_cast<Eigen::Index>(pos.size() / 3);
-  obj.mesh.positions.resize(n, 3);
-  if (n) std::memcpy(obj.mesh.positions.data(), pos.data(), pos.size() * sizeof(double));
-  if (any_color) {
-    obj.mesh.colors.resize(n, 3);
-    std::memcpy(obj.mesh.colors.data(), col.data(), col.size());
+  ObjFile finish() {
+    copy_tables();
+    if (!uv_.empty()) assign_vertex_uvs(obj_);
+    return std::move(obj_);
   }
-  const auto f = static_cast<Eigen::Index>(tri.size() / 3);
-  obj.mesh.triangles.resize(f, 3);
-  obj.corner_texcoords.resize(f, 3);
-  if (f) {
-    std::memcpy(obj.mesh.triangles.data(), tri.data(), tri.size() * sizeof(int));
-    std::memcpy(obj.corner_texcoords.data(), tri_uv.data(), tri_uv.size() * sizeof(int));
+
+ private:
+  void parse_vertex(LineParser& lp, int line_no) {
+    if (pos_.size() / 3 == limits_.vertices) check_vertex_count(limits_.vertices + 1, limits_, src_ + ":" + std::to_string(line_no));
+    for (const char* c : {"x", "y", "z"}) pos_.push_back(lp.number(c));
+    // Optional: w (ignored) or an r g b colour extension.
+    std::vector<double> extra;
+    while (!lp.at_end()) extra.push_back(lp.number("extra vertex value"));
+    if (extra.size() >= 3) {
+      any_color_ = true;
+      for (int k = 0; k < 3; ++k) {
+        const double c = extra[static_cast<size_t>(k)];
+        col_.push_back(static_cast<std::uint8_t>(std::lround(std::clamp(c <= 1.0 ? c * 255.0 : c, 0.0, 255.0))));
+      }
+    } else {
+      col_.insert(col_.end(), {0, 0, 0});
+    }
   }
-  obj.texcoords.resize(static_cast<Eigen::Index>(uv.size() / 2), 2);
-  if (!uv.empty()) std::memcpy(obj.texcoords.data(), uv.data(), uv.size() * sizeof(double));
-  if (!uv.empty()) {
-    // One UV per vertex: the first one it is used with (seams keep the other sides' UVs
-    // in corner_texcoords).
+
+  void parse_face(LineParser& lp, int line_no) {
+    read_corners(lp);
+    if (poly_v_.size() < 3)
+      lp.fail("a face needs at least 3 corners, this one has " + std::to_string(poly_v_.size()));
+    if (current_group_ < 0) current_group_ = group_index("");
+    if (tri_.size() / 3 + poly_v_.size() - 2 > limits_.triangles)
+      check_triangle_count(tri_.size() / 3 + poly_v_.size() - 2, limits_, src_ + ":" + std::to_string(line_no));
+    // A fan from the first corner: convex polygons come out as the writer meant them.
+    for (size_t k = 1; k + 1 < poly_v_.size(); ++k) {
+      tri_.insert(tri_.end(), {poly_v_[0], poly_v_[k], poly_v_[k + 1]});
+      tri_uv_.insert(tri_uv_.end(), {poly_t_[0], poly_t_[k], poly_t_[k + 1]});
+      obj_.triangle_group.push_back(current_group_);
+      obj_.triangle_polygon.push_back(polygon_count_);
+    }
+    ++polygon_count_;
+  }
+
+  // The v, v/t, v//n or v/t/n corners of a face into poly_v_ and poly_t_ (-1: no texture
+  // coordinate); normal indices are checked but not kept.
+  void read_corners(LineParser& lp) {
+    poly_v_.clear();
+    poly_t_.clear();
+    const auto nv = static_cast<long long>(pos_.size() / 3);
+    const auto nt = static_cast<long long>(uv_.size() / 2);
+    const auto nn = static_cast<long long>(nrm_.size() / 3);
+    while (!lp.at_end()) {
+      const std::string_view corner = lp.word();
+      const size_t s1 = corner.find('/');
+      const std::string_view vtext = corner.substr(0, s1);
+      poly_v_.push_back(resolve_index(vtext, nv, "vertex", lp));
+      int t = -1;
+      if (s1 != std::string_view::npos) {
+        const std::string_view rest = corner.substr(s1 + 1);
+        const size_t s2 = rest.find('/');
+        const std::string_view ttext = rest.substr(0, s2);
+        if (!ttext.empty()) t = resolve_index(ttext, nt, "texture coordinate", lp);
+        if (s2 != std::string_view::npos && s2 + 1 < rest.size())
+          (void)resolve_index(rest.substr(s2 + 1), nn, "normal", lp);
+      }
+      poly_t_.push_back(t);
+    }
+  }
+
+  int group_index(std::string_view name) {
+    int g = obj_.find_group(name);
+    if (g < 0) {
+      obj_.group_names.emplace_back(name);
+      g = static_cast<int>(obj_.group_names.size()) - 1;
+    }
+    return g;
+  }
+
+  // The flat arrays into the ObjFile's matrices (row-major, as they were read).
+  void copy_tables() {
+    const auto n = static_cast<Eigen::Index>(pos_.size() / 3);
+    obj_.mesh.positions.resize(n, 3);
+    if (n) std::memcpy(obj_.mesh.positions.data(), pos_.data(), pos_.size() * sizeof(double));
+    if (any_color_) {
+      obj_.mesh.colors.resize(n, 3);
+      std::memcpy(obj_.mesh.colors.data(), col_.data(), col_.size());
+    }
+    const auto f = static_cast<Eigen::Index>(tri_.size() / 3);
+    obj_.mesh.triangles.resize(f, 3);
+    obj_.corner_texcoords.resize(f, 3);
+    if (f) {
+      std::memcpy(obj_.mesh.triangles.data(), tri_.data(), tri_.size() * sizeof(int));
+      std::memcpy(obj_.corner_texcoords.data(), tri_uv_.data(), tri_uv_.size() * sizeof(int));
+    }
+    obj_.texcoords.resize(static_cast<Eigen::Index>(uv_.size() / 2), 2);
+    if (!uv_.empty()) std::memcpy(obj_.texcoords.data(), uv_.data(), uv_.size() * sizeof(double));
+  }
+
+  // One UV per vertex: the first one it is used with (seams keep the other sides' UVs
+  // in corner_texcoords).
+  static void assign_vertex_uvs(ObjFile& obj) {
+    const Eigen::Index n = obj.mesh.positions.rows();
     obj.mesh.uvs.setZero(n, 2);
     std::vector<char> seen(static_cast<size_t>(n), 0);
-    for (Eigen::Index t = 0; t < f; ++t)
+    for (Eigen::Index t = 0; t < obj.mesh.triangles.rows(); ++t)
       for (int k = 0; k < 3; ++k) {
         const int v = obj.mesh.triangles(t, k), c = obj.corner_texcoords(t, k);
         if (c >= 0 && !seen[static_cast<size_t>(v)]) {
@@ -188,7 +211,25 @@ ObjFile parse_obj(std::string_view bytes, std::string_view source) {
         }
       }
   }
-  return obj;
+
+  const std::string src_;
+  const ReadLimits limits_;
+  std::vector<double> pos_, uv_, nrm_;
+  std::vector<std::uint8_t> col_;
+  std::vector<int> tri_, tri_uv_;
+  ObjFile obj_;
+  int current_group_ = -1;
+  int polygon_count_ = 0;
+  bool any_color_ = false;
+  std::vector<int> poly_v_, poly_t_;
+};
+
+}  // namespace
+
+ObjFile parse_obj(std::string_view bytes, std::string_view source) {
+  ObjParser parser(source);
+  for_each_line(bytes, [&](std::string_view line, int line_no) { parser.parse_line(line, line_no); });
+  return parser.finish();
 }
 
 ObjFile read_obj(const std::filesystem::path& path) { return parse_obj(read_file(path), path.string()); }
