@@ -114,101 +114,138 @@ void TsdfVolume::integrate(const std::vector<RangeImage>& heads) {
                [&](std::int64_t i, int) { update_block(blocks_[static_cast<size_t>(i)]); });
 }
 
+namespace {
+
+// Surface-nets cell tables: a cell's 8 corners (offsets from its first voxel) and the 12
+// edges between them.
+constexpr int kNetCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+constexpr int kNetEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                                 {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
+// The cell at voxel (i, j, k) gets a vertex when its 8 corners are all observed and differ in
+// sign; `offset` is then the mean of the zero crossings on its edges, in voxels from the
+// first voxel's centre. `sample(i, j, k, sdf)` is the volume's voxel().
+template <class Sample>
+bool net_vertex_offset(const Sample& sample, int i, int j, int k, Eigen::Vector3d& offset) {
+  float s[8];
+  bool ok = true;
+  int negative = 0;
+  for (int c = 0; c < 8 && ok; ++c) {
+    ok = sample(i + kNetCorner[c][0], j + kNetCorner[c][1], k + kNetCorner[c][2], s[c]);
+    negative += ok && s[c] < 0;
+  }
+  if (!ok || negative == 0 || negative == 8) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int crossings = 0;
+  for (const auto& e : kNetEdge) {
+    const float a = s[e[0]], bb = s[e[1]];
+    if ((a < 0) == (bb < 0)) continue;
+    const double t = a / (a - bb);
+    for (int d = 0; d < 3; ++d) sum(d) += kNetCorner[e[0]][d] + t * (kNetCorner[e[1]][d] - kNetCorner[e[0]][d]);
+    ++crossings;
+  }
+  offset = sum / crossings;
+  return true;
+}
+
+// The mesh as surface nets builds it: vertices keyed by their cell, then quads between them.
+class NetMesh {
+ public:
+  NetMesh(int nx, int ny) : nx_(nx), ny_(ny) {}
+
+  void add_vertex(int i, int j, int k, const Eigen::Vector3d& p) {
+    cell_vertex_.emplace(key(i, j, k), static_cast<int>(pos_.size() / 3));
+    pos_.insert(pos_.end(), {p(0), p(1), p(2)});
+  }
+
+  // The vertex of cell (i, j, k), or -1 when the cell has none.
+  int vertex_at(int i, int j, int k) const {
+    const auto it = cell_vertex_.find(key(i, j, k));
+    return it == cell_vertex_.end() ? -1 : it->second;
+  }
+
+  // Two triangles, split along the shorter diagonal.
+  void add_quad(int q0, int q1, int q2, int q3) {
+    if ((point(q0) - point(q2)).squaredNorm() <= (point(q1) - point(q3)).squaredNorm()) {
+      tri_.insert(tri_.end(), {q0, q1, q2, q0, q2, q3});
+    } else {
+      tri_.insert(tri_.end(), {q0, q1, q3, q1, q2, q3});
+    }
+  }
+
+  mesh::Mesh to_mesh() const {
+    mesh::Mesh out;
+    out.positions.resize(static_cast<Eigen::Index>(pos_.size() / 3), 3);
+    for (size_t i = 0; i < pos_.size(); ++i)
+      out.positions(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = pos_[i];
+    out.triangles.resize(static_cast<Eigen::Index>(tri_.size() / 3), 3);
+    for (size_t i = 0; i < tri_.size(); ++i)
+      out.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = tri_[i];
+    return out;
+  }
+
+ private:
+  std::uint64_t key(int i, int j, int k) const {
+    return (static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(ny_) + static_cast<std::uint64_t>(j)) *
+               static_cast<std::uint64_t>(nx_) +
+           static_cast<std::uint64_t>(i);
+  }
+  Eigen::Vector3d point(int v) const {
+    return Eigen::Vector3d(pos_[3 * static_cast<size_t>(v)], pos_[3 * static_cast<size_t>(v) + 1],
+                           pos_[3 * static_cast<size_t>(v) + 2]);
+  }
+
+  int nx_, ny_;
+  std::unordered_map<std::uint64_t, int> cell_vertex_;
+  std::vector<double> pos_;
+  std::vector<int> tri_;
+};
+
+// Faces: one quad per lattice edge from voxel (i, j, k) with a sign change, joining the four
+// cells around it.
+template <class Sample>
+void add_net_quads(const Sample& sample, int i, int j, int k, NetMesh& net) {
+  float sa;
+  if (!sample(i, j, k, sa)) return;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int e[3] = {axis == 0, axis == 1, axis == 2};
+    float sb;
+    if (!sample(i + e[0], j + e[1], k + e[2], sb)) continue;
+    if ((sa < 0) == (sb < 0)) continue;
+    // (axis, u, v) right-handed: the quad's cells in counter-clockwise order about +axis.
+    const int u[3] = {axis == 2, axis == 0, axis == 1};
+    const int v[3] = {axis == 1, axis == 2, axis == 0};
+    const int c0 = net.vertex_at(i - u[0] - v[0], j - u[1] - v[1], k - u[2] - v[2]);
+    const int c1 = net.vertex_at(i - v[0], j - v[1], k - v[2]);
+    const int c2 = net.vertex_at(i, j, k);
+    const int c3 = net.vertex_at(i - u[0], j - u[1], k - u[2]);
+    if (c0 < 0 || c1 < 0 || c2 < 0 || c3 < 0) continue;
+    if (sa < 0)
+      net.add_quad(c0, c1, c2, c3);  // inside at (i,j,k): the surface faces +axis
+    else
+      net.add_quad(c3, c2, c1, c0);
+  }
+}
+
+}  // namespace
+
 mesh::Mesh TsdfVolume::extract() const {
   const double h = options_.voxel_m;
-  const int nx = nbx_ * kBlock, ny = nby_ * kBlock;
-  auto key = [&](int i, int j, int k) {
-    return (static_cast<std::uint64_t>(k) * static_cast<std::uint64_t>(ny) + static_cast<std::uint64_t>(j)) *
-               static_cast<std::uint64_t>(nx) +
-           static_cast<std::uint64_t>(i);
+  const auto sample = [this](int i, int j, int k, float& sdf) { return voxel(i, j, k, sdf); };
+  // Cells are visited in block order, so vertex ids are deterministic.
+  const auto for_each_allocated_voxel = [this](auto&& visit) {
+    for (const Block& b : blocks_)
+      for (int z = 0; z < kBlock; ++z)
+        for (int y = 0; y < kBlock; ++y)
+          for (int x = 0; x < kBlock; ++x) visit(b.bx * kBlock + x, b.by * kBlock + y, b.bz * kBlock + z);
   };
-  // Surface-nets vertices: one per cell whose 8 corners are all observed and differ in
-  // sign, at the mean of the zero crossings on its edges. Cells are visited in block
-  // order, so vertex ids are deterministic.
-  static constexpr int kCorner[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
-                                        {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
-  static constexpr int kEdge[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
-                                       {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-  std::unordered_map<std::uint64_t, int> cell_vertex;
-  std::vector<double> pos;
-  for (const Block& b : blocks_)
-    for (int z = 0; z < kBlock; ++z)
-      for (int y = 0; y < kBlock; ++y)
-        for (int x = 0; x < kBlock; ++x) {
-          const int i = b.bx * kBlock + x, j = b.by * kBlock + y, k = b.bz * kBlock + z;
-          float s[8];
-          bool ok = true;
-          int negative = 0;
-          for (int c = 0; c < 8 && ok; ++c) {
-            ok = voxel(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2], s[c]);
-            negative += ok && s[c] < 0;
-          }
-          if (!ok || negative == 0 || negative == 8) continue;
-          Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-          int crossings = 0;
-          for (const auto& e : kEdge) {
-            const float a = s[e[0]], bb = s[e[1]];
-            if ((a < 0) == (bb < 0)) continue;
-            const double t = a / (a - bb);
-            for (int d = 0; d < 3; ++d) sum(d) += kCorner[e[0]][d] + t * (kCorner[e[1]][d] - kCorner[e[0]][d]);
-            ++crossings;
-          }
-          const Eigen::Vector3d p = centre(i, j, k) + h * (sum / crossings);
-          cell_vertex.emplace(key(i, j, k), static_cast<int>(pos.size() / 3));
-          pos.insert(pos.end(), {p(0), p(1), p(2)});
-        }
-  // Faces: one quad per lattice edge with a sign change, joining the four cells around it.
-  std::vector<int> tri;
-  auto vertex_at = [&](int i, int j, int k) {
-    const auto it = cell_vertex.find(key(i, j, k));
-    return it == cell_vertex.end() ? -1 : it->second;
-  };
-  auto emit_quad = [&](int q0, int q1, int q2, int q3) {
-    // Split along the shorter diagonal.
-    auto P = [&](int v) {
-      return Eigen::Vector3d(pos[3 * static_cast<size_t>(v)], pos[3 * static_cast<size_t>(v) + 1],
-                             pos[3 * static_cast<size_t>(v) + 2]);
-    };
-    if ((P(q0) - P(q2)).squaredNorm() <= (P(q1) - P(q3)).squaredNorm()) {
-      tri.insert(tri.end(), {q0, q1, q2, q0, q2, q3});
-    } else {
-      tri.insert(tri.end(), {q0, q1, q3, q1, q2, q3});
-    }
-  };
-  for (const Block& b : blocks_)
-    for (int z = 0; z < kBlock; ++z)
-      for (int y = 0; y < kBlock; ++y)
-        for (int x = 0; x < kBlock; ++x) {
-          const int i = b.bx * kBlock + x, j = b.by * kBlock + y, k = b.bz * kBlock + z;
-          float sa;
-          if (!voxel(i, j, k, sa)) continue;
-          for (int axis = 0; axis < 3; ++axis) {
-            const int e[3] = {axis == 0, axis == 1, axis == 2};
-            float sb;
-            if (!voxel(i + e[0], j + e[1], k + e[2], sb)) continue;
-            if ((sa < 0) == (sb < 0)) continue;
-            // (axis, u, v) right-handed: the quad's cells in counter-clockwise order about +axis.
-            const int u[3] = {axis == 2, axis == 0, axis == 1};
-            const int v[3] = {axis == 1, axis == 2, axis == 0};
-            const int c0 = vertex_at(i - u[0] - v[0], j - u[1] - v[1], k - u[2] - v[2]);
-            const int c1 = vertex_at(i - v[0], j - v[1], k - v[2]);
-            const int c2 = vertex_at(i, j, k);
-            const int c3 = vertex_at(i - u[0], j - u[1], k - u[2]);
-            if (c0 < 0 || c1 < 0 || c2 < 0 || c3 < 0) continue;
-            if (sa < 0)
-              emit_quad(c0, c1, c2, c3);  // inside at (i,j,k): the surface faces +axis
-            else
-              emit_quad(c3, c2, c1, c0);
-          }
-        }
-  mesh::Mesh out;
-  out.positions.resize(static_cast<Eigen::Index>(pos.size() / 3), 3);
-  for (size_t i = 0; i < pos.size(); ++i)
-    out.positions(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = pos[i];
-  out.triangles.resize(static_cast<Eigen::Index>(tri.size() / 3), 3);
-  for (size_t i = 0; i < tri.size(); ++i)
-    out.triangles(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = tri[i];
-  return out;
+  NetMesh net(nbx_ * kBlock, nby_ * kBlock);
+  for_each_allocated_voxel([&](int i, int j, int k) {
+    Eigen::Vector3d offset;
+    if (net_vertex_offset(sample, i, j, k, offset)) net.add_vertex(i, j, k, centre(i, j, k) + h * offset);
+  });
+  for_each_allocated_voxel([&](int i, int j, int k) { add_net_quads(sample, i, j, k, net); });
+  return net.to_mesh();
 }
 
 }  // namespace bodyspace::scan
