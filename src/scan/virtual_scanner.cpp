@@ -115,33 +115,25 @@ mesh::Points place_body(const mesh::Points& body, double turn_deg, double x, dou
   return (body * R.transpose()).rowwise() + Eigen::RowVector3d(x, 0, z);
 }
 
-Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanTexture& texture, const ScanOptions& o) {
-  o.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (body.rows() != tmpl.vertex_count())
-    throw_input("the body has " + std::to_string(body.rows()) + " vertices, but a body in template topology has " +
-                std::to_string(tmpl.vertex_count()));
-  const mesh::Triangles& tris = tmpl.mesh.triangles;
-  const spatial::TriangleBvh body_bvh(body, tris);
-  const mesh::Points face_n = mesh::face_normals(body, tris);
+namespace {
 
-  // 1. What each head sees: the skin, not its facets. The rest keeps to the facets, whose
-  //    triangles carry the texture and the landmarks: 80 % of the skin lies within 0.4 mm of
-  //    them and 98 % within 1 mm (up to 2 mm at the fingers), inside the visibility tolerance
-  //    below.
-  std::vector<RangeImage> heads;
+// 1. What each head sees: the skin, not its facets. The rest keeps to the facets, whose
+//    triangles carry the texture and the landmarks: 80 % of the skin lies within 0.4 mm of
+//    them and 98 % within 1 mm (up to 2 mm at the fingers), inside the visibility tolerance
+//    of the confidence pass.
+std::vector<RangeImage> range_images(const mesh::Points& body, const mesh::Triangles& tris, const spatial::TriangleBvh& body_bvh,
+                                     const mesh::Points& face_n, const ScanOptions& o) {
   if (o.skin_segments > 1) {
     const mesh::SmoothTessellation skin = mesh::smooth_tessellation(body, tris, o.skin_segments);
     const spatial::TriangleBvh skin_bvh(skin.positions, skin.triangles);
-    heads = scan_heads(skin_bvh, mesh::face_normals(skin.positions, skin.triangles), o.heads, o.threads);
-  } else {
-    heads = scan_heads(body_bvh, face_n, o.heads, o.threads);
+    return scan_heads(skin_bvh, mesh::face_normals(skin.positions, skin.triangles), o.heads, o.threads);
   }
-  Scan scan;
-  for (size_t k = 0; k < heads.size(); ++k)
-    scan.stats.heads.push_back({o.heads.angles_deg[k], heads[k].rows * heads[k].cols, heads[k].measured_count(), heads[k].grazing_dropped});
+  return scan_heads(body_bvh, face_n, o.heads, o.threads);
+}
 
-  // 2. One surface from all of them.
+// 2. One surface from all of them: fused in a TSDF volume over the body's box, then cleaned
+//    (small components, pinholes, non-manifold triangles), with vertex normals.
+void fuse_heads(const mesh::Points& body, const std::vector<RangeImage>& heads, const ScanOptions& o, Scan& scan) {
   const auto box = mesh::bounding_box(body);
   FusionOptions fusion = o.fusion;
   fusion.threads = o.threads;
@@ -155,46 +147,97 @@ Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanT
   scan.stats.removed_components = cleaned.removed_components;
   scan.stats.filled_pinholes = cleaned.filled_holes;
   scan.stats.non_manifold_removed = cleaned.non_manifold_triangles;
-  mesh::Mesh& m = scan.mesh;
-  const int n = m.vertex_count();
-  m.normals = mesh::vertex_normals(m.positions, m.triangles);
+  scan.mesh.normals = mesh::vertex_normals(scan.mesh.positions, scan.mesh.triangles);
+}
 
-  // 3. Confidence: the best cosine of incidence over the heads that see the point on the
-  //    real surface, tapered to zero over the last 15 mm before a hole's rim.
-  const double cos_limit = std::cos(o.heads.grazing_limit_deg * M_PI / 180.0);
-  const double visible_tol = 4 * o.heads.noise_m + o.fusion.voxel_m;
-  const std::vector<double> rim = distance_to_boundary(m, 0.015);
+// What confidence and colour are read from: the real body (its BVH and facet normals), and
+// the heads' geometry.
+struct ScanLookup {
+  const spatial::TriangleBvh& body_bvh;
+  const mesh::Points& face_n;
+  const std::vector<RangeImage>& heads;
+  double cos_limit;    // the grazing limit's cosine
+  double visible_tol;  // how far the real surface may lie from a scan point that sees it
+};
+
+// The best cosine of incidence over the heads that see scan point p on the real surface
+// (0 when none does within the grazing limit).
+double best_incidence(const Eigen::Vector3d& p, const ScanLookup& look) {
+  double best = 0;
+  for (const RangeImage& h : look.heads) {
+    const Eigen::Vector3d o_h(h.axis_point(0), p(1), h.axis_point(2));
+    Eigen::Vector3d dir = p - o_h;
+    const double dist = dir.norm();
+    if (dist < 1e-9) continue;
+    dir /= dist;
+    const auto hit = look.body_bvh.intersect(o_h, dir, 0, dist + 0.05);
+    if (!hit.hit || std::abs(hit.t - dist) > look.visible_tol) continue;
+    const double c = -dir.dot(look.face_n.row(hit.triangle).transpose());
+    if (c >= look.cos_limit) best = std::max(best, c);
+  }
+  return best;
+}
+
+// 4. Colour: the texture at the template UV of the nearest point of the real body.
+Rgb body_colour(const Eigen::Vector3d& p, const spatial::TriangleBvh& body_bvh, const body::Template& tmpl,
+                const ScanTexture& texture) {
+  const auto cp = body_bvh.closest_point(p);
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 3; ++k) uv += cp.barycentric(k) * tmpl.texcoords.row(tmpl.corner_texcoords(cp.triangle, k)).transpose();
+  return texture.sample(uv(0), uv(1));
+}
+
+// 3. Confidence: the best cosine of incidence, tapered to zero over the last 15 mm before a
+//    hole's rim; and 4. colour, per scan vertex.
+void add_confidence_and_colour(mesh::Mesh& m, const ScanLookup& look, const body::Template& tmpl, const ScanTexture& texture) {
+  constexpr double kRimTaper = 0.015;
+  const int n = m.vertex_count();
+  const std::vector<double> rim = distance_to_boundary(m, kRimTaper);
   m.confidence.setZero(n);
   m.colors.resize(n, 3);
   for (int v = 0; v < n; ++v) {
     const Eigen::Vector3d p = m.positions.row(v).transpose();
-    double best = 0;
-    for (const RangeImage& h : heads) {
-      const Eigen::Vector3d o_h(h.axis_point(0), p(1), h.axis_point(2));
-      Eigen::Vector3d dir = p - o_h;
-      const double dist = dir.norm();
-      if (dist < 1e-9) continue;
-      dir /= dist;
-      const auto hit = body_bvh.intersect(o_h, dir, 0, dist + 0.05);
-      if (!hit.hit || std::abs(hit.t - dist) > visible_tol) continue;
-      const double c = -dir.dot(face_n.row(hit.triangle).transpose());
-      if (c >= cos_limit) best = std::max(best, c);
-    }
-    m.confidence(v) = static_cast<float>(best * std::min(1.0, rim[static_cast<size_t>(v)] / 0.015));
-    // 4. Colour: the texture at the template UV of the nearest point of the real body.
-    const auto cp = body_bvh.closest_point(p);
-    Eigen::Vector2d uv = Eigen::Vector2d::Zero();
-    for (int k = 0; k < 3; ++k) uv += cp.barycentric(k) * tmpl.texcoords.row(tmpl.corner_texcoords(cp.triangle, k)).transpose();
-    const Rgb c = texture.sample(uv(0), uv(1));
+    const double best = best_incidence(p, look);
+    m.confidence(v) = static_cast<float>(best * std::min(1.0, rim[static_cast<size_t>(v)] / kRimTaper));
+    const Rgb c = body_colour(p, look.body_bvh, tmpl, texture);
     m.colors.row(v) << c.r, c.g, c.b;
   }
+}
+
+// 5. The holes' count and total rim length (before any bridge is added).
+void add_hole_statistics(const mesh::Mesh& m, ScanStats& stats) {
+  const auto loops = mesh::boundary_loops(m.triangles, m.vertex_count());
+  stats.boundary_loops = static_cast<int>(loops.size());
+  for (const auto& loop : loops)
+    for (size_t k = 0; k < loop.size(); ++k)
+      stats.boundary_length_m += (m.positions.row(loop[k]) - m.positions.row(loop[(k + 1) % loop.size()])).norm();
+}
+
+}  // namespace
+
+Scan scan_body(const mesh::Points& body, const body::Template& tmpl, const ScanTexture& texture, const ScanOptions& o) {
+  o.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  if (body.rows() != tmpl.vertex_count())
+    throw_input("the body has " + std::to_string(body.rows()) + " vertices, but a body in template topology has " +
+                std::to_string(tmpl.vertex_count()));
+  const mesh::Triangles& tris = tmpl.mesh.triangles;
+  const spatial::TriangleBvh body_bvh(body, tris);
+  const mesh::Points face_n = mesh::face_normals(body, tris);
+
+  const std::vector<RangeImage> heads = range_images(body, tris, body_bvh, face_n, o);
+  Scan scan;
+  for (size_t k = 0; k < heads.size(); ++k)
+    scan.stats.heads.push_back({o.heads.angles_deg[k], heads[k].rows * heads[k].cols, heads[k].measured_count(), heads[k].grazing_dropped});
+  fuse_heads(body, heads, o, scan);
+  mesh::Mesh& m = scan.mesh;
+
+  const double cos_limit = std::cos(o.heads.grazing_limit_deg * M_PI / 180.0);
+  const double visible_tol = 4 * o.heads.noise_m + o.fusion.voxel_m;
+  add_confidence_and_colour(m, ScanLookup{body_bvh, face_n, heads, cos_limit, visible_tol}, tmpl, texture);
 
   // 5. Optional stitching artefact, then statistics of the holes.
-  const auto loops_before = mesh::boundary_loops(m.triangles, n);
-  scan.stats.boundary_loops = static_cast<int>(loops_before.size());
-  for (const auto& loop : loops_before)
-    for (size_t k = 0; k < loop.size(); ++k)
-      scan.stats.boundary_length_m += (m.positions.row(loop[k]) - m.positions.row(loop[(k + 1) % loop.size()])).norm();
+  add_hole_statistics(m, scan.stats);
   if (o.bridge) scan.stats.bridge_triangles = add_thigh_bridge(m, body, tmpl, body_bvh);
   scan.stats.vertices = m.vertex_count();
   scan.stats.triangles = m.triangle_count();
