@@ -39,97 +39,138 @@ struct Joint {
   std::vector<std::string> channels;
 };
 
+// A BVH file's words, read front to back: the hierarchy's joints and their channels, then
+// one frame of the motion. Errors name the line of the word being read.
+class BvhReader {
+ public:
+  BvhReader(std::string_view text, std::string_view source) : w_(words(text)), source_(source) {}
+
+  // HIERARCHY: each ROOT/JOINT's name and channels, in file order (End Sites are skipped).
+  std::vector<Joint> read_hierarchy() {
+    std::vector<Joint> joints;
+    expect("HIERARCHY");
+    int depth = 0;
+    do {
+      if (i_ >= w_.size()) fail("the hierarchy ends early");
+      const std::string& t = w_[i_].text;
+      if (t == "ROOT" || t == "JOINT") {
+        ++i_;
+        joints.push_back(read_joint());
+        ++depth;
+      } else if (t == "End") {
+        ++i_;
+        skip_end_site();
+      } else if (t == "}") {
+        ++i_;
+        --depth;
+      } else {
+        fail("unexpected '" + t + "' in the hierarchy");
+      }
+    } while (depth > 0);
+    return joints;
+  }
+
+  // MOTION's header, then skips to the first value of `frame`.
+  void seek_frame(int frame, const std::vector<Joint>& joints) {
+    expect("MOTION");
+    expect("Frames:");
+    const double frames = number();
+    expect("Frame");
+    expect("Time:");
+    number();
+    if (frame < 0 || frame >= frames) fail("there is no frame " + std::to_string(frame) + " (the file has " + std::to_string(static_cast<int>(frames)) + ")");
+    std::size_t per_frame = 0;
+    for (const auto& j : joints) per_frame += j.channels.size();
+    i_ += per_frame * static_cast<std::size_t>(frame);
+    if (i_ > w_.size()) fail("the motion has fewer values than its frames need");
+  }
+
+  // The frame's rotations, joint by joint (positions are read and ignored: the body stays
+  // where it stands).
+  Pose read_frame(const std::vector<Joint>& joints) {
+    // BVH (as MakeHuman writes it) is Z-up; bodyspace is Y-up: a rotation of -90 degrees
+    // about X takes one to the other.
+    const Eigen::Matrix3d to_y_up = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    Pose pose;
+    for (const auto& j : joints) {
+      Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+      for (const auto& c : j.channels) {
+        if (i_ >= w_.size()) fail("the frame has too few values");
+        const double v = number();
+        if (c[1] != 'r') continue;
+        const Eigen::Vector3d axis = c[0] == 'X' ? Eigen::Vector3d::UnitX() : c[0] == 'Y' ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+        r = r * Eigen::AngleAxisd(v * M_PI / 180, axis).toRotationMatrix();
+      }
+      pose.rotations[j.name] = to_y_up * r * to_y_up.transpose();
+    }
+    return pose;
+  }
+
+ private:
+  // After ROOT or JOINT: the name, "{", the offset (ignored) and the channels.
+  Joint read_joint() {
+    if (i_ >= w_.size()) fail("a joint without a name");
+    Joint joint{w_[i_++].text, {}};
+    expect("{");
+    expect("OFFSET");
+    for (int k = 0; k < 3; ++k) number();
+    expect("CHANNELS");
+    const double n = number();
+    if (n < 0 || n > 6 || n != std::floor(n)) fail("a joint has 0 to 6 channels");
+    for (int k = 0; k < static_cast<int>(n); ++k) {
+      if (i_ >= w_.size()) fail("the channels end early");
+      const std::string& c = w_[i_].text;
+      if (c != "Xposition" && c != "Yposition" && c != "Zposition" && c != "Xrotation" && c != "Yrotation" && c != "Zrotation")
+        fail("unknown channel '" + c + "'");
+      joint.channels.push_back(w_[i_++].text);
+    }
+    return joint;
+  }
+
+  // After End: "Site { OFFSET x y z }", which carries nothing a pose needs.
+  void skip_end_site() {
+    expect("Site");
+    expect("{");
+    expect("OFFSET");
+    for (int k = 0; k < 3; ++k) number();
+    expect("}");
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    const int line = i_ < w_.size() ? w_[i_].line : (w_.empty() ? 1 : w_.back().line);
+    throw_input(std::string(source_) + ":" + std::to_string(line) + ": " + what);
+  }
+
+  void expect(const char* word) {
+    if (i_ >= w_.size() || w_[i_].text != word) fail(std::string("expected ") + word);
+    ++i_;
+  }
+
+  double number() {
+    if (i_ >= w_.size()) fail("expected a number");
+    try {
+      std::size_t used = 0;
+      const double v = std::stod(w_[i_].text, &used);
+      if (used != w_[i_].text.size()) throw std::invalid_argument("");
+      ++i_;
+      return v;
+    } catch (const std::exception&) {
+      fail("'" + w_[i_].text + "' is not a number");
+    }
+  }
+
+  const std::vector<Word> w_;
+  const std::string_view source_;
+  std::size_t i_ = 0;
+};
+
 }  // namespace
 
 Pose parse_bvh(std::string_view text, std::string_view source, int frame) {
-  const auto w = words(text);
-  std::size_t i = 0;
-  auto fail = [&](const std::string& what) -> void {
-    const int line = i < w.size() ? w[i].line : (w.empty() ? 1 : w.back().line);
-    throw_input(std::string(source) + ":" + std::to_string(line) + ": " + what);
-  };
-  auto expect = [&](const char* word) {
-    if (i >= w.size() || w[i].text != word) fail(std::string("expected ") + word);
-    ++i;
-  };
-  auto number = [&]() {
-    if (i >= w.size()) fail("expected a number");
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(w[i].text, &used);
-      if (used != w[i].text.size()) throw std::invalid_argument("");
-      ++i;
-      return v;
-    } catch (const std::exception&) {
-      fail("'" + w[i].text + "' is not a number");
-    }
-    return 0.0;
-  };
-  std::vector<Joint> joints;
-  expect("HIERARCHY");
-  int depth = 0;
-  do {
-    if (i >= w.size()) fail("the hierarchy ends early");
-    const std::string& t = w[i].text;
-    if (t == "ROOT" || t == "JOINT") {
-      ++i;
-      if (i >= w.size()) fail("a joint without a name");
-      joints.push_back({w[i++].text, {}});
-      expect("{");
-      ++depth;
-      expect("OFFSET");
-      for (int k = 0; k < 3; ++k) number();
-      expect("CHANNELS");
-      const double n = number();
-      if (n < 0 || n > 6 || n != std::floor(n)) fail("a joint has 0 to 6 channels");
-      for (int k = 0; k < static_cast<int>(n); ++k) {
-        if (i >= w.size()) fail("the channels end early");
-        const std::string& c = w[i].text;
-        if (c != "Xposition" && c != "Yposition" && c != "Zposition" && c != "Xrotation" && c != "Yrotation" && c != "Zrotation")
-          fail("unknown channel '" + c + "'");
-        joints.back().channels.push_back(w[i++].text);
-      }
-    } else if (t == "End") {
-      ++i;
-      expect("Site");
-      expect("{");
-      expect("OFFSET");
-      for (int k = 0; k < 3; ++k) number();
-      expect("}");
-    } else if (t == "}") {
-      ++i;
-      --depth;
-    } else {
-      fail("unexpected '" + t + "' in the hierarchy");
-    }
-  } while (depth > 0);
-  expect("MOTION");
-  expect("Frames:");
-  const double frames = number();
-  expect("Frame");
-  expect("Time:");
-  number();
-  if (frame < 0 || frame >= frames) fail("there is no frame " + std::to_string(frame) + " (the file has " + std::to_string(static_cast<int>(frames)) + ")");
-  std::size_t per_frame = 0;
-  for (const auto& j : joints) per_frame += j.channels.size();
-  i += per_frame * static_cast<std::size_t>(frame);
-  if (i > w.size()) fail("the motion has fewer values than its frames need");
-  // BVH (as MakeHuman writes it) is Z-up; bodyspace is Y-up: a rotation of -90 degrees
-  // about X takes one to the other.
-  const Eigen::Matrix3d to_y_up = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  Pose pose;
-  for (const auto& j : joints) {
-    Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-    for (const auto& c : j.channels) {
-      if (i >= w.size()) fail("the frame has too few values");
-      const double v = number();
-      if (c[1] != 'r') continue;  // positions: the body stays where it stands
-      const Eigen::Vector3d axis = c[0] == 'X' ? Eigen::Vector3d::UnitX() : c[0] == 'Y' ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
-      r = r * Eigen::AngleAxisd(v * M_PI / 180, axis).toRotationMatrix();
-    }
-    pose.rotations[j.name] = to_y_up * r * to_y_up.transpose();
-  }
-  return pose;
+  BvhReader reader(text, source);
+  const std::vector<Joint> joints = reader.read_hierarchy();
+  reader.seek_frame(frame, joints);
+  return reader.read_frame(joints);
 }
 
 Pose read_bvh(const std::filesystem::path& path, int frame) { return parse_bvh(read_file(path), path.string(), frame); }
