@@ -28,6 +28,115 @@ struct Segment {
   int next[2] = {-1, -1};  // the segment sharing edge[k], or -1 at a hole's rim
 };
 
+// Collects the segments where the plane at `level` crosses triangles: each triangle with
+// corners on both sides gives one segment, between its two crossed edges.
+class SegmentCollector {
+ public:
+  SegmentCollector(const mesh::Points& positions, const mesh::Triangles& triangles, const Eigen::VectorXd& height,
+                   const PlaneFrame& frame, double level, std::vector<Segment>& segments)
+      : positions_(positions), triangles_(triangles), height_(height), frame_(frame), level_(level), segments_(segments) {}
+
+  void cross(int t) const {
+    Segment s;
+    int found = 0;
+    for (int e = 0; e < 3; ++e) {
+      const int a = triangles_(t, e), b = triangles_(t, (e + 1) % 3);
+      // A vertex exactly on the plane counts as above it: no degenerate segments.
+      if ((height_(a) >= level_) == (height_(b) >= level_)) continue;
+      if (found < 2) {
+        const double f = (level_ - height_(a)) / (height_(b) - height_(a));
+        const Eigen::Vector3d p = positions_.row(a).transpose() + f * (positions_.row(b) - positions_.row(a)).transpose();
+        s.edge[found] = edge_key(a, b);
+        s.at[found] = frame_.project(p);
+      }
+      ++found;
+    }
+    if (found == 2) segments_.push_back(s);
+  }
+
+ private:
+  const mesh::Points& positions_;
+  const mesh::Triangles& triangles_;
+  const Eigen::VectorXd& height_;
+  const PlaneFrame& frame_;
+  double level_;
+  std::vector<Segment>& segments_;
+};
+
+// Every triangle: each vertex's side of the plane once, then only the triangles whose
+// corners differ are crossed (a cut meets a few hundred of the 26,756).
+void cross_every_triangle(const Eigen::VectorXd& height, const mesh::Triangles& triangles, double level,
+                          const SegmentCollector& collect) {
+  thread_local std::vector<std::uint8_t> above;
+  above.resize(static_cast<std::size_t>(height.size()));
+  for (Eigen::Index v = 0; v < height.size(); ++v) above[static_cast<std::size_t>(v)] = height(v) >= level ? 1 : 0;
+  const int* tri = triangles.data();
+  for (int t = 0; t < static_cast<int>(triangles.rows()); ++t) {
+    const std::uint8_t a = above[static_cast<std::size_t>(tri[3 * t])], b = above[static_cast<std::size_t>(tri[3 * t + 1])],
+                       c = above[static_cast<std::size_t>(tri[3 * t + 2])];
+    if (a != b || b != c) collect.cross(t);
+  }
+}
+
+// Links the segments through their shared edges (each edge has at most two triangles), by
+// an open-addressing table of the edges seen once: a cut makes a few hundred segments, and
+// sorting their ends cost more than the rest of the cut together.
+void link_segments(std::vector<Segment>& segments) {
+  std::size_t capacity = 64;
+  while (capacity < 4 * segments.size()) capacity *= 2;
+  thread_local std::vector<std::uint64_t> keys;
+  thread_local std::vector<int> owner;
+  keys.assign(capacity, ~std::uint64_t{0});
+  owner.resize(capacity);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (int k = 0; k < 2; ++k) {
+      const std::uint64_t key = segments[i].edge[k];
+      std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> 40 & (capacity - 1);
+      while (keys[slot] != ~std::uint64_t{0} && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
+      const int end = static_cast<int>(2 * i) + k;
+      if (keys[slot] == key) {  // the edge's other triangle
+        const int other = owner[slot];
+        segments[i].next[k] = other / 2;
+        segments[static_cast<std::size_t>(other / 2)].next[other % 2] = static_cast<int>(i);
+      } else {
+        keys[slot] = key;
+        owner[slot] = end;
+      }
+    }
+}
+
+// Follows linked segments from segment `start`, entered through its end `enter`, until the
+// chain closes or ends; marks them used and keeps the polyline when it has 3 points or more.
+void walk_segments(const std::vector<Segment>& segments, int start, int enter, std::vector<char>& used, std::vector<Loop>& out) {
+  Loop loop;
+  int cur = start;
+  std::uint64_t via = segments[static_cast<std::size_t>(start)].edge[enter];
+  loop.push_back(segments[static_cast<std::size_t>(start)].at[enter]);
+  while (cur >= 0 && !used[static_cast<std::size_t>(cur)]) {
+    used[static_cast<std::size_t>(cur)] = 1;
+    const Segment& s = segments[static_cast<std::size_t>(cur)];
+    const int out_end = s.edge[0] == via ? 1 : 0;
+    via = s.edge[out_end];
+    cur = s.next[out_end];
+    // A vertex on the plane gives each of its crossed edges the same point: keep one.
+    if (cur != start && s.at[out_end] != loop.back()) loop.push_back(s.at[out_end]);
+  }
+  if (loop.size() >= 3) out.push_back(std::move(loop));
+}
+
+// The linked segments as loops: open chains first, from their free ends, so that none is
+// split in two; then the closed ones.
+std::vector<Loop> chain_segments(const std::vector<Segment>& segments) {
+  std::vector<Loop> out;
+  std::vector<char> used(segments.size(), 0);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    for (int k = 0; k < 2; ++k)
+      if (!used[i] && segments[i].next[k] < 0) walk_segments(segments, static_cast<int>(i), k, used, out);
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    if (!used[i]) walk_segments(segments, static_cast<int>(i), 0, used, out);
+  return out;
+}
+
 }  // namespace
 
 PlaneFrame PlaneFrame::horizontal() { return {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()}; }
@@ -91,97 +200,24 @@ const std::vector<Loop>& PlaneSlicer::loops(double level) const {
 }
 
 std::vector<Loop> PlaneSlicer::cut(double level) const {
-  std::vector<Loop> out;
-  if (height_.size() == 0 || level < lowest_ || level > highest_) return out;
+  if (height_.size() == 0 || level < lowest_ || level > highest_) return {};
   thread_local std::vector<Segment> segments;  // scratch: a cut runs hundreds of times a body
   segments.clear();
-  auto cross = [&](int t) {
-    Segment s;
-    int found = 0;
-    for (int e = 0; e < 3; ++e) {
-      const int a = triangles_(t, e), b = triangles_(t, (e + 1) % 3);
-      // A vertex exactly on the plane counts as above it: no degenerate segments.
-      if ((height_(a) >= level) == (height_(b) >= level)) continue;
-      if (found < 2) {
-        const double f = (level - height_(a)) / (height_(b) - height_(a));
-        const Eigen::Vector3d p = positions_.row(a).transpose() + f * (positions_.row(b) - positions_.row(a)).transpose();
-        s.edge[found] = edge_key(a, b);
-        s.at[found] = frame_.project(p);
-      }
-      ++found;
-    }
-    if (found == 2) segments.push_back(s);
-  };
+  const SegmentCollector collect(positions_, triangles_, height_, frame_, level, segments);
   // The first cuts of a frame read every triangle; binning them pays from the third on (the
   // midline's and the shoulders' frames are cut once or twice a body, a girth's search dozens
   // of times).
   if (bin_start_.empty() && ++cuts_ < 3) {
-    // Every triangle: each vertex's side of the plane once, then only the triangles whose
-    // corners differ are crossed (a cut meets a few hundred of the 26,756).
-    thread_local std::vector<std::uint8_t> above;
-    above.resize(static_cast<std::size_t>(height_.size()));
-    for (Eigen::Index v = 0; v < height_.size(); ++v) above[static_cast<std::size_t>(v)] = height_(v) >= level ? 1 : 0;
-    const int* tri = triangles_.data();
-    for (int t = 0; t < static_cast<int>(triangles_.rows()); ++t) {
-      const std::uint8_t a = above[static_cast<std::size_t>(tri[3 * t])], b = above[static_cast<std::size_t>(tri[3 * t + 1])],
-                         c = above[static_cast<std::size_t>(tri[3 * t + 2])];
-      if (a != b || b != c) cross(t);
-    }
+    cross_every_triangle(height_, triangles_, level, collect);
   } else {
     if (bin_start_.empty()) bin();
     const int bins = static_cast<int>(bin_start_.size()) - 1;
     const int b = std::clamp(static_cast<int>((level - lowest_) / bin_width_), 0, bins - 1);
     for (int i = bin_start_[static_cast<std::size_t>(b)]; i < bin_start_[static_cast<std::size_t>(b) + 1]; ++i)
-      cross(bin_triangles_[static_cast<std::size_t>(i)]);
+      collect.cross(bin_triangles_[static_cast<std::size_t>(i)]);
   }
-  // Link the segments through their shared edges (each edge has at most two triangles), by
-  // an open-addressing table of the edges seen once: a cut makes a few hundred segments, and
-  // sorting their ends cost more than the rest of the cut together.
-  std::size_t capacity = 64;
-  while (capacity < 4 * segments.size()) capacity *= 2;
-  thread_local std::vector<std::uint64_t> keys;
-  thread_local std::vector<int> owner;
-  keys.assign(capacity, ~std::uint64_t{0});
-  owner.resize(capacity);
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    for (int k = 0; k < 2; ++k) {
-      const std::uint64_t key = segments[i].edge[k];
-      std::size_t slot = (key * 0x9E3779B97F4A7C15ull) >> 40 & (capacity - 1);
-      while (keys[slot] != ~std::uint64_t{0} && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
-      const int end = static_cast<int>(2 * i) + k;
-      if (keys[slot] == key) {  // the edge's other triangle
-        const int other = owner[slot];
-        segments[i].next[k] = other / 2;
-        segments[static_cast<std::size_t>(other / 2)].next[other % 2] = static_cast<int>(i);
-      } else {
-        keys[slot] = key;
-        owner[slot] = end;
-      }
-    }
-  std::vector<char> used(segments.size(), 0);
-  auto walk = [&](int start, int enter) {
-    Loop loop;
-    int cur = start;
-    std::uint64_t via = segments[static_cast<std::size_t>(start)].edge[enter];
-    loop.push_back(segments[static_cast<std::size_t>(start)].at[enter]);
-    while (cur >= 0 && !used[static_cast<std::size_t>(cur)]) {
-      used[static_cast<std::size_t>(cur)] = 1;
-      const Segment& s = segments[static_cast<std::size_t>(cur)];
-      const int out_end = s.edge[0] == via ? 1 : 0;
-      via = s.edge[out_end];
-      cur = s.next[out_end];
-      // A vertex on the plane gives each of its crossed edges the same point: keep one.
-      if (cur != start && s.at[out_end] != loop.back()) loop.push_back(s.at[out_end]);
-    }
-    if (loop.size() >= 3) out.push_back(std::move(loop));
-  };
-  // Open chains first, from their free ends, so that none is split in two.
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    for (int k = 0; k < 2; ++k)
-      if (!used[i] && segments[i].next[k] < 0) walk(static_cast<int>(i), k);
-  for (std::size_t i = 0; i < segments.size(); ++i)
-    if (!used[i]) walk(static_cast<int>(i), 0);
-  return out;
+  link_segments(segments);
+  return chain_segments(segments);
 }
 
 bool encloses(const Loop& loop, const Point2& q) {
