@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include "anthropometry/extremum_search.h"
 #include "anthropometry/plane_slice.h"
 #include "anthropometry/profile.h"
 #include "common/errors.h"
@@ -15,113 +16,19 @@ namespace bodyspace::anthropometry {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Extremes are searched on a grid this fine, then refined by golden sections to a fortieth
-// of it (a girth at its extreme hardly changes over a millimetre of level), and a flat
-// extreme's ends by bisection to a sixteenth. Profiles (the underbust's fold) are sampled at
-// kProfileStep.
-constexpr double kSearchStep = 0.008;
+// Extremes are searched by anthropometry/extremum_search.h; profiles (the underbust's fold)
+// are sampled at kProfileStep.
 constexpr double kProfileStep = 0.004;
-constexpr int kGoldenSections = 9;
-constexpr int kEdgeBisections = 4;
 constexpr double kGirthPlateau = 0.001;  // narrowest and widest: within 1 mm of the extreme girth
 constexpr double kReachPlateau = 0.001;  // front- and back-most: within 1 mm of the extreme reach
 
 PlaneFrame sagittal() { return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}; }
 PlaneFrame coronal() { return {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}; }
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 Point2 centroid(const Loop& loop) {
   Point2 sum = Point2::Zero();
   for (const Point2& p : loop) sum += p;
   return sum / static_cast<double>(loop.size());
-}
-
-// The greatest value of f over [lo, hi], and where: a grid every kSearchStep, then golden
-// sections between the best sample's neighbours. NaN values (a cut that misses) are never
-// the best.
-struct Peak {
-  double at = kNaN, value = kNaN;
-  double lo = 0, step = 0;
-  std::vector<double> samples;  // f on the grid lo + i * step
-};
-
-template <typename F>
-std::optional<Peak> find_peak(double lo, double hi, F f) {
-  if (lo > hi) std::swap(lo, hi);
-  const int n = std::max(4, static_cast<int>(std::ceil((hi - lo) / kSearchStep)));
-  Peak p;
-  p.lo = lo, p.step = (hi - lo) / n;
-  p.samples.resize(static_cast<std::size_t>(n) + 1);
-  int best = -1;
-  double best_value = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= n; ++i) {
-    const double v = f(lo + i * p.step);
-    p.samples[static_cast<std::size_t>(i)] = v;
-    if (std::isfinite(v) && v > best_value) best_value = v, best = i;
-  }
-  if (best < 0) return std::nullopt;
-  double a = lo + std::max(0, best - 1) * p.step, b = lo + std::min(n, best + 1) * p.step;
-  const double g = (std::sqrt(5.0) - 1) / 2;
-  double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = f(x1), f2 = f(x2);
-  for (int it = 0; it < kGoldenSections; ++it) {
-    if (!(f1 >= f2)) {  // NaN at x1 moves the search away from it
-      a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a), f2 = f(x2);
-    } else {
-      b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a), f1 = f(x1);
-    }
-  }
-  if (const double x = (a + b) / 2, fx = f(x); std::isfinite(fx) && fx >= best_value)
-    p.at = x, p.value = fx;
-  else
-    p.at = lo + best * p.step, p.value = best_value;
-  return p;
-}
-
-// The middle of the levels where f comes within `tolerance` of its greatest value in
-// [lo, hi]: where the extreme is flat (a waist, a buttock's curve, a man's chest) its peak
-// wanders with every millimetre of a fit's noise, while the span of levels near it does not.
-// Each end of the span is found by bisection between the grid's samples either side of the
-// threshold.
-template <typename F>
-std::optional<double> plateau_centre(double lo, double hi, F f, double tolerance) {
-  const std::optional<Peak> peak = find_peak(lo, hi, f);
-  if (!peak) return std::nullopt;
-  const double threshold = peak->value - tolerance;
-  auto near_peak = [&](double v) { return std::isfinite(v) && v >= threshold; };
-  const auto n = static_cast<int>(peak->samples.size()) - 1;
-  int first = -1, last = -1;
-  for (int i = 0; i <= n; ++i)
-    if (near_peak(peak->samples[static_cast<std::size_t>(i)])) {
-      if (first < 0) first = i;
-      last = i;
-    }
-  auto edge = [&](double inside, double outside) {  // where f crosses the threshold
-    for (int it = 0; it < kEdgeBisections; ++it) {
-      const double mid = (inside + outside) / 2;
-      (near_peak(f(mid)) ? inside : outside) = mid;
-    }
-    return (inside + outside) / 2;
-  };
-  // The refined peak may lie between samples that are all below the threshold.
-  const double step = peak->step;
-  double from = peak->at, to = peak->at;
-  if (first >= 0) {
-    from = std::min(from, peak->lo + first * step), to = std::max(to, peak->lo + last * step);
-    if (first > 0) from = edge(from, peak->lo + (first - 1) * step);
-    if (last < n) to = edge(to, peak->lo + (last + 1) * step);
-  }
-  return (from + to) / 2;
 }
 
 struct GirthTaken {
@@ -133,7 +40,9 @@ struct GirthTaken {
 // The work of measuring one body: its joints, points and cuts, each found once.
 class BodyMeasuring {
  public:
-  BodyMeasuring(const Measurer& m, const mesh::Points& p) : m_(m), p_(p) { floor_ = p.col(1).minCoeff(); }
+  BodyMeasuring(const Measurer& m, const PointCatalog& catalog, const mesh::Points& p) : m_(m), catalog_(catalog), p_(p) {
+    floor_ = p.col(1).minCoeff();
+  }
 
   Traced take(const MeasurementDefinition& d) {
     try {
@@ -184,10 +93,9 @@ class BodyMeasuring {
     return joints_;
   }
 
-  Eigen::Vector3d joint(const std::string& written) {
-    // "bone:head" in the data; "bone____head" in the regressor.
-    const auto colon = written.rfind(':');
-    const std::string key = colon == std::string::npos ? written : written.substr(0, colon) + "____" + written.substr(colon + 1);
+  Eigen::Vector3d joint(const std::string& written) { return joint(written, joint_key(written)); }
+
+  Eigen::Vector3d joint(const std::string& written, const std::string& key) {
     const auto it = joints().find(key);
     if (it == joints().end()) throw Error(ErrorKind::data, "the skeleton has no joint '" + written + "'");
     return it->second;
@@ -199,42 +107,55 @@ class BodyMeasuring {
     throw Error(ErrorKind::data, "needs the landmark '" + name + "', which the template lacks");
   }
 
+  // The mean of each(i) over the list's i = 0 .. count - 1, summed in the list's order.
   template <typename F>
-  Eigen::Vector3d mean_of(const std::string& list, F each) {
+  static Eigen::Vector3d mean_of(std::size_t count, F each) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    const auto names = split_list(list);
-    for (const auto& n : names) sum += each(n);
-    return sum / static_cast<double>(names.size());
+    for (std::size_t i = 0; i < count; ++i) sum += each(i);
+    return sum / static_cast<double>(count);
   }
 
+  // An expression of the point language (anthropometry/point_language.h): the set's own
+  // expressions were parsed when the Measurer was made.
   Eigen::Vector3d point(const std::string& e) {
+    if (const ParsedPoint* parsed = catalog_.find(e)) return point(*parsed);
+    return point(parse_point(e));
+  }
+
+  // Each point is found once a body; one that needs itself (through points: or level:) is an
+  // error rather than a loop.
+  Eigen::Vector3d point(const ParsedPoint& parsed) {
+    const std::string& e = parsed.expression;
     if (const auto it = points_.find(e); it != points_.end()) return it->second;
     if (!visiting_.insert(e).second) throw Error(ErrorKind::data, "point '" + e + "' depends on itself");
-    Eigen::Vector3d q = find_point(e);
+    Eigen::Vector3d q = find_point(parsed);
     visiting_.erase(e);
     points_[e] = q;
     return q;
   }
 
-  Eigen::Vector3d find_point(const std::string& e) {
-    auto after = [&](const char* prefix) { return e.substr(std::string(prefix).size()); };
-    if (e.rfind("joint:", 0) == 0) return joint(after("joint:"));
-    if (e.rfind("joints:", 0) == 0) return mean_of(after("joints:"), [&](const std::string& n) { return joint(n); });
-    if (e.rfind("landmarks:", 0) == 0) return mean_of(after("landmarks:"), [&](const std::string& n) { return landmark(n); });
-    if (e.rfind("points:", 0) == 0) return mean_of(after("points:"), [&](const std::string& n) { return point(n); });
-    if (e.rfind("level:", 0) == 0) return girth(find_definition(m_.definitions(), after("level:"))).level_point;
-    if (e == "top_of_head") {
-      Eigen::Index top = 0;
-      p_.col(1).maxCoeff(&top);
-      return p_.row(top).transpose();
+  Eigen::Vector3d find_point(const ParsedPoint& e) {
+    const auto& names = e.names;
+    switch (e.kind) {
+      case PointKind::joint: return joint(names[0], e.joint_keys[0]);
+      case PointKind::joints: return mean_of(names.size(), [&](std::size_t i) { return joint(names[i], e.joint_keys[i]); });
+      case PointKind::landmarks: return mean_of(names.size(), [&](std::size_t i) { return landmark(names[i]); });
+      case PointKind::points: return mean_of(names.size(), [&](std::size_t i) { return point(names[i]); });
+      case PointKind::level: return girth(find_definition(m_.definitions(), names[0])).level_point;
+      case PointKind::top_of_head: {
+        Eigen::Index top = 0;
+        p_.col(1).maxCoeff(&top);
+        return p_.row(top).transpose();
+      }
+      case PointKind::crotch: return crotch();
+      case PointKind::midline: return midline();
+      case PointKind::axilla: return axilla(e.side);
+      case PointKind::acromion: return acromion(e.side);
+      case PointKind::cervicale: return midline_corner(false);
+      case PointKind::suprasternale: return midline_corner(true);
+      case PointKind::unknown: break;
     }
-    if (e == "crotch") return crotch();
-    if (e == "midline") return midline();
-    if (e == "axilla_l" || e == "axilla_r") return axilla(e.back() == 'l' ? "L" : "R");
-    if (e == "acromion_l" || e == "acromion_r") return acromion(e.back() == 'l' ? "L" : "R");
-    if (e == "cervicale") return midline_corner(false);
-    if (e == "suprasternale") return midline_corner(true);
-    throw Error(ErrorKind::data, "unknown point '" + e + "'");
+    throw Error(ErrorKind::data, "unknown point '" + e.expression + "'");
   }
 
   // --- cuts ----------------------------------------------------------------------------
@@ -557,6 +478,7 @@ class BodyMeasuring {
   }
 
   const Measurer& m_;
+  const PointCatalog& catalog_;
   const mesh::Points& p_;
   double floor_ = 0;
   std::map<std::string, Eigen::Vector3d> joints_;
@@ -576,7 +498,11 @@ void check_body(const Measurer& m, const mesh::Points& positions) {
 
 Measurer::Measurer(mesh::Triangles triangles, std::vector<body::Landmark> landmarks, const transfer::JointRegressor& joints,
                    std::vector<MeasurementDefinition> definitions)
-    : triangles_(std::move(triangles)), landmarks_(std::move(landmarks)), joints_(joints), definitions_(std::move(definitions)) {
+    : triangles_(std::move(triangles)),
+      landmarks_(std::move(landmarks)),
+      joints_(joints),
+      definitions_(std::move(definitions)),
+      points_(definitions_) {
   if (triangles_.size() > 0 && triangles_.maxCoeff() >= joints_.vertex_count)
     throw Error(ErrorKind::data, "the joint regressor is for bodies of " + std::to_string(joints_.vertex_count) +
                                      " vertices; the template's triangles name vertex " + std::to_string(triangles_.maxCoeff()));
@@ -584,7 +510,7 @@ Measurer::Measurer(mesh::Triangles triangles, std::vector<body::Landmark> landma
 
 std::vector<double> Measurer::measure_all(const mesh::Points& positions) const {
   check_body(*this, positions);
-  BodyMeasuring b(*this, positions);
+  BodyMeasuring b(*this, points_, positions);
   std::vector<double> out;
   out.reserve(definitions_.size());
   for (const auto& d : definitions_) {
@@ -604,7 +530,7 @@ double Measurer::measure(const mesh::Points& positions, std::string_view name) c
 Traced Measurer::trace(const mesh::Points& positions, std::string_view name) const {
   const MeasurementDefinition& d = find_definition(definitions_, name);
   check_body(*this, positions);
-  BodyMeasuring b(*this, positions);
+  BodyMeasuring b(*this, points_, positions);
   return b.take(d);
 }
 
@@ -613,7 +539,7 @@ std::vector<double> Measurer::measure_some(const mesh::Points& positions, const 
   defs.reserve(names.size());
   for (const auto& n : names) defs.push_back(&find_definition(definitions_, n));
   check_body(*this, positions);
-  BodyMeasuring b(*this, positions);
+  BodyMeasuring b(*this, points_, positions);
   std::vector<double> out;
   out.reserve(defs.size());
   for (const auto* d : defs) out.push_back(b.take(*d).value);

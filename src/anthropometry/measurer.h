@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "anthropometry/definitions.h"
+#include "anthropometry/point_language.h"
 #include "body/landmarks.h"
 #include "mesh/mesh.h"
 #include "transfer/joint_regressor.h"
@@ -60,6 +61,7 @@ class Measurer {
   std::vector<body::Landmark> landmarks_;
   transfer::JointRegressor joints_;
   std::vector<MeasurementDefinition> definitions_;
+  PointCatalog points_;  // every expression of definitions_, parsed once
 };
 
 /// The measurer of the MakeHuman template: its triangles and landmarks, the project's joint
