@@ -74,6 +74,104 @@ void finish_topology(LevelTopology& level, const mesh::Points& positions, double
     level.solver = std::make_unique<QuadraticSolver>(static_cast<int>(positions.rows()), level.edges);
 }
 
+// Each marker's template vertex and position (working units).
+using MarkerPairs = std::vector<std::pair<int, Eigen::RowVector3d>>;
+
+// A scan over 3 units tall is in millimetres, not metres.
+void require_scan_in_metres(const mesh::Mesh& scan) {
+  const double scan_height = mesh::bounding_box(scan.positions).extent()(1);
+  if (scan_height > 3.0)
+    throw_input("the scan is " + std::to_string(scan_height) +
+                " units tall: it looks like millimetres, but bodyspace works in metres");
+}
+
+// The start warped by a thin-plate spline through the markers into `source`; false (and
+// `source` untouched) when the markers span no spline.
+bool warp_through_markers(const mesh::Points& start_source, const MarkerPairs& pairs, double smoothing,
+                          mesh::Points& source) {
+  mesh::Points from(static_cast<Eigen::Index>(pairs.size()), 3), to(from.rows(), 3);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    from.row(static_cast<Eigen::Index>(k)) = start_source.row(pairs[k].first);
+    to.row(static_cast<Eigen::Index>(k)) = pairs[k].second;
+  }
+  try {
+    source = ThinPlateWarp(from, to, smoothing).apply(start_source);
+    return true;
+  } catch (const Error&) {
+    // Markers in a plane (a handful on one side of a body) span no spline: fall back to
+    // the similarity, which needs only three.
+    return false;
+  }
+}
+
+// The similarity (Umeyama, with scale) that takes the source's marker vertices onto the markers.
+Eigen::Matrix4d marker_similarity(const mesh::Points& source, const MarkerPairs& pairs) {
+  Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(pairs.size())), to(3, static_cast<Eigen::Index>(pairs.size()));
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    from.col(static_cast<Eigen::Index>(k)) = source.row(pairs[k].first).transpose();
+    to.col(static_cast<Eigen::Index>(k)) = pairs[k].second.transpose();
+  }
+  return Eigen::umeyama(from, to, true);
+}
+
+// `count` vertices' transforms, each the similarity: where the first stage starts.
+Transforms initial_transforms(const Eigen::Matrix4d& similarity, int count) {
+  Transforms X(4 * count, 3);
+  for (int i = 0; i < count; ++i) {
+    X.block<3, 3>(4 * i, 0) = similarity.topLeftCorner<3, 3>().transpose();
+    X.row(4 * i + 3) = similarity.topRightCorner<3, 1>().transpose();
+  }
+  return X;
+}
+
+// The markers as points on the coarse template's triangles (where their fine vertices fall).
+std::vector<PointTerm> coarse_marker_terms(const MarkerPairs& pairs, const mesh::DecimationResult& coarse,
+                                           const mesh::Points& coarse_source, const mesh::Points& source,
+                                           const Eigen::Matrix4d& similarity) {
+  std::vector<PointTerm> terms;
+  for (const auto& [v, m] : pairs) {
+    const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(v)];
+    PointTerm c;
+    c.count = 3;
+    for (int k = 0; k < 3; ++k) {
+      c.vertex[k] = coarse.triangles(sp.triangle, k);
+      c.coeff[k] = sp.barycentric(k);
+    }
+    // The landmark sits a little off the coarse surface; carry that offset along, so that
+    // a template already on its markers needs no deformation at low resolution.
+    Eigen::RowVector3d on_coarse = Eigen::RowVector3d::Zero();
+    for (int k = 0; k < 3; ++k) on_coarse += c.coeff[k] * coarse_source.row(c.vertex[k]);
+    const Eigen::RowVector3d offset = (source.row(v) - on_coarse) * similarity.topLeftCorner<3, 3>().transpose();
+    c.target = m - offset;
+    terms.push_back(c);
+  }
+  return terms;
+}
+
+// The markers as constraints on their template vertices.
+std::vector<PointTerm> fine_marker_terms(const MarkerPairs& pairs) {
+  std::vector<PointTerm> terms;
+  for (const auto& [v, m] : pairs) {
+    PointTerm c;
+    c.vertex[0] = v;
+    c.target = m;
+    terms.push_back(c);
+  }
+  return terms;
+}
+
+// Upsampling: each of the `n` fine vertices takes the blend of its coarse triangle's transforms.
+Transforms upsampled_transforms(const Transforms& X, const mesh::DecimationResult& coarse, int n) {
+  Transforms fine(4 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(i)];
+    Eigen::Matrix<double, 4, 3> T = Eigen::Matrix<double, 4, 3>::Zero();
+    for (int k = 0; k < 3; ++k) T += sp.barycentric(k) * X.block<4, 3>(4 * coarse.triangles(sp.triangle, k), 0);
+    fine.block<4, 3>(4 * i, 0) = T;
+  }
+  return fine;
+}
+
 }  // namespace
 
 struct Registration::Impl {
@@ -87,6 +185,27 @@ struct Registration::Impl {
   double preparation_s = 0;
 
   FitSummary run(const FitRequest& request, const FitControl& control);
+
+ private:
+  // One fit's scan, markers and source, as run() prepares them for both levels.
+  struct FitPlan {
+    const mesh::Mesh* scan = nullptr;       // metres
+    const ScanTarget* scan_high = nullptr;  // the scan itself, prepared for closest points
+    MarkerPairs marker_pairs;
+    bool use_markers = false;
+    mesh::Points source;  // working units
+    Eigen::Matrix4d similarity = Eigen::Matrix4d::Identity();
+    double poor_region_floor = 0;
+  };
+
+  int vertex_count() const { return static_cast<int>(template_source.rows()); }
+  // The markers on template vertices. \throw Error(input) for fewer than three when markers are used.
+  MarkerPairs marker_pairs_of(const std::vector<scan::Marker>& markers) const;
+  void place_source(const mesh::Points& start, FitPlan& plan) const;
+  void run_stages(LevelState& level, Resolution resolution, bool use_markers, const FitControl& control, Transforms& X,
+                  Eigen::VectorXd& weights, FitSummary& result) const;
+  Transforms fit_low(const FitPlan& plan, const FitControl& control, FitSummary& result) const;
+  Eigen::VectorXd fit_high(const FitPlan& plan, const FitControl& control, Transforms& X, FitSummary& result) const;
 };
 
 Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options) : impl_(std::make_unique<Impl>()) {
@@ -147,7 +266,6 @@ FitSummary Registration::fit(const FitRequest& request, const FitControl& contro
 FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& control) {
   const auto t_all = now();
   if (!rq.scan) throw_internal("Registration::fit: no scan");
-  const mesh::Mesh& scan_m = *rq.scan;
   static const std::vector<scan::Marker> no_markers;
   const std::vector<scan::Marker>& markers = rq.markers ? *rq.markers : no_markers;
   const mesh::Points& start = rq.start ? *rq.start : tmpl.positions;
@@ -155,168 +273,127 @@ FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& contr
     throw_usage("the start body has " + std::to_string(start.rows()) + " vertices, the template " +
                 std::to_string(tmpl.positions.rows()));
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
-  const FitOptions& o = options;
-  ScanTarget::require_fittable(scan_m);
-  const double scan_height = mesh::bounding_box(scan_m.positions).extent()(1);
-  if (scan_height > 3.0)
-    throw_input("the scan is " + std::to_string(scan_height) +
-                " units tall: it looks like millimetres, but bodyspace works in metres");
+  ScanTarget::require_fittable(*rq.scan);
+  require_scan_in_metres(*rq.scan);
 
-  std::vector<std::pair<int, Eigen::RowVector3d>> marker_pairs;  // template vertex, marker position (working units)
-  for (const scan::ResolvedMarker& m : scan::resolve_markers(tmpl.landmarks, markers, tmpl.name))
-    marker_pairs.emplace_back(m.vertex, scale * m.position.transpose());
-  const bool use_markers = o.use_markers && !marker_pairs.empty();
-  if (o.use_markers && marker_pairs.size() < 3)
-    throw_input("at least 3 markers are needed for the initial alignment, got " + std::to_string(marker_pairs.size()) +
-                " (a fit without markers must start from a template that is already close)");
+  FitPlan plan;
+  plan.scan = rq.scan;
+  plan.poor_region_floor = rq.poor_region_floor;
+  plan.marker_pairs = marker_pairs_of(markers);
+  plan.use_markers = options.use_markers && !plan.marker_pairs.empty();
 
   FitSummary result;
-  result.solver = o.solver;
-  const auto n = static_cast<int>(template_source.rows());
+  result.solver = options.solver;
   // The scan stays in metres (its target may be the caller's, shared with other fits of it);
   // the levels query it at their working scale.
   const auto t_scan = now();
   std::optional<ScanTarget> own_target;
-  const ScanTarget& scan_high = rq.target ? *rq.target : own_target.emplace(scan_m);
-  if (scan_high.triangles().rows() != scan_m.triangles.rows())
+  plan.scan_high = rq.target ? rq.target : &own_target.emplace(*rq.scan);
+  if (plan.scan_high->triangles().rows() != rq.scan->triangles.rows())
     throw_internal("Registration::fit: the scan target is of another scan");
   result.scan_preparation_s += seconds_since(t_scan);
 
-  // The source the transforms act on: the start warped through the markers, or as it is
-  // (then the initial transforms are a similarity from the markers (Umeyama), or the identity).
+  place_source(start, plan);
+  result.markers_used = plan.use_markers ? static_cast<int>(plan.marker_pairs.size()) : 0;
+  Transforms X_fine = any_low ? fit_low(plan, control, result) : initial_transforms(plan.similarity, vertex_count());
+  const Eigen::VectorXd weights = fit_high(plan, control, X_fine, result);
+  result.positions = apply_transforms(plan.source, X_fine) / scale;
+  result.data_weights = weights;
+  result.seconds = seconds_since(t_all);
+  return result;
+}
+
+MarkerPairs Registration::Impl::marker_pairs_of(const std::vector<scan::Marker>& markers) const {
+  MarkerPairs pairs;
+  for (const scan::ResolvedMarker& m : scan::resolve_markers(tmpl.landmarks, markers, tmpl.name))
+    pairs.emplace_back(m.vertex, scale * m.position.transpose());
+  if (options.use_markers && pairs.size() < 3)
+    throw_input("at least 3 markers are needed for the initial alignment, got " + std::to_string(pairs.size()) +
+                " (a fit without markers must start from a template that is already close)");
+  return pairs;
+}
+
+// The source the transforms act on: the start warped through the markers, or as it is
+// (then the initial transforms are a similarity from the markers (Umeyama), or the identity).
+void Registration::Impl::place_source(const mesh::Points& start, FitPlan& plan) const {
   const mesh::Points start_source = start * scale;
-  mesh::Points source = start_source;
-  Eigen::Matrix4d similarity = Eigen::Matrix4d::Identity();
+  plan.source = start_source;
   bool warped = false;
-  if (use_markers && o.marker_warp && marker_pairs.size() >= 4) {
-    mesh::Points from(static_cast<Eigen::Index>(marker_pairs.size()), 3), to(from.rows(), 3);
-    for (size_t k = 0; k < marker_pairs.size(); ++k) {
-      from.row(static_cast<Eigen::Index>(k)) = start_source.row(marker_pairs[k].first);
-      to.row(static_cast<Eigen::Index>(k)) = marker_pairs[k].second;
-    }
-    try {
-      source = ThinPlateWarp(from, to, o.marker_warp_smoothing).apply(start_source);
-      warped = true;
-    } catch (const Error&) {
-      // Markers in a plane (a handful on one side of a body) span no spline: fall back to
-      // the similarity, which needs only three.
-    }
-  }
-  if (use_markers && !warped) {
-    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(marker_pairs.size())),
-        to(3, static_cast<Eigen::Index>(marker_pairs.size()));
-    for (size_t k = 0; k < marker_pairs.size(); ++k) {
-      from.col(static_cast<Eigen::Index>(k)) = source.row(marker_pairs[k].first).transpose();
-      to.col(static_cast<Eigen::Index>(k)) = marker_pairs[k].second.transpose();
-    }
-    similarity = Eigen::umeyama(from, to, true);
-  }
-  auto initial = [&](int count) {
-    Transforms X(4 * count, 3);
-    for (int i = 0; i < count; ++i) {
-      X.block<3, 3>(4 * i, 0) = similarity.topLeftCorner<3, 3>().transpose();
-      X.row(4 * i + 3) = similarity.topRightCorner<3, 1>().transpose();
-    }
-    return X;
-  };
-  result.markers_used = use_markers ? static_cast<int>(marker_pairs.size()) : 0;
-  auto run_stages = [&](LevelState& level, Resolution resolution, Transforms& X, Eigen::VectorXd& weights) {
-    for (const Stage& st : o.schedule.stages) {
-      if (st.resolution != resolution || result.termination == Termination::cancelled) continue;
-      if (!use_markers && st.alpha == 0) continue;  // a markers-only stage means nothing without markers
-      Stage s = st;
-      if (!use_markers) s.gamma = 0;
-      if (control.on_progress)
-        control.on_progress(std::string(resolution == Resolution::low ? "low" : "full") + " resolution, alpha " +
-                            std::to_string(s.alpha));
-      result.stages.push_back(StageRunner(level, s, o, control.cancelled).run(X, weights));
-      result.termination = result.stages.back().termination;
-    }
-  };
+  if (plan.use_markers && options.marker_warp && plan.marker_pairs.size() >= 4)
+    warped = warp_through_markers(start_source, plan.marker_pairs, options.marker_warp_smoothing, plan.source);
+  if (plan.use_markers && !warped) plan.similarity = marker_similarity(plan.source, plan.marker_pairs);
+}
 
-  Transforms X_fine;
-  // Low resolution: the coarse template against a smoothed scan.
-  if (any_low) {
-    const auto t_low_scan = now();
-    const mesh::Mesh scan_low_mesh =
-        smoothed(scan_m, rim_vertices(scan_high, scan_m.vertex_count()), o.schedule.scan_smoothing_iterations);
-    const ScanTarget scan_low(scan_low_mesh, scan_high);
-    result.scan_preparation_s += seconds_since(t_low_scan);
-    LevelState level;
-    level.topology = &low;
-    level.scan = &scan_low;
-    level.scan_scale = scale;
-    level.region = poor_region_weights(low.region, rq.poor_region_floor);
-    const auto nc = static_cast<Eigen::Index>(coarse.coarse_to_fine.size());
-    level.source.resize(nc, 3);
-    for (Eigen::Index c = 0; c < nc; ++c)
-      level.source.row(c) = source.row(coarse.coarse_to_fine[static_cast<size_t>(c)]);
-    if (use_markers)
-      for (const auto& [v, m] : marker_pairs) {
-        const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(v)];
-        PointTerm c;
-        c.count = 3;
-        for (int k = 0; k < 3; ++k) {
-          c.vertex[k] = coarse.triangles(sp.triangle, k);
-          c.coeff[k] = sp.barycentric(k);
-        }
-        // The landmark sits a little off the coarse surface; carry that offset along, so that
-        // a template already on its markers needs no deformation at low resolution.
-        Eigen::RowVector3d on_coarse = Eigen::RowVector3d::Zero();
-        for (int k = 0; k < 3; ++k) on_coarse += c.coeff[k] * level.source.row(c.vertex[k]);
-        const Eigen::RowVector3d offset = (source.row(v) - on_coarse) * similarity.topLeftCorner<3, 3>().transpose();
-        c.target = m - offset;
-        level.markers.push_back(c);
-      }
-    level.begin();
-    Transforms X = initial(static_cast<int>(nc));
-    Eigen::VectorXd w;
-    run_stages(level, Resolution::low, X, w);
-    // Upsample: each fine vertex takes the blend of its coarse triangle's transforms.
-    X_fine.resize(4 * n, 3);
-    for (int i = 0; i < n; ++i) {
-      const mesh::SurfacePoint& sp = coarse.fine_to_coarse[static_cast<size_t>(i)];
-      Eigen::Matrix<double, 4, 3> T = Eigen::Matrix<double, 4, 3>::Zero();
-      for (int k = 0; k < 3; ++k) T += sp.barycentric(k) * X.block<4, 3>(4 * coarse.triangles(sp.triangle, k), 0);
-      X_fine.block<4, 3>(4 * i, 0) = T;
-    }
-  } else {
-    X_fine = initial(n);
+// Runs the schedule's stages of one resolution on `level`, until one is cancelled.
+void Registration::Impl::run_stages(LevelState& level, Resolution resolution, bool use_markers,
+                                    const FitControl& control, Transforms& X, Eigen::VectorXd& weights,
+                                    FitSummary& result) const {
+  for (const Stage& st : options.schedule.stages) {
+    if (st.resolution != resolution || result.termination == Termination::cancelled) continue;
+    if (!use_markers && st.alpha == 0) continue;  // a markers-only stage means nothing without markers
+    Stage s = st;
+    if (!use_markers) s.gamma = 0;
+    if (control.on_progress)
+      control.on_progress(std::string(resolution == Resolution::low ? "low" : "full") + " resolution, alpha " +
+                          std::to_string(s.alpha));
+    result.stages.push_back(StageRunner(level, s, options, control.cancelled).run(X, weights));
+    result.termination = result.stages.back().termination;
   }
+}
 
-  // High resolution: the full template against the scan itself.
+// Low resolution: the coarse template against a smoothed scan. Returns its transforms
+// upsampled to the full template, where the high resolution starts.
+Transforms Registration::Impl::fit_low(const FitPlan& plan, const FitControl& control, FitSummary& result) const {
+  const auto t_low_scan = now();
+  const mesh::Mesh scan_low_mesh = smoothed(*plan.scan, rim_vertices(*plan.scan_high, plan.scan->vertex_count()),
+                                            options.schedule.scan_smoothing_iterations);
+  const ScanTarget scan_low(scan_low_mesh, *plan.scan_high);
+  result.scan_preparation_s += seconds_since(t_low_scan);
+  LevelState level;
+  level.topology = &low;
+  level.scan = &scan_low;
+  level.scan_scale = scale;
+  level.region = poor_region_weights(low.region, plan.poor_region_floor);
+  const auto nc = static_cast<Eigen::Index>(coarse.coarse_to_fine.size());
+  level.source.resize(nc, 3);
+  for (Eigen::Index c = 0; c < nc; ++c)
+    level.source.row(c) = plan.source.row(coarse.coarse_to_fine[static_cast<size_t>(c)]);
+  if (plan.use_markers)
+    level.markers = coarse_marker_terms(plan.marker_pairs, coarse, level.source, plan.source, plan.similarity);
+  level.begin();
+  Transforms X = initial_transforms(plan.similarity, static_cast<int>(nc));
+  Eigen::VectorXd w;
+  run_stages(level, Resolution::low, plan.use_markers, control, X, w, result);
+  return upsampled_transforms(X, coarse, vertex_count());
+}
+
+// High resolution: the full template against the scan itself, from `X` (updated). Returns the
+// data weights of the last stage.
+Eigen::VectorXd Registration::Impl::fit_high(const FitPlan& plan, const FitControl& control, Transforms& X,
+                                             FitSummary& result) const {
   LevelState level;
   level.topology = &high;
-  level.scan = &scan_high;
+  level.scan = plan.scan_high;
   level.scan_scale = scale;
-  level.region = poor_region_weights(high.region, rq.poor_region_floor);
-  level.source = source;
-  if (use_markers)
-    for (const auto& [v, m] : marker_pairs) {
-      PointTerm c;
-      c.vertex[0] = v;
-      c.target = m;
-      level.markers.push_back(c);
-    }
+  level.region = poor_region_weights(high.region, plan.poor_region_floor);
+  level.source = plan.source;
+  if (plan.use_markers) level.markers = fine_marker_terms(plan.marker_pairs);
   level.begin();
-  Eigen::VectorXd weights = Eigen::VectorXd::Zero(n);
-  run_stages(level, Resolution::high, X_fine, weights);
-  const bool any_high = std::any_of(o.schedule.stages.begin(), o.schedule.stages.end(),
+  Eigen::VectorXd weights = Eigen::VectorXd::Zero(vertex_count());
+  run_stages(level, Resolution::high, plan.use_markers, control, X, weights, result);
+  const bool any_high = std::any_of(options.schedule.stages.begin(), options.schedule.stages.end(),
                                     [](const Stage& st) { return st.resolution == Resolution::high; });
   if (!any_high || result.termination == Termination::cancelled) {
     // No high-resolution stage ran: report the weights the final transforms earn.
     CorrespondenceOptions co;
-    co.max_distance = o.max_distance_m * scale;
-    co.full_confidence = o.full_confidence;
-    co.threads = o.threads;
+    co.max_distance = options.max_distance_m * scale;
+    co.full_confidence = options.full_confidence;
+    co.threads = options.threads;
     co.scale = scale;
-    const mesh::Points p = apply_transforms(source, X_fine);
-    data_constraints(scan_high, p, mesh::vertex_normals(p, high.triangles), level.region, co, &weights);
+    const mesh::Points p = apply_transforms(plan.source, X);
+    data_constraints(*plan.scan_high, p, mesh::vertex_normals(p, high.triangles), level.region, co, &weights);
   }
-  result.positions = apply_transforms(source, X_fine) / scale;
-  result.data_weights = weights;
-  result.seconds = seconds_since(t_all);
-  return result;
+  return weights;
 }
 
 }  // namespace bodyspace::fit
