@@ -13,6 +13,7 @@
 #include "query/body_context.h"
 #include "query/decode_ahead.h"
 #include "query/mesh_value.h"
+#include "store/sqlite.h"
 
 namespace bodyspace::query {
 namespace {
@@ -60,12 +61,6 @@ int fail(sqlite3_vtab* vtab, const std::string& message, int rc = SQLITE_ERROR) 
   return rc;
 }
 
-std::string sql_name(const std::string& name) {
-  std::string q = "\"";
-  for (char c : name) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 // The columns of the database's bodies view, and their declared types ("" for none).
 bool view_columns(sqlite3* db, std::vector<std::string>& names, std::vector<std::string>* types) {
   sqlite3_stmt* st = nullptr;
@@ -92,7 +87,7 @@ int connect(sqlite3* db, void* aux, int, const char* const*, sqlite3_vtab** out,
   // affinities to the table's columns as to the view's.
   std::string decl = "CREATE TABLE x(";
   for (std::size_t i = 0; i < t->columns.size(); ++i)
-    decl += sql_name(t->columns[i]) + (types[i].empty() ? std::string() : " " + types[i]) + ", ";
+    decl += store::sql_identifier(t->columns[i]) + (types[i].empty() ? std::string() : " " + types[i]) + ", ";
   sqlite3_stmt* st = nullptr;
   decl += "mesh BLOB)";
   if (sqlite3_prepare_v2(db, "SELECT max(rowid) FROM main.subjects", -1, &st, nullptr) == SQLITE_OK && sqlite3_step(st) == SQLITE_ROW)
@@ -149,7 +144,7 @@ int best_index(sqlite3_vtab* vtab, sqlite3_index_info* info) {
     const char* collation = sqlite3_vtab_collation(info, i);
     if (!op || (collation && sqlite3_stricmp(collation, "BINARY") != 0)) continue;
     if (!where.empty()) where += " AND ";
-    where += sql_name(t->columns[static_cast<std::size_t>(c.iColumn)]) + " " + op;
+    where += store::sql_identifier(t->columns[static_cast<std::size_t>(c.iColumn)]) + " " + op;
     if (has_argument) {
       where += " ?" + std::to_string(++arguments);
       info->aConstraintUsage[i].argvIndex = arguments;
@@ -269,7 +264,7 @@ std::string inner_sql(const std::vector<std::string>& columns, int idx_num, cons
   int n = 0;
   for (std::size_t i = 0; i < columns.size(); ++i)
     if ((used >> std::min<std::size_t>(i, 63)) & 1) {  // bit 63 stands for every column from the 64th on
-      select += std::string(n ? ", " : "") + sql_name(columns[i]);
+      select += std::string(n ? ", " : "") + store::sql_identifier(columns[i]);
       if (inner_of) (*inner_of)[i] = n;
       ++n;
     }

@@ -7,18 +7,6 @@
 
 namespace bodyspace::query {
 
-std::string sql_string(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string sql_identifier(const std::string& name) {
-  std::string out = "\"";
-  for (char c : name) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::size_t SqlText::source_offset(std::size_t sql_offset) const {
   if (segments_.empty()) return 0;
   auto it = std::upper_bound(segments_.begin(), segments_.end(), sql_offset, [](std::size_t o, const Segment& s) { return o < s.sql; });

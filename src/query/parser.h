@@ -11,6 +11,7 @@
 
 #include "model/shape_model.h"
 #include "query/lexer.h"
+#include "store/sqlite.h"
 
 namespace bodyspace::query {
 
@@ -85,9 +86,9 @@ ParsedStatement parse_statement(const Source& source, std::size_t begin, std::si
 /// SQL from the tokens [first, last) of `tokens`, named arguments rewritten.
 SqlText rewrite_sql(const Source& source, const std::vector<Token>& tokens, std::size_t first, std::size_t last);
 
-/// The SQL string literal for `text` ('...' with quotes doubled).
-std::string sql_string(const std::string& text);
-/// The SQL quoted identifier for `name` ("..." with quotes doubled).
-std::string sql_identifier(const std::string& name);
+/// The SQL string literal for `text` and the SQL quoted identifier for `name` (store's: the
+/// one quoting of the project).
+using store::sql_identifier;
+using store::sql_string;
 
 }  // namespace bodyspace::query

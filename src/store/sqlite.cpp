@@ -8,6 +8,19 @@
 
 namespace bodyspace::store {
 
+namespace {
+// `text` between two `quote`s, each one inside doubled: SQL's one escape, the same for its
+// string literals ('...') and its quoted names ("...").
+std::string sql_quoted(const std::string& text, char quote) {
+  std::string out(1, quote);
+  for (char c : text) out += c == quote ? std::string(2, quote) : std::string(1, c);
+  return out + quote;
+}
+}  // namespace
+
+std::string sql_string(const std::string& text) { return sql_quoted(text, '\''); }
+std::string sql_identifier(const std::string& name) { return sql_quoted(name, '"'); }
+
 Connection::Connection(const std::filesystem::path& path, Mode mode)
     : path_(path), read_only_(mode == Mode::read_only) {
   int flags = SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;

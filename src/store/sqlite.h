@@ -39,6 +39,11 @@ int busy_timeout_ms();
 /// \throw Error(usage) outside 0 .. 86400000.
 void set_busy_timeout_ms(int milliseconds);
 
+/// The SQL string literal for `text` ('...' with quotes doubled).
+std::string sql_string(const std::string& text);
+/// The SQL quoted identifier for `name` ("..." with quotes doubled).
+std::string sql_identifier(const std::string& name);
+
 class Statement;
 
 class Connection {
