@@ -36,12 +36,6 @@ std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all) {
   return out;
 }
 
-std::string measurement_column_list() {
-  std::string list;
-  for (const auto& c : anthropometry::measurement_columns()) list += (list.empty() ? "" : ", ") + c.column;
-  return list;
-}
-
 std::int64_t fits_without_measurements(const Connection& db) {
   return db.scalar("SELECT count(*) FROM fits f LEFT JOIN fit_measurements m ON m.fit_id = f.id WHERE m.fit_id IS NULL");
 }

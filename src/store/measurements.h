@@ -20,9 +20,6 @@ struct FitsToMeasure {
 };
 std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all);
 
-/// "stature_m, surface_area_m2, ...": the measurement columns, for SQL that copies them.
-std::string measurement_column_list();
-
 /// How many fits have no stored measurements.
 std::int64_t fits_without_measurements(const Connection& db);
 

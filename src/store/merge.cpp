@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -10,17 +11,10 @@
 #include "common/errors.h"
 #include "common/progress.h"
 #include "store/database.h"
-#include "store/measurements.h"
 #include "store/sqlite.h"
 
 namespace bodyspace::store {
 namespace {
-std::string sql_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
 // A path as a file: URI (RFC 3986 percent-encoding of what would end or confuse the path).
 std::string file_uri(const std::filesystem::path& p) {
   std::string u = "file:";
@@ -36,123 +30,210 @@ std::string file_uri(const std::filesystem::path& p) {
   return u + "?mode=ro";
 }
 
+// Old id in the input -> new id in the merged database, one table's.
+using IdMap = std::map<std::int64_t, std::int64_t>;
+struct MergedIds {
+  IdMap templates, subjects, scans, fits;
+};
+
+// An input that cannot be merged into what came before it: Error(database) naming it.
+[[noreturn]] void refuse_input(const std::string& src, const std::string& why) {
+  throw Error(ErrorKind::database, src + ": " + why);
+}
+
+// The columns `table` has in both the input (src) and the result (main), in the result's
+// order, as SQLite's schema has them: a migration that adds a column needs nothing here.
+std::vector<std::string> columns_in_both(const Connection& db, const std::string& table) {
+  Statement st = db.prepare(
+      "SELECT m.name FROM pragma_table_info(?1, 'main') AS m "
+      "WHERE m.name IN (SELECT s.name FROM pragma_table_info(?1, 'src') AS s) ORDER BY m.cid");
+  st.bind(1, table);
+  std::vector<std::string> columns;
+  while (st.step("reading the columns of " + table)) columns.push_back(st.text(0));
+  return columns;
+}
+
+// INSERT of the rows of src.`table` whose `key` is the last parameter into main.`table`:
+// every column as it is, but `id` (the copy is numbered where it lands) and the `remapped`
+// ones, which take the parameters ?1, ?2, ... in their order (ids this merge renumbered).
+std::string row_copy_sql(const Connection& db, const std::string& table, const std::vector<std::string>& remapped,
+                         const std::string& key) {
+  std::string names, values;
+  for (const std::string& c : columns_in_both(db, table)) {
+    if (c == "id") continue;
+    const auto at = std::find(remapped.begin(), remapped.end(), c);
+    names += (names.empty() ? "" : ", ") + sql_identifier(c);
+    values += (values.empty() ? "" : ", ") +
+              (at == remapped.end() ? sql_identifier(c) : "?" + std::to_string(at - remapped.begin() + 1));
+  }
+  return "INSERT INTO main." + sql_identifier(table) + " (" + names + ") SELECT " + values + " FROM src." +
+         sql_identifier(table) + " WHERE " + sql_identifier(key) + " = ?" + std::to_string(remapped.size() + 1);
+}
+
+// One table's row copy (row_copy_sql), compiled once for all of an input's rows.
+class RowCopy {
+ public:
+  RowCopy(const Connection& db, const std::string& table, const std::vector<std::string>& remapped,
+          const std::string& key)
+      : statement_(db.prepare(row_copy_sql(db, table, remapped, key))) {}
+  // The statement for the next row, with no parameters bound yet.
+  Statement& next() {
+    statement_.reset();
+    return statement_;
+  }
+
+ private:
+  Statement statement_;
+};
+
+// A template of the input's row `st` (id, name, connectivity_hash, rest_positions) that an
+// earlier input brought under the same name: the input's fits then use that one, which must
+// be the same template. False when there is none.
+bool reuse_template(Connection& db, const Statement& st, const std::string& src, IdMap& templates) {
+  Statement mine = db.prepare("SELECT id, connectivity_hash, rest_positions = ? FROM main.templates WHERE name = ?");
+  mine.bind_blob(1, st.blob(3)).bind(2, st.text(1));
+  if (!mine.step()) return false;
+  if (mine.text(1) != st.text(2) || mine.int64(2) != 1)
+    refuse_input(src, "template '" + st.text(1) +
+                          "' differs from the one of that name in an earlier input (other triangles or rest shape)");
+  templates[st.int64(0)] = mine.int64(0);
+  // A rig the earlier input's template lacked (made before rigs were stored) comes from this one.
+  Statement rig = db.prepare(
+      "UPDATE main.templates SET rig = (SELECT rig FROM src.templates WHERE id = ?) WHERE id = ? AND rig IS NULL");
+  rig.bind(1, st.int64(0)).bind(2, mine.int64(0)).run("copying the rig of template '" + st.text(1) + "'");
+  return true;
+}
+
+void merge_templates(Connection& db, const std::string& src, IdMap& templates) {
+  RowCopy copy(db, "templates", {}, "id");
+  Statement st = db.prepare("SELECT id, name, connectivity_hash, rest_positions FROM src.templates ORDER BY id");
+  while (st.step()) {
+    if (reuse_template(db, st, src, templates)) continue;
+    copy.next().bind(1, st.int64(0)).run("copying template '" + st.text(1) + "'");
+    templates[st.int64(0)] = db.last_insert_id();
+  }
+}
+
+// A subject of the input's row `st` (id, external_id, sex, age_years, height_m, weight_kg)
+// that an earlier input brought: one person in two shards, with the same demographics, or the
+// inputs disagree. False when there is none.
+bool reuse_subject(Connection& db, const Statement& st, const std::string& src, IdMap& subjects) {
+  Statement mine =
+      db.prepare("SELECT id, sex, age_years, height_m, weight_kg FROM main.subjects WHERE external_id = ?");
+  mine.bind(1, st.text(1));
+  if (!mine.step()) return false;
+  if (mine.text(1) != st.text(2) || mine.real(2) != st.real(3) || mine.real(3) != st.real(4) ||
+      mine.real(4) != st.real(5))
+    refuse_input(src, "subject '" + st.text(1) +
+                          "' is also in an earlier input with other demographics (sex, age, height or weight)");
+  subjects[st.int64(0)] = mine.int64(0);
+  return true;
+}
+
+void merge_subjects(Connection& db, const std::string& src, IdMap& subjects, MergeSummary& summary) {
+  RowCopy copy(db, "subjects", {}, "id");
+  Statement st =
+      db.prepare("SELECT id, external_id, sex, age_years, height_m, weight_kg FROM src.subjects ORDER BY id");
+  while (st.step()) {
+    if (reuse_subject(db, st, src, subjects)) {
+      ++summary.shared_subjects;
+      continue;
+    }
+    copy.next().bind(1, st.int64(0)).run("copying subject '" + st.text(1) + "'");
+    subjects[st.int64(0)] = db.last_insert_id();
+  }
+}
+
+void copy_scans(Connection& db, MergedIds& ids) {
+  RowCopy copy(db, "scans", {"subject_id"}, "id");
+  Statement st = db.prepare("SELECT id, subject_id FROM src.scans ORDER BY id");
+  while (st.step()) {
+    copy.next()
+        .bind(1, ids.subjects.at(st.int64(1)))
+        .bind(2, st.int64(0))
+        .run("copying scan " + std::to_string(st.int64(0)));
+    ids.scans[st.int64(0)] = db.last_insert_id();
+  }
+}
+
+// Every fit, with its pose and its measurements (rows keyed by the fit).
+void copy_fits(Connection& db, MergedIds& ids) {
+  RowCopy copy(db, "fits", {"subject_id", "template_id", "scan_id"}, "id");
+  RowCopy pose(db, "fit_poses", {"fit_id"}, "fit_id");
+  RowCopy joints(db, "fit_joint_rotations", {"fit_id"}, "fit_id");
+  RowCopy measured(db, "fit_measurements", {"fit_id"}, "fit_id");
+  Statement st = db.prepare("SELECT id, subject_id, template_id, scan_id FROM src.fits ORDER BY id");
+  while (st.step()) {
+    const std::int64_t old_id = st.int64(0);
+    Statement& ins = copy.next();
+    ins.bind(1, ids.subjects.at(st.int64(1))).bind(2, ids.templates.at(st.int64(2)));
+    if (st.is_null(3))
+      ins.bind_null(3);
+    else
+      ins.bind(3, ids.scans.at(st.int64(3)));
+    ins.bind(4, old_id).run("copying fit " + std::to_string(old_id));
+    const std::int64_t new_id = ids.fits[old_id] = db.last_insert_id();
+    pose.next().bind(1, new_id).bind(2, old_id).run("copying the pose of fit " + std::to_string(old_id));
+    joints.next().bind(1, new_id).bind(2, old_id).run("copying the pose of fit " + std::to_string(old_id));
+    measured.next().bind(1, new_id).bind(2, old_id).run("copying the measurements of fit " + std::to_string(old_id));
+  }
+}
+
+// Landmark sets: one name, one set (a clash with other contents is refused).
+void merge_landmark_sets(Connection& db, const std::string& src, const IdMap& templates) {
+  RowCopy copy(db, "landmark_sets", {"template_id"}, "name");
+  Statement st = db.prepare("SELECT name, template_id, landmarks FROM src.landmark_sets ORDER BY name");
+  while (st.step()) {
+    Statement mine = db.prepare("SELECT landmarks = ? FROM main.landmark_sets WHERE name = ?");
+    mine.bind(1, st.text(2)).bind(2, st.text(0));
+    if (mine.step()) {
+      if (mine.int64(0) != 1)
+        refuse_input(src, "landmark set '" + st.text(0) + "' differs from the one of that name in an earlier input");
+      continue;
+    }
+    copy.next().bind(1, templates.at(st.int64(1))).bind(2, st.text(0)).run("copying landmark set '" + st.text(0) + "'");
+  }
+}
+
+// The fit ids of a model's members (JSON) as this merge renumbered them.
+std::string renumbered_members(const std::string& members_json, const IdMap& fits, const std::string& src,
+                               const std::string& model) {
+  nlohmann::json members = nlohmann::json::array();
+  try {
+    for (const auto& m : nlohmann::json::parse(members_json)) members.push_back(fits.at(m.get<std::int64_t>()));
+  } catch (const std::exception&) {
+    refuse_input(src, "model '" + model + "' lists members that are not fits of this database");
+  }
+  return members.dump();
+}
+
+void copy_models(Connection& db, const std::string& src, const MergedIds& ids) {
+  RowCopy copy(db, "models", {"template_id", "members"}, "id");
+  Statement st = db.prepare("SELECT id, name, template_id, members FROM src.models ORDER BY id");
+  while (st.step()) {
+    Statement clash = db.prepare("SELECT 1 FROM main.models WHERE name = ?");
+    clash.bind(1, st.text(1));
+    if (clash.step())
+      refuse_input(src, "model '" + st.text(1) + "' clashes with a model of that name in an earlier input");
+    const std::string members = renumbered_members(st.text(3), ids.fits, src, st.text(1));
+    copy.next()
+        .bind(1, ids.templates.at(st.int64(2)))
+        .bind(2, members)
+        .bind(3, st.int64(0))
+        .run("copying model '" + st.text(1) + "'");
+  }
+}
+
+// One input, attached as src, into the result (main), in the order its rows refer to each other.
 void merge_one(Connection& db, const std::filesystem::path& in, MergeSummary& summary) {
   const std::string src = in.string();
-  auto refuse = [&](const std::string& why) { throw Error(ErrorKind::database, src + ": " + why); };
-  std::map<std::int64_t, std::int64_t> templates, subjects, scans, fits;
-  {
-    Statement st = db.prepare("SELECT id, name, connectivity_hash, rest_positions FROM src.templates ORDER BY id");
-    while (st.step()) {
-      Statement mine = db.prepare("SELECT id, connectivity_hash, rest_positions = ? FROM main.templates WHERE name = ?");
-      mine.bind_blob(1, st.blob(3)).bind(2, st.text(1));
-      if (mine.step()) {
-        if (mine.text(1) != st.text(2) || mine.int64(2) != 1)
-          refuse("template '" + st.text(1) + "' differs from the one of that name in an earlier input (other triangles or rest shape)");
-        templates[st.int64(0)] = mine.int64(0);
-        // A rig the earlier input's template lacked (made before rigs were stored) comes from this one.
-        Statement rig = db.prepare("UPDATE main.templates SET rig = (SELECT rig FROM src.templates WHERE id = ?) WHERE id = ? AND rig IS NULL");
-        rig.bind(1, st.int64(0)).bind(2, mine.int64(0)).run("copying the rig of template '" + st.text(1) + "'");
-        continue;
-      }
-      Statement ins = db.prepare(
-          "INSERT INTO main.templates (name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, uvs, "
-          "landmarks, regions, rig, created_at) SELECT name, vertex_count, triangle_count, connectivity_hash, triangles, rest_positions, "
-          "uvs, landmarks, regions, rig, created_at FROM src.templates WHERE id = ?");
-      ins.bind(1, st.int64(0)).run("copying template '" + st.text(1) + "'");
-      templates[st.int64(0)] = db.last_insert_id();
-    }
-  }
-  {
-    Statement st = db.prepare("SELECT id, external_id, sex, age_years, height_m, weight_kg FROM src.subjects ORDER BY id");
-    while (st.step()) {
-      Statement mine = db.prepare("SELECT id, sex, age_years, height_m, weight_kg FROM main.subjects WHERE external_id = ?");
-      mine.bind(1, st.text(1));
-      if (mine.step()) {
-        if (mine.text(1) != st.text(2) || mine.real(2) != st.real(3) || mine.real(3) != st.real(4) || mine.real(4) != st.real(5))
-          refuse("subject '" + st.text(1) + "' is also in an earlier input with other demographics (sex, age, height or weight)");
-        subjects[st.int64(0)] = mine.int64(0);
-        ++summary.shared_subjects;
-        continue;
-      }
-      Statement ins = db.prepare(
-          "INSERT INTO main.subjects (external_id, sex, age_years, height_m, weight_kg, ethnicity, attributes, created_at) "
-          "SELECT external_id, sex, age_years, height_m, weight_kg, ethnicity, attributes, created_at FROM src.subjects WHERE id = ?");
-      ins.bind(1, st.int64(0)).run("copying subject '" + st.text(1) + "'");
-      subjects[st.int64(0)] = db.last_insert_id();
-    }
-  }
-  {
-    Statement st = db.prepare("SELECT id, subject_id FROM src.scans ORDER BY id");
-    while (st.step()) {
-      Statement ins = db.prepare(
-          "INSERT INTO main.scans (subject_id, source_path, source_hash, source_bytes, vertex_count, triangle_count, markers, mesh, "
-          "created_at) SELECT ?, source_path, source_hash, source_bytes, vertex_count, triangle_count, markers, mesh, created_at "
-          "FROM src.scans WHERE id = ?");
-      ins.bind(1, subjects.at(st.int64(1))).bind(2, st.int64(0)).run("copying scan " + std::to_string(st.int64(0)));
-      scans[st.int64(0)] = db.last_insert_id();
-    }
-  }
-  {
-    const std::string columns = measurement_column_list();
-    Statement st = db.prepare("SELECT id, subject_id, template_id, scan_id FROM src.fits ORDER BY id");
-    while (st.step()) {
-      Statement ins = db.prepare(
-          "INSERT INTO main.fits (subject_id, template_id, scan_id, positions, codec, quantization_bits, max_error_m, method, metrics, "
-          "created_at) SELECT ?, ?, ?, positions, codec, quantization_bits, max_error_m, method, metrics, created_at FROM src.fits "
-          "WHERE id = ?");
-      ins.bind(1, subjects.at(st.int64(1))).bind(2, templates.at(st.int64(2)));
-      if (st.is_null(3)) ins.bind_null(3);
-      else ins.bind(3, scans.at(st.int64(3)));
-      ins.bind(4, st.int64(0)).run("copying fit " + std::to_string(st.int64(0)));
-      fits[st.int64(0)] = db.last_insert_id();
-      // Its pose, with it.
-      Statement pose = db.prepare(
-          "INSERT INTO main.fit_poses (fit_id, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
-          "max_angle_deg, residual_m) SELECT ?, rotation_x, rotation_y, rotation_z, translation_x, translation_y, translation_z, "
-          "max_angle_deg, residual_m FROM src.fit_poses WHERE fit_id = ?");
-      pose.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the pose of fit " + std::to_string(st.int64(0)));
-      Statement joints = db.prepare(
-          "INSERT INTO main.fit_joint_rotations (fit_id, joint, x, y, z) SELECT ?, joint, x, y, z FROM src.fit_joint_rotations "
-          "WHERE fit_id = ?");
-      joints.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the pose of fit " + std::to_string(st.int64(0)));
-      // And its measurements.
-      Statement measured = db.prepare("INSERT INTO main.fit_measurements (fit_id, " + columns + ", measured_at) SELECT ?, " + columns +
-                                      ", measured_at FROM src.fit_measurements WHERE fit_id = ?");
-      measured.bind(1, fits[st.int64(0)]).bind(2, st.int64(0)).run("copying the measurements of fit " + std::to_string(st.int64(0)));
-    }
-  }
-  {
-    // Landmark sets: one name, one set (a clash with other contents is refused).
-    Statement st = db.prepare("SELECT name, template_id, landmarks FROM src.landmark_sets ORDER BY name");
-    while (st.step()) {
-      Statement mine = db.prepare("SELECT landmarks = ? FROM main.landmark_sets WHERE name = ?");
-      mine.bind(1, st.text(2)).bind(2, st.text(0));
-      if (mine.step()) {
-        if (mine.int64(0) != 1) refuse("landmark set '" + st.text(0) + "' differs from the one of that name in an earlier input");
-        continue;
-      }
-      Statement ins = db.prepare("INSERT INTO main.landmark_sets (name, template_id, landmarks) VALUES (?, ?, ?)");
-      ins.bind(1, st.text(0)).bind(2, templates.at(st.int64(1))).bind(3, st.text(2)).run("copying landmark set '" + st.text(0) + "'");
-    }
-  }
-  {
-    Statement st = db.prepare("SELECT id, name, template_id, members FROM src.models ORDER BY id");
-    while (st.step()) {
-      Statement clash = db.prepare("SELECT 1 FROM main.models WHERE name = ?");
-      clash.bind(1, st.text(1));
-      if (clash.step()) refuse("model '" + st.text(1) + "' clashes with a model of that name in an earlier input");
-      nlohmann::json members = nlohmann::json::array();
-      try {
-        for (const auto& m : nlohmann::json::parse(st.text(3))) members.push_back(fits.at(m.get<std::int64_t>()));
-      } catch (const std::exception&) {
-        refuse("model '" + st.text(1) + "' lists members that are not fits of this database");
-      }
-      Statement ins = db.prepare(
-          "INSERT INTO main.models (name, template_id, selection, options, members, data, created_at) "
-          "SELECT name, ?, selection, options, ?, data, created_at FROM src.models WHERE id = ?");
-      ins.bind(1, templates.at(st.int64(2))).bind(2, members.dump()).bind(3, st.int64(0)).run("copying model '" + st.text(1) + "'");
-    }
-  }
+  MergedIds ids;
+  merge_templates(db, src, ids.templates);
+  merge_subjects(db, src, ids.subjects, summary);
+  copy_scans(db, ids);
+  copy_fits(db, ids);
+  merge_landmark_sets(db, src, ids.templates);
+  copy_models(db, src, ids);
 }
 }  // namespace
 
@@ -179,8 +260,7 @@ MergeSummary merge_databases(const std::filesystem::path& out, const std::vector
     Connection db = create_database(tmp);
     Progress shown("merge", static_cast<long>(inputs.size()), progress);
     for (const auto& in : inputs) {
-      db.exec("ATTACH DATABASE " + sql_quote(file_uri(in)) + " AS src",
-              "attaching " + in.string());
+      db.exec("ATTACH DATABASE " + sql_string(file_uri(in)) + " AS src", "attaching " + in.string());
       {
         Transaction tx(db);
         merge_one(db, in, summary);
