@@ -10,6 +10,7 @@
 #include "anthropometry/plane_slice.h"
 #include "anthropometry/profile.h"
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace bodyspace::anthropometry {
 namespace {
@@ -28,18 +29,6 @@ constexpr double kReachPlateau = 0.001;  // front- and back-most: within 1 mm of
 
 PlaneFrame sagittal() { return {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY()}; }
 PlaneFrame coronal() { return {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}; }
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 Point2 centroid(const Loop& loop) {
   Point2 sum = Point2::Zero();
@@ -202,8 +191,8 @@ class BodyMeasuring {
   template <typename F>
   Eigen::Vector3d mean_of(const std::string& list, F each) {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    const auto names = split_list(list);
-    for (const auto& n : names) sum += each(n);
+    const auto names = split(list, ',');
+    for (const auto& n : names) sum += each(std::string(n));
     return sum / static_cast<double>(names.size());
   }
 

@@ -1,7 +1,9 @@
-// Line-by-line reading of text held in memory, with 1-based line numbers for messages.
+// Line-by-line reading of text held in memory, with 1-based line numbers for messages, and
+// the splitting of a line into its fields.
 #pragma once
 #include <cstdint>
 #include <string_view>
+#include <vector>
 
 namespace bodyspace {
 
@@ -35,6 +37,17 @@ inline bool valid_utf8(std::string_view s) {
     i += static_cast<std::size_t>(n) + 1;
   }
   return true;
+}
+
+/// The fields of `text` between the `sep`s, empty ones included: "" is one empty field, "a,"
+/// two. The views are into `text`.
+inline std::vector<std::string_view> split(std::string_view text, char sep) {
+  std::vector<std::string_view> fields;
+  size_t start = 0;
+  for (size_t at; (at = text.find(sep, start)) != std::string_view::npos; start = at + 1)
+    fields.push_back(text.substr(start, at - start));
+  fields.push_back(text.substr(start));
+  return fields;
 }
 
 /// Calls `f(line, line_no)` for every line of `text`: lines end at '\n' (a trailing '\r'

@@ -63,10 +63,7 @@ std::vector<Marker> parse_markers(std::string_view csv, std::string_view source)
       header = false;
       if (line.rfind("name,x,y,z", 0) == 0) return;
     }
-    std::vector<std::string_view> f;
-    size_t start = 0;
-    for (size_t comma; (comma = line.find(',', start)) != std::string_view::npos; start = comma + 1) f.push_back(line.substr(start, comma - start));
-    f.push_back(line.substr(start));
+    const std::vector<std::string_view> f = split(line, ',');
     if (f.size() != 4) throw_input(at + "expected 4 fields (name,x,y,z), found " + std::to_string(f.size()));
     Marker m{std::string(f[0]), {}};
     for (int k = 0; k < 3; ++k) {
