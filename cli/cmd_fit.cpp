@@ -16,97 +16,137 @@
 #include "mesh/ply_io.h"
 
 namespace bodyspace::cli {
+namespace {
 
-void attach_fit(CLI::App& sub, Context& ctx) {
-  static std::string scan_path, markers_path, template_path, landmarks_path, solver = "fast", schedule_path, regions_path, out,
-                     report_path;
-  static bool no_markers = false;
-  static bool no_marker_warp = false;
-  static double taper_mm = 5;
-  static double fold_mm = 5;
-  static bool no_flip_guard = false;
-  sub.add_option("--scan", scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
-  sub.add_option("--markers", markers_path, "Markers, name,x,y,z in metres");
-  sub.add_option("--template", template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
-  sub.add_option("--landmarks", landmarks_path, "The markers' template vertices, name,vertex[,description] (default: the project's set)");
-  sub.add_option("--solver", solver, "fast (sparse solves) or lbfgsb (the paper's optimiser)")->check(CLI::IsMember({"fast", "lbfgsb"}))->capture_default_str();
-  sub.add_option("--schedule", schedule_path, "JSON schedule of (alpha, beta, gamma) stages (default: the paper's)");
-  sub.add_option("--regions", regions_path, "Template vertex ids that scan poorly (default: fingers and ears)");
-  sub.add_flag("--no-markers", no_markers, "Fit without markers, from a template that is already close");
-  sub.add_option("--region-taper-mm", taper_mm, "Poor regions' data weight rises from 0 to 1 over this distance inside their border")
+// What `bodyspace fit` is given: CLI11 writes the options here while it parses, the callback
+// reads them when the command runs (so they live as long as the app).
+struct FitArgs {
+  std::string scan_path, markers_path, template_path, landmarks_path, solver = "fast", schedule_path, regions_path, out,
+      report_path;
+  bool no_markers = false;
+  bool no_marker_warp = false;
+  double taper_mm = 5;
+  double fold_mm = 5;
+  bool no_flip_guard = false;
+};
+
+// What is fitted to what: the scan, its markers and the template.
+void add_fit_inputs(CLI::App& sub, FitArgs& a) {
+  sub.add_option("--scan", a.scan_path, "The scan (.ply/.obj, metres; PLY quality = confidence)")->required();
+  sub.add_option("--markers", a.markers_path, "Markers, name,x,y,z in metres");
+  sub.add_option("--template", a.template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
+  sub.add_option("--landmarks", a.landmarks_path, "The markers' template vertices, name,vertex[,description] (default: the project's set)");
+}
+
+// How the fit runs: the solver, its schedule and the treatment of poor regions, flips and markers.
+void add_fit_method_options(CLI::App& sub, FitArgs& a) {
+  sub.add_option("--solver", a.solver, "fast (sparse solves) or lbfgsb (the paper's optimiser)")->check(CLI::IsMember({"fast", "lbfgsb"}))->capture_default_str();
+  sub.add_option("--schedule", a.schedule_path, "JSON schedule of (alpha, beta, gamma) stages (default: the paper's)");
+  sub.add_option("--regions", a.regions_path, "Template vertex ids that scan poorly (default: fingers and ears)");
+  sub.add_flag("--no-markers", a.no_markers, "Fit without markers, from a template that is already close");
+  sub.add_option("--region-taper-mm", a.taper_mm, "Poor regions' data weight rises from 0 to 1 over this distance inside their border")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  sub.add_option("--fold-radius-mm", fold_mm,
+  sub.add_option("--fold-radius-mm", a.fold_mm,
                  "Inside poor regions, vertices this close in space share the smoothness term, so folds move as one (0: off)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  sub.add_flag("--no-flip-guard", no_flip_guard,
+  sub.add_flag("--no-flip-guard", a.no_flip_guard,
                "Keep the data term on vertices whose triangles flip (the paper's method; by default they are filled from the template)");
-  sub.add_flag("--no-marker-warp", no_marker_warp,
+  sub.add_flag("--no-marker-warp", a.no_marker_warp,
                "Start from the paper's similarity alone, not a thin-plate warp of the template through the markers");
-  sub.add_option("--out,-o", out, "The fitted body (.ply, template topology; quality = final data weight)")->required();
-  sub.add_option("--report", report_path, "Write the per-stage report as JSON here");
-  sub.callback([&ctx] {
-    if (!no_markers && markers_path.empty()) throw_usage("--markers is required unless --no-markers is given");
-    fit::FitOptions o;
-    o.solver = solver == "lbfgsb" ? fit::SolverKind::lbfgsb : fit::SolverKind::fast;
-    o.use_markers = !no_markers;
-    o.marker_warp = !no_marker_warp;
-    o.region_taper_m = taper_mm / 1000;
-    o.fold_radius_m = fold_mm / 1000;
-    if (no_flip_guard) o.flip_guard_rings = -1;
-    if (!schedule_path.empty()) o.schedule = fit::Schedule::read(schedule_path);
-    const mesh::Mesh scan = mesh::read_mesh(scan_path);
-    const std::vector<scan::Marker> markers =
-        markers_path.empty() ? std::vector<scan::Marker>{} : scan::parse_markers(read_file(markers_path), markers_path);
-    mesh::Points positions;
-    mesh::Triangles triangles;
-    std::vector<body::Landmark> landmarks;
-    std::vector<int> region;
-    if (template_path.empty()) {
-      body::MakeHuman& model = ctx.model();
-      positions = model.body_template().mesh.positions;
-      triangles = model.body_template().mesh.triangles;
-      // A lab's own marker names apply to the MakeHuman template too (they were ignored here).
-      landmarks = landmarks_path.empty() ? model.body_template().landmarks
-                                         : body::parse_landmarks(read_file(landmarks_path), landmarks_path, static_cast<int>(positions.rows()));
-      region = regions_path.empty() ? fit::default_poor_regions(model) : fit::read_region_file(regions_path, static_cast<int>(positions.rows()));
-    } else {
-      const mesh::Mesh t = mesh::read_mesh(template_path);
-      positions = t.positions;
-      triangles = t.triangles;
-      if (!landmarks_path.empty()) landmarks = body::parse_landmarks(read_file(landmarks_path), landmarks_path, t.vertex_count());
-      else if (t.vertex_count() == ctx.model().body_template().vertex_count()) landmarks = ctx.model().body_template().landmarks;
-      else if (!no_markers) throw_usage("--template needs --landmarks (it is not in the MakeHuman template's topology)");
-      if (!regions_path.empty()) region = fit::read_region_file(regions_path, t.vertex_count());
-      else if (t.vertex_count() == ctx.model().body_template().vertex_count()) region = fit::default_poor_regions(ctx.model());
-    }
-    const bool show = !ctx.quiet && isatty(2);
-    fit::FitControl control;
-    control.on_progress = [&](const std::string& what) {
-      if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
-    };
-    fit::Registration registration({positions, triangles, landmarks, region}, o);
-    const fit::FitSummary r = registration.fit(scan, markers, control);
-    if (show) std::cerr << "\r\033[K";
-    mesh::Mesh fitted;
-    fitted.positions = r.positions;
-    fitted.triangles = triangles;
-    fitted.confidence = r.data_weights.cast<float>();
-    mesh::write_ply(fitted, out, {mesh::PlyFormat::binary_little_endian, false, "bodyspace fit"});
-    if (!report_path.empty()) write_file_atomic(report_path, r.to_json().dump(2) + "\n");
-    if (ctx.quiet) return;
-    TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "flipped", "seconds", "stopped"});
-    int k = 0;
-    for (const auto& s : r.stages)
-      t.add_row({std::to_string(++k) + (s.stage.resolution == fit::Resolution::low ? " low" : " high"), fixed(s.stage.alpha, 1),
-                 fixed(s.stage.beta, 1), fixed(s.stage.gamma, 1), std::to_string(s.iterations), fixed(s.terms.data, 1),
-                 fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1),
-                 std::to_string(s.flipped_before_guard) + (s.flipped_before_guard != s.flipped ? " -> " + std::to_string(s.flipped) : ""),
-                 fixed(s.seconds, 2), std::string(fit::to_string(s.termination))});
-    std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << r.vertices_filled()
-              << " filled from the template) in " << fixed(r.seconds, 2) << " s\n";
-  });
+}
+
+void add_fit_outputs(CLI::App& sub, FitArgs& a) {
+  sub.add_option("--out,-o", a.out, "The fitted body (.ply, template topology; quality = final data weight)")->required();
+  sub.add_option("--report", a.report_path, "Write the per-stage report as JSON here");
+}
+
+// The fit's options from the command line (the schedule read from its file).
+fit::FitOptions fit_options_of(const FitArgs& a) {
+  fit::FitOptions o;
+  o.solver = a.solver == "lbfgsb" ? fit::SolverKind::lbfgsb : fit::SolverKind::fast;
+  o.use_markers = !a.no_markers;
+  o.marker_warp = !a.no_marker_warp;
+  o.region_taper_m = a.taper_mm / 1000;
+  o.fold_radius_m = a.fold_mm / 1000;
+  if (a.no_flip_guard) o.flip_guard_rings = -1;
+  if (!a.schedule_path.empty()) o.schedule = fit::Schedule::read(a.schedule_path);
+  return o;
+}
+
+// The template to fit: the MakeHuman body, or --template's mesh, with its landmarks and poor
+// regions (the MakeHuman ones where the mesh has its topology).
+fit::RegistrationTemplate fit_template_of(const FitArgs& a, Context& ctx) {
+  fit::RegistrationTemplate tmpl;
+  if (a.template_path.empty()) {
+    body::MakeHuman& model = ctx.model();
+    tmpl.positions = model.body_template().mesh.positions;
+    tmpl.triangles = model.body_template().mesh.triangles;
+    const int n = static_cast<int>(tmpl.positions.rows());
+    // A lab's own marker names apply to the MakeHuman template too (they were ignored here).
+    tmpl.landmarks = a.landmarks_path.empty() ? model.body_template().landmarks
+                                              : body::parse_landmarks(read_file(a.landmarks_path), a.landmarks_path, n);
+    tmpl.poor_region = a.regions_path.empty() ? fit::default_poor_regions(model) : fit::read_region_file(a.regions_path, n);
+    return tmpl;
+  }
+  const mesh::Mesh t = mesh::read_mesh(a.template_path);
+  tmpl.positions = t.positions;
+  tmpl.triangles = t.triangles;
+  if (!a.landmarks_path.empty()) tmpl.landmarks = body::parse_landmarks(read_file(a.landmarks_path), a.landmarks_path, t.vertex_count());
+  else if (t.vertex_count() == ctx.model().body_template().vertex_count()) tmpl.landmarks = ctx.model().body_template().landmarks;
+  else if (!a.no_markers) throw_usage("--template needs --landmarks (it is not in the MakeHuman template's topology)");
+  if (!a.regions_path.empty()) tmpl.poor_region = fit::read_region_file(a.regions_path, t.vertex_count());
+  else if (t.vertex_count() == ctx.model().body_template().vertex_count()) tmpl.poor_region = fit::default_poor_regions(ctx.model());
+  return tmpl;
+}
+
+// The fit's stages as a table, and what was written.
+void print_fit_summary(const fit::FitSummary& r, const std::string& out) {
+  TextTable t({"stage", "alpha", "beta", "gamma", "iterations", "data", "smooth", "markers", "flipped", "seconds", "stopped"});
+  int k = 0;
+  for (const auto& s : r.stages)
+    t.add_row({std::to_string(++k) + (s.stage.resolution == fit::Resolution::low ? " low" : " high"), fixed(s.stage.alpha, 1),
+               fixed(s.stage.beta, 1), fixed(s.stage.gamma, 1), std::to_string(s.iterations), fixed(s.terms.data, 1),
+               fixed(s.terms.smooth, 1), fixed(s.terms.markers, 1),
+               std::to_string(s.flipped_before_guard) + (s.flipped_before_guard != s.flipped ? " -> " + std::to_string(s.flipped) : ""),
+               fixed(s.seconds, 2), std::string(fit::to_string(s.termination))});
+  std::cout << t.render() << "wrote " << out << " (" << r.positions.rows() << " vertices, " << r.vertices_filled()
+            << " filled from the template) in " << fixed(r.seconds, 2) << " s\n";
+}
+
+void run_fit(const FitArgs& a, Context& ctx) {
+  if (!a.no_markers && a.markers_path.empty()) throw_usage("--markers is required unless --no-markers is given");
+  const fit::FitOptions o = fit_options_of(a);
+  const mesh::Mesh scan = mesh::read_mesh(a.scan_path);
+  const std::vector<scan::Marker> markers =
+      a.markers_path.empty() ? std::vector<scan::Marker>{} : scan::parse_markers(read_file(a.markers_path), a.markers_path);
+  const fit::RegistrationTemplate tmpl = fit_template_of(a, ctx);
+  const bool show = !ctx.quiet && isatty(2);
+  fit::FitControl control;
+  control.on_progress = [&](const std::string& what) {
+    if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
+  };
+  fit::Registration registration(tmpl, o);
+  const fit::FitSummary r = registration.fit(scan, markers, control);
+  if (show) std::cerr << "\r\033[K";
+  mesh::Mesh fitted;
+  fitted.positions = r.positions;
+  fitted.triangles = tmpl.triangles;
+  fitted.confidence = r.data_weights.cast<float>();
+  mesh::write_ply(fitted, a.out, {mesh::PlyFormat::binary_little_endian, false, "bodyspace fit"});
+  if (!a.report_path.empty()) write_file_atomic(a.report_path, r.to_json().dump(2) + "\n");
+  if (!ctx.quiet) print_fit_summary(r, a.out);
+}
+
+}  // namespace
+
+void attach_fit(CLI::App& sub, Context& ctx) {
+  static FitArgs args;
+  add_fit_inputs(sub, args);
+  add_fit_method_options(sub, args);
+  add_fit_outputs(sub, args);
+  sub.callback([&ctx] { run_fit(args, ctx); });
 }
 
 }  // namespace bodyspace::cli
