@@ -11,6 +11,7 @@
 #include "anthropometry/plane_slice.h"
 #include "anthropometry/profile.h"
 #include "common/errors.h"
+#include "common/text.h"
 
 namespace bodyspace::anthropometry {
 namespace {

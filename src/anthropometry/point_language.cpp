@@ -1,21 +1,9 @@
 #include "anthropometry/point_language.h"
 
+#include "common/text.h"
+
 namespace bodyspace::anthropometry {
 namespace {
-
-// "a,b,c" -> {"a", "b", "c"}; "" -> {""} (an empty list names one empty point, which then
-// fails as a missing joint or landmark would).
-std::vector<std::string> split_point_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (start <= s.size()) {
-    const std::size_t comma = s.find(',', start);
-    out.push_back(s.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
 
 bool starts_with(const std::string& e, const std::string& prefix) { return e.rfind(prefix, 0) == 0; }
 
@@ -67,7 +55,12 @@ ParsedPoint parse_point(const std::string& expression) {
     if (!starts_with(expression, f.prefix)) continue;
     const std::string rest = expression.substr(std::string(f.prefix).size());
     p.kind = f.kind;
-    p.names = f.list ? split_point_list(rest) : std::vector<std::string>{rest};
+    if (f.list) {
+      // "" is one empty name, which then fails as a missing joint or landmark would.
+      for (std::string_view name : split(rest, ',')) p.names.emplace_back(name);
+    } else {
+      p.names = {rest};
+    }
     if (f.kind == PointKind::joint || f.kind == PointKind::joints)
       for (const std::string& n : p.names) p.joint_keys.push_back(joint_key(n));
     return p;

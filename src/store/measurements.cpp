@@ -34,14 +34,6 @@ std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all) {
   return out;
 }
 
-std::string measurement_column_list(const Connection& db) {
-  // From the schema (the migrations made the columns), so that store/ needs no measurement set.
-  Statement st = db.prepare("SELECT name FROM pragma_table_info('fit_measurements') WHERE name NOT IN ('fit_id', 'measured_at') ORDER BY cid");
-  std::string list;
-  while (st.step()) list += (list.empty() ? "" : ", ") + st.text(0);
-  return list;
-}
-
 std::int64_t fits_without_measurements(const Connection& db) {
   return db.scalar("SELECT count(*) FROM fits f LEFT JOIN fit_measurements m ON m.fit_id = f.id WHERE m.fit_id IS NULL");
 }

@@ -20,9 +20,6 @@ struct FitsToMeasure {
 };
 std::vector<FitsToMeasure> fits_to_measure(const Connection& db, bool all);
 
-/// "surface_area_m2, volume_m3, ...": the measurement columns the schema has, for SQL that copies them.
-std::string measurement_column_list(const Connection& db);
-
 /// How many fits have no stored measurements.
 std::int64_t fits_without_measurements(const Connection& db);
 
