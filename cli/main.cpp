@@ -92,4 +92,13 @@ int run(int argc, char** argv) {
 
 }  // namespace bodyspace::cli
 
-int main(int argc, char** argv) { return bodyspace::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  // run() reports every error it expects; what escapes it (building the command table, or an
+  // error while reporting one) still ends with a message and a status, not std::terminate.
+  try {
+    return bodyspace::cli::run(argc, argv);
+  } catch (...) {
+    std::fputs("bodyspace: error: internal: unexpected failure\n", stderr);
+    return 70;
+  }
+}

@@ -45,7 +45,7 @@ using namespace bodyspace;
 namespace {
 
 // A buffer of doubles handed to numpy without a copy.
-py::array_t<double> owned_array(std::vector<double>&& data, std::vector<py::ssize_t> shape) {
+py::array_t<double> owned_array(std::vector<double>&& data, const std::vector<py::ssize_t>& shape) {
   auto* kept = new std::vector<double>(std::move(data));
   py::capsule free_it(kept, [](void* p) { delete static_cast<std::vector<double>*>(p); });
   return py::array_t<double>(shape, kept->data(), free_it);
@@ -347,7 +347,7 @@ class Database {
     py::list rows;
     std::vector<std::string> keys;
     for (const auto& item : columns) keys.push_back(item.first.cast<std::string>());
-    const py::ssize_t m = keys.empty() ? 0 : py::len(columns[py::str(keys.front())]);
+    const auto m = static_cast<py::ssize_t>(keys.empty() ? 0 : py::len(columns[py::str(keys.front())]));
     for (py::ssize_t i = 0; i < m; ++i) {
       py::dict row;
       for (const auto& k : keys) row[py::str(k)] = columns[py::str(k)][py::int_(i)];

@@ -132,31 +132,10 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
 }
 }  // namespace
 
-ImportSummary import_manifest(Connection& db, const std::filesystem::path& manifest_path, TemplateRecord tmpl,
-                              const ImportOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Manifest manifest = read_manifest(manifest_path);
-  {
-    Transaction tx(db);
-    ensure_template(db, tmpl);
-    tx.commit();
-  }
-  const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
-  const anthropometry::StoredMeasurements measuring(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()), tmpl.landmarks);
-  const Storing storing{codec, o.codec, measuring};
-  ImportSummary summary;
-  const size_t n = manifest.rows.size();
-  auto fail = [&](const ManifestRow& row, const std::string& why) {
-    ++summary.failed;
-    summary.failures.push_back({row.line, row.subject, why});
-  };
-  // A shard covers its rows only; the rest of the manifest is another task's.
-  const std::pair<size_t, size_t> rows = o.shard ? shard_rows(n, *o.shard) : std::pair<size_t, size_t>{0, n};
-  const size_t first = rows.first, last = rows.second;
-  summary.first_row = first;
-  summary.last_row = last;
-  // Which rows need work: not bad, not already stored (that is what makes a rerun resume).
-  std::vector<char> todo(n, 0);
+namespace {
+// Which rows need work: not bad, not already stored (that is what makes a rerun resume).
+std::vector<char> rows_to_do(const Connection& db, const Manifest& manifest, size_t first, size_t last) {
+  std::vector<char> todo(manifest.rows.size(), 0);
   for (size_t i = first; i < last; ++i) {
     const ManifestRow& row = manifest.rows[i];
     if (!row.error.empty()) continue;
@@ -164,7 +143,12 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     if (id && subject_has_fit(db, *id)) continue;
     todo[i] = 1;
   }
-  // The models the rows name, each loaded once (an unknown one fails the import before any row).
+  return todo;
+}
+
+// The models the rows name, each loaded once (an unknown one fails the import before any row).
+Models models_of_rows(const Connection& db, const TemplateRecord& tmpl, const ImportOptions& o, const Manifest& manifest,
+                      const std::vector<char>& todo, size_t first, size_t last) {
   Models models;
   auto need_model = [&](const std::string& name) {
     if (name.empty() || models.count(name)) return;
@@ -181,13 +165,100 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   need_model(o.model);
   for (size_t i = first; i < last; ++i)
     if (todo[i] && manifest.rows[i].scan) need_model(manifest.rows[i].model);
+  return models;
+}
+
+// The registration's options for the import's workers, checked before any row: bad options
+// are the command's error, not each row's.
+fit::FitOptions worker_fit_options(const ImportOptions& o) {
   fit::FitOptions fit_options = o.fit;
-  fit_options.validate();  // before any row: bad options are the command's error, not each row's
-  const int jobs = std::max(1, o.jobs);
-  if (jobs > 1) {
+  fit_options.validate();
+  if (o.jobs > 1) {
     fit_options.threads = 1;  // parallel over rows, not inside each fit
     limit_blas_threads(1);    // nor inside each factorisation
   }
+  return fit_options;
+}
+
+// Stores one prepared row in one transaction. \return false when the subject turned out to have
+// a fit already (nothing is written).
+bool store_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& row, Prepared& p) {
+  Transaction tx(db);
+  // Checked again inside the transaction: the same subject twice in one manifest, or another
+  // importer on the same file, must not make duplicates.
+  std::optional<std::int64_t> subject = find_subject(db, row.subject);
+  if (subject && subject_has_fit(db, *subject)) return false;  // the transaction rolls back
+  if (!subject) subject = insert_subject(db, row.record);
+  FitRecord f;
+  f.subject_id = *subject;
+  f.template_id = tmpl.id;
+  f.method = p.method;
+  f.metrics_json = p.metrics;
+  if (p.scan) {
+    p.scan->subject_id = *subject;
+    f.scan_id = insert_scan(db, *p.scan);
+  }
+  const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
+  if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
+  save_measurements(db, fit_id, anthropometry::measurement_column_names(), p.measurements);
+  tx.commit();
+  return true;
+}
+
+// Commits row i (in manifest order) or counts it as skipped or failed.
+void commit_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& row, bool todo, Prepared& p, ImportSummary& summary) {
+  auto fail = [&](const std::string& why) {
+    ++summary.failed;
+    summary.failures.push_back({row.line, row.subject, why});
+  };
+  if (!row.error.empty()) return fail(row.error);
+  if (!todo) {
+    ++summary.skipped;
+    return;
+  }
+  if (!p.error.empty()) return fail(p.error);
+  try {
+    if (store_row(db, tmpl, row, p))
+      ++summary.imported;
+    else
+      ++summary.skipped;
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
+    // A database that cannot be written at all (disk full, an I/O error, a read-only file, a
+    // lost lock) would fail every later row the same way, after fitting it: the import stops
+    // here, keeping what was committed. A row the database refuses (a constraint) fails alone.
+    if (store::fatal_database_error(e))
+      throw Error(ErrorKind::database, std::string(e.what()) + " (import stopped at line " + std::to_string(row.line) + ", subject '" +
+                                           row.subject + "': " + std::to_string(summary.imported) +
+                                           " rows imported before it are kept; rerun the import to finish)");
+    fail(e.what());
+  }
+}
+}  // namespace
+
+ImportSummary import_manifest(Connection& db, const std::filesystem::path& manifest_path, TemplateRecord tmpl,
+                              const ImportOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Manifest manifest = read_manifest(manifest_path);
+  {
+    Transaction tx(db);
+    ensure_template(db, tmpl);
+    tx.commit();
+  }
+  const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
+  const anthropometry::StoredMeasurements measuring(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()), tmpl.landmarks);
+  const Storing storing{codec, o.codec, measuring};
+  ImportSummary summary;
+  // A shard covers its rows only; the rest of the manifest is another task's.
+  const size_t n = manifest.rows.size();
+  const std::pair<size_t, size_t> rows = o.shard ? shard_rows(n, *o.shard) : std::pair<size_t, size_t>{0, n};
+  const size_t first = rows.first, last = rows.second;
+  summary.first_row = first;
+  summary.last_row = last;
+  const std::vector<char> todo = rows_to_do(db, manifest, first, last);
+  const Models models = models_of_rows(db, tmpl, o, manifest, todo, first, last);
+  const fit::FitOptions fit_options = worker_fit_options(o);
+  const int jobs = std::max(1, o.jobs);
 
   // Rows are prepared (read and fitted) by `jobs` workers, each with its own registration
   // kept across rows; this thread commits each row, in manifest order, one transaction a row,
@@ -206,57 +277,9 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   };
   auto commit = [&](std::int64_t k) {
     const size_t i = first + static_cast<size_t>(k);
-    const ManifestRow& row = manifest.rows[i];
     Prepared p = std::move(prepared[i % window]);
     progress.tick();
-    if (!row.error.empty()) {
-      fail(row, row.error);
-      return;
-    }
-    if (!todo[i]) {
-      ++summary.skipped;
-      return;
-    }
-    if (!p.error.empty()) {
-      fail(row, p.error);
-      return;
-    }
-    try {
-      Transaction tx(db);
-      // Checked again inside the transaction: the same subject twice in one manifest, or
-      // another importer on the same file, must not make duplicates.
-      std::optional<std::int64_t> subject = find_subject(db, row.subject);
-      if (subject && subject_has_fit(db, *subject)) {
-        ++summary.skipped;
-        return;  // the transaction rolls back: nothing was written
-      }
-      if (!subject) subject = insert_subject(db, row.record);
-      FitRecord f;
-      f.subject_id = *subject;
-      f.template_id = tmpl.id;
-      f.method = p.method;
-      f.metrics_json = p.metrics;
-      if (p.scan) {
-        p.scan->subject_id = *subject;
-        f.scan_id = insert_scan(db, *p.scan);
-      }
-      const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
-      if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
-      save_measurements(db, fit_id, anthropometry::measurement_column_names(), p.measurements);
-      tx.commit();
-      ++summary.imported;
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::database && e.kind() != ErrorKind::input) throw;
-      // A database that cannot be written at all (disk full, an I/O error, a read-only file,
-      // a lost lock) would fail every later row the same way, after fitting it: the import
-      // stops here, keeping what was committed. A row the database refuses (a constraint)
-      // fails alone.
-      if (store::fatal_database_error(e))
-        throw Error(ErrorKind::database, std::string(e.what()) + " (import stopped at line " + std::to_string(row.line) + ", subject '" +
-                                             row.subject + "': " + std::to_string(summary.imported) +
-                                             " rows imported before it are kept; rerun the import to finish)");
-      fail(row, e.what());
-    }
+    commit_row(db, tmpl, manifest.rows[i], todo[i] != 0, p, summary);
   };
   parallel_in_order(static_cast<std::int64_t>(last - first), jobs, static_cast<std::int64_t>(window), produce, commit);
   progress.finish();

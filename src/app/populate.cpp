@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -98,170 +99,224 @@ People read_people_csv(const std::filesystem::path& path) {
   return csv;
 }
 
-PopulateSummary populate(store::Connection& db, const PopulateOptions& o, const Conditions* conditions) {
-  const SteadyTime t0 = now();
-  const store::StoredModel m = store::load_model(db, o.model);
-  const store::TemplateRecord t = store::load_template(db, m.template_id);
-  const store::BodyCodec codec(t.rest_positions, t.triangles);
-  const bool at_rest = options_unposed(m.options_json);
+namespace {
+// One populate run: the model it draws from, the people it makes (their ids, who exists
+// already), and the blocks it draws, encodes, measures and stores.
+class Populating {
+ public:
+  Populating(store::Connection& db, const PopulateOptions& o, const Conditions* conditions)
+      : db_(db),
+        o_(o),
+        m_(store::load_model(db, o.model)),
+        t_(store::load_template(db, m_.template_id)),
+        codec_(t_.rest_positions, t_.triangles),
+        measuring_(t_.triangles, static_cast<int>(t_.rest_positions.rows()), t_.landmarks),
+        at_rest_(options_unposed(m_.options_json)),
+        csv_(o.people),
+        count_(csv_ ? static_cast<long>(csv_->rows.size()) : o.count) {
+    check_people(conditions);
+    find_existing();
+    so_.seed = o.seed;
+    so_.truncate_sigma = o.truncate_sigma;
+    if (!csv_) sampler_.emplace(m_.model, so_);
+  }
 
-  const People* csv = o.people;
-  const long count = csv ? static_cast<long>(csv->rows.size()) : o.count;
-  if (csv && !m.features) throw_usage("model '" + m.name + "' has no feature map to condition on");
-  if (csv && !conditions) throw_internal("populate: people to condition on, and nothing to evaluate their features");
-  const Eigen::MatrixXd features = csv ? conditions->features_of_people(m, *csv) : Eigen::MatrixXd();
-  if (csv && features.rows() != count) throw_internal("populate: the features do not match the people");
-  if (csv && o.count > 0 && o.count != count)
-    throw_usage("--count " + std::to_string(o.count) + " but " + csv->path.string() + " has " + std::to_string(count) + " people");
-  if (count < 1 || count > kMaxPeople) throw_usage("the count must be from 1 to " + std::to_string(kMaxPeople) + ", not " + std::to_string(count));
+  PopulateSummary run() {
+    Progress progress("populate", count_, o_.progress);
+    for (long first = 0; first < count_; first += kBlock) {
+      const long rows = std::min(kBlock, count_ - first);
+      draw_block(first, rows);
+      encode_block(first, rows);
+      try {
+        store_block(first, rows);
+      } catch (const Error& e) {
+        if (!store::fatal_database_error(e)) throw;
+        throw Error(ErrorKind::database, std::string(e.what()) + " (populate stopped: " + std::to_string(out_.created + out_.skipped) +
+                                             " people of " + std::to_string(count_) +
+                                             " are stored; the same command with --resume finishes)");
+      }
+      for (long r = 0; r < rows; ++r) progress.tick();
+    }
+    progress.finish();
+    out_.seconds = seconds_since(t0_);
+    return out_;
+  }
 
-  // Not a structured binding: the block's lambda below captures them (clang 14 cannot).
-  const std::pair<std::optional<char>, double> members = members_sex_and_age(db, m);
-  const std::optional<char> members_sex = members.first;
-  const double members_age = members.second;
-  const int sex_column = csv ? csv->column("sex") : -1;
-  if (!o.sex && sex_column < 0 && !members_sex)
-    throw_usage("model '" + m.name + "' has members of both sexes: give the people's sex (--sex F|M, or a sex column in the CSV)");
-  const std::string prefix = o.prefix.empty() ? m.name + "-s" + std::to_string(o.seed) + "-" : o.prefix;
-  const int digits = std::max(6, static_cast<int>(std::to_string(count).size()));
-  auto id_of = [&](long i) { return prefix + padded(i + 1, digits); };
+ private:
+  // The people asked for against the model: their features (conditioned draws), their count,
+  // their sex; and their ids.
+  void check_people(const Conditions* conditions) {
+    if (csv_ && !m_.features) throw_usage("model '" + m_.name + "' has no feature map to condition on");
+    if (csv_ && !conditions) throw_internal("populate: people to condition on, and nothing to evaluate their features");
+    if (csv_) features_ = conditions->features_of_people(m_, *csv_);
+    if (csv_ && features_.rows() != count_) throw_internal("populate: the features do not match the people");
+    if (csv_ && o_.count > 0 && o_.count != count_)
+      throw_usage("--count " + std::to_string(o_.count) + " but " + csv_->path.string() + " has " + std::to_string(count_) + " people");
+    if (count_ < 1 || count_ > kMaxPeople)
+      throw_usage("the count must be from 1 to " + std::to_string(kMaxPeople) + ", not " + std::to_string(count_));
+    std::tie(members_sex_, members_age_) = members_sex_and_age(db_, m_);
+    if (!o_.sex && (!csv_ || csv_->column("sex") < 0) && !members_sex_)
+      throw_usage("model '" + m_.name + "' has members of both sexes: give the people's sex (--sex F|M, or a sex column in the CSV)");
+    prefix_ = o_.prefix.empty() ? m_.name + "-s" + std::to_string(o_.seed) + "-" : o_.prefix;
+    digits_ = std::max(6, static_cast<int>(std::to_string(count_).size()));
+  }
+
+  std::string id_of(long i) const { return prefix_ + padded(i + 1, digits_); }
 
   // Which people exist already: none may (a second run would duplicate them) unless resuming.
-  std::vector<char> exists(static_cast<std::size_t>(count), 0);
-  long existing = 0;
-  {
-    store::Statement st = db.prepare("SELECT 1 FROM subjects WHERE external_id = ?");
-    for (long i = 0; i < count; ++i) {
+  void find_existing() {
+    exists_.assign(static_cast<std::size_t>(count_), 0);
+    store::Statement st = db_.prepare("SELECT 1 FROM subjects WHERE external_id = ?");
+    for (long i = 0; i < count_; ++i) {
       st.reset();
       st.bind(1, id_of(i));
-      if (st.step()) exists[static_cast<std::size_t>(i)] = 1, ++existing;
+      if (st.step()) exists_[static_cast<std::size_t>(i)] = 1, ++out_.skipped;
     }
+    if (out_.skipped > 0 && !o_.resume)
+      throw_usage(db_.path().string() + ": " + std::to_string(out_.skipped) + " of these people exist already (subjects " + id_of(0) +
+                  " to " + id_of(count_ - 1) + "): resume the run, or give another prefix or seed");
   }
-  if (existing > 0 && !o.resume)
-    throw_usage(db.path().string() + ": " + std::to_string(existing) + " of these people exist already (subjects " + id_of(0) + " to " +
-                id_of(count - 1) + "): resume the run, or give another prefix or seed");
 
-  const int k = m.model.component_count();
-  model::SynthesisOptions so;
-  so.seed = o.seed;
-  so.truncate_sigma = o.truncate_sigma;
-  std::optional<model::WeightSampler> sampler;
-  if (!csv) sampler.emplace(m.model, so);
-  const int age_column = csv ? csv->column("age_years") : -1, height_column = csv ? csv->column("height_m") : -1;
-  const int weight_column = csv ? csv->column("weight_kg") : -1, ethnicity_column = csv ? csv->column("ethnicity") : -1;
-
-  PopulateSummary out;
-  out.skipped = existing;
-  const Eigen::Index n = t.rest_positions.rows();
-  const anthropometry::StoredMeasurements measuring(t.triangles, static_cast<int>(n), t.landmarks);
-  Progress progress("populate", count, o.progress);
-  body::BodyMatrix bodies;
-  Eigen::MatrixXd w;
-  Eigen::VectorXd draw(k);
-  std::vector<store::EncodedBody> encoded;
-  std::vector<std::vector<double>> measured;  // measurement_columns() a person
-  // One block's people into the database, in one transaction (whole people or none).
-  auto store_block = [&](long first, long rows) {
-    store::Transaction tx(db);
-    long made = 0;
-    std::string first_id, last_id;
-    static const std::size_t stature_column = anthropometry::measurement_column_index("stature_m"),
-                             area_column = anthropometry::measurement_column_index("surface_area_m2");
+  // The block's weights: every person's draw is made, skipped or not, so that a resumed run
+  // makes the same people.
+  void draw_block(long first, long rows) {
+    const int k = m_.model.component_count();
+    Eigen::VectorXd draw(k);
+    w_.resize(rows, k);
     for (long r = 0; r < rows; ++r) {
       const long i = first + r;
-      if (exists[static_cast<std::size_t>(i)]) continue;
-      const std::vector<double>& me = measured[static_cast<std::size_t>(r)];
-      store::SubjectRecord s;
-      s.external_id = id_of(i);
-      s.height_m = me[stature_column];
-      s.weight_kg = body::mosteller_weight_kg(me[area_column], me[stature_column]);
-      s.age_years = members_age;
-      s.sex = o.sex ? *o.sex : members_sex.value_or('F');
-      nlohmann::json attributes = {{"synthesized", {{"model", m.name}, {"seed", o.seed}, {"index", i + 1}}}};
-      if (csv) {
-        const People::Row& p = csv->rows[static_cast<std::size_t>(i)];
-        const std::string where = csv->path.string() + ":" + std::to_string(p.line);
-        auto number = [&](int column, const char* name) {
-          const auto v = number_field(p.fields[static_cast<std::size_t>(column)]);
-          if (!v) throw_input(where + ": " + name + " '" + p.fields[static_cast<std::size_t>(column)] + "' is not a number");
-          return *v;
-        };
-        if (sex_column >= 0 && !o.sex) {
-          const std::string& v = p.fields[static_cast<std::size_t>(sex_column)];
-          if (v != "F" && v != "M") throw_input(where + ": sex '" + v + "' is not F or M");
-          s.sex = v[0];
-        }
-        if (age_column >= 0) s.age_years = number(age_column, "age_years");
-        if (height_column >= 0) s.height_m = number(height_column, "height_m");
-        if (weight_column >= 0) s.weight_kg = number(weight_column, "weight_kg");
-        if (ethnicity_column >= 0) s.ethnicity = p.fields[static_cast<std::size_t>(ethnicity_column)];
-        for (std::size_t c = 0; c < csv->columns.size(); ++c) {
-          const std::string& name = csv->columns[c];
-          if (name == "sex" || name == "age_years" || name == "height_m" || name == "weight_kg" || name == "ethnicity") continue;
-          const auto v = number_field(p.fields[c]);
-          if (v) attributes[name] = *v;
-          else attributes[name] = p.fields[c];
-        }
+      if (sampler_) {
+        sampler_->next(draw);
+      } else {
+        model::SynthesisOptions one = so_;
+        one.seed = Random::stream(o_.seed, static_cast<std::uint64_t>(i)).next();
+        model::WeightSampler conditioned(m_.model, *m_.features, features_.row(i).transpose(), one);
+        conditioned.next(draw);
       }
-      s.attributes_json = attributes.dump();
+      w_.row(r) = draw.transpose();
+    }
+  }
+
+  // The block's bodies (one GEMM), encoded and measured as stored (as a query decodes them).
+  void encode_block(long first, long rows) {
+    model::synthesize_into(m_.model, w_, bodies_);
+    encoded_.assign(static_cast<std::size_t>(rows), {});
+    measured_.assign(static_cast<std::size_t>(rows), {});
+    const Eigen::Index n = t_.rest_positions.rows();
+    parallel_for(rows, 0, [&](std::int64_t r, int) {
+      if (exists_[static_cast<std::size_t>(first + r)]) return;
+      const auto row = bodies_.row(r);
+      const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
+      mesh::Points stored;
+      encoded_[static_cast<std::size_t>(r)] = codec_.encode(body, {}, &stored);
+      measured_[static_cast<std::size_t>(r)] = measuring_.take(stored);
+    });
+  }
+
+  // Person i's subject row: demographics from the body's own measurements and the members,
+  // overridden by the CSV's row when there is one.
+  store::SubjectRecord subject_of(long i, const std::vector<double>& me) const {
+    static const std::size_t stature_column = anthropometry::measurement_column_index("stature_m"),
+                             area_column = anthropometry::measurement_column_index("surface_area_m2");
+    store::SubjectRecord s;
+    s.external_id = id_of(i);
+    s.height_m = me[stature_column];
+    s.weight_kg = body::mosteller_weight_kg(me[area_column], me[stature_column]);
+    s.age_years = members_age_;
+    s.sex = o_.sex ? *o_.sex : members_sex_.value_or('F');
+    nlohmann::json attributes = {{"synthesized", {{"model", m_.name}, {"seed", o_.seed}, {"index", i + 1}}}};
+    if (csv_) csv_demographics(csv_->rows[static_cast<std::size_t>(i)], s, attributes);
+    s.attributes_json = attributes.dump();
+    return s;
+  }
+
+  void csv_demographics(const People::Row& p, store::SubjectRecord& s, nlohmann::json& attributes) const {
+    const std::string where = csv_->path.string() + ":" + std::to_string(p.line);
+    auto number = [&](int column, const char* name) {
+      const auto v = number_field(p.fields[static_cast<std::size_t>(column)]);
+      if (!v) throw_input(where + ": " + name + " '" + p.fields[static_cast<std::size_t>(column)] + "' is not a number");
+      return *v;
+    };
+    const int sex_column = csv_->column("sex"), age_column = csv_->column("age_years"), height_column = csv_->column("height_m");
+    const int weight_column = csv_->column("weight_kg"), ethnicity_column = csv_->column("ethnicity");
+    if (sex_column >= 0 && !o_.sex) {
+      const std::string& v = p.fields[static_cast<std::size_t>(sex_column)];
+      if (v != "F" && v != "M") throw_input(where + ": sex '" + v + "' is not F or M");
+      s.sex = v[0];
+    }
+    if (age_column >= 0) s.age_years = number(age_column, "age_years");
+    if (height_column >= 0) s.height_m = number(height_column, "height_m");
+    if (weight_column >= 0) s.weight_kg = number(weight_column, "weight_kg");
+    if (ethnicity_column >= 0) s.ethnicity = p.fields[static_cast<std::size_t>(ethnicity_column)];
+    for (std::size_t c = 0; c < csv_->columns.size(); ++c) {
+      const std::string& name = csv_->columns[c];
+      if (name == "sex" || name == "age_years" || name == "height_m" || name == "weight_kg" || name == "ethnicity") continue;
+      const auto v = number_field(p.fields[c]);
+      if (v)
+        attributes[name] = *v;
+      else
+        attributes[name] = p.fields[c];
+    }
+  }
+
+  // One block's people into the database, in one transaction (whole people or none).
+  void store_block(long first, long rows) {
+    store::Transaction tx(db_);
+    long made = 0;
+    std::string first_id, last_id;
+    for (long r = 0; r < rows; ++r) {
+      const long i = first + r;
+      if (exists_[static_cast<std::size_t>(i)]) continue;
+      const std::vector<double>& me = measured_[static_cast<std::size_t>(r)];
+      const store::SubjectRecord s = subject_of(i, me);
       store::FitRecord f;
-      f.subject_id = store::insert_subject(db, s);
-      f.template_id = m.template_id;
+      f.subject_id = store::insert_subject(db_, s);
+      f.template_id = m_.template_id;
       f.method = "synthesized";
-      f.metrics_json = nlohmann::json{{"model", m.name}}.dump();
-      const std::int64_t fit = store::insert_encoded_fit(db, f, encoded[static_cast<std::size_t>(r)]);
-      if (at_rest) store::save_rest_pose(db, fit);
-      store::save_measurements(db, fit, anthropometry::measurement_column_names(), me);
+      f.metrics_json = nlohmann::json{{"model", m_.name}}.dump();
+      const std::int64_t fit = store::insert_encoded_fit(db_, f, encoded_[static_cast<std::size_t>(r)]);
+      if (at_rest_) store::save_rest_pose(db_, fit);
+      store::save_measurements(db_, fit, anthropometry::measurement_column_names(), me);
       if (first_id.empty()) first_id = s.external_id;
       last_id = s.external_id;
       ++made;
     }
     tx.commit();
     // Counted once committed: a block that fails leaves nothing behind.
-    out.created += made;
-    if (out.first_id.empty()) out.first_id = first_id;
-    if (!last_id.empty()) out.last_id = last_id;
-  };
-  for (long first = 0; first < count; first += kBlock) {
-    const long rows = std::min(kBlock, count - first);
-    w.resize(rows, k);
-    for (long r = 0; r < rows; ++r) {
-      const long i = first + r;
-      // Every person's draw is made, skipped or not, so a resumed run makes the same people.
-      if (sampler) {
-        sampler->next(draw);
-      } else {
-        model::SynthesisOptions one = so;
-        one.seed = Random::stream(o.seed, static_cast<std::uint64_t>(i)).next();
-        model::WeightSampler conditioned(m.model, *m.features, features.row(i).transpose(), one);
-        conditioned.next(draw);
-      }
-      w.row(r) = draw.transpose();
-    }
-    model::synthesize_into(m.model, w, bodies);
-    encoded.assign(static_cast<std::size_t>(rows), {});
-    measured.assign(static_cast<std::size_t>(rows), {});
-    parallel_for(rows, 0, [&](std::int64_t r, int) {
-      if (exists[static_cast<std::size_t>(first + r)]) return;
-      const auto row = bodies.row(r);
-      const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-      // Measured as stored (as a query decodes it), and stored with its measurements.
-      mesh::Points stored;
-      encoded[static_cast<std::size_t>(r)] = codec.encode(body, {}, &stored);
-      measured[static_cast<std::size_t>(r)] = measuring.take(stored);
-    });
-    try {
-      store_block(first, rows);
-    } catch (const Error& e) {
-      if (!store::fatal_database_error(e)) throw;
-      throw Error(ErrorKind::database, std::string(e.what()) + " (populate stopped: " + std::to_string(out.created + out.skipped) +
-                                           " people of " + std::to_string(count) + " are stored; the same command with --resume finishes)");
-    }
-    for (long r = 0; r < rows; ++r) progress.tick();
+    out_.created += made;
+    if (out_.first_id.empty()) out_.first_id = first_id;
+    if (!last_id.empty()) out_.last_id = last_id;
   }
-  progress.finish();
-  out.seconds = seconds_since(t0);
-  return out;
+
+  const SteadyTime t0_ = now();
+  store::Connection& db_;
+  const PopulateOptions& o_;
+  const store::StoredModel m_;
+  const store::TemplateRecord t_;
+  const store::BodyCodec codec_;
+  const anthropometry::StoredMeasurements measuring_;
+  const bool at_rest_;
+  const People* csv_;
+  const long count_;
+  Eigen::MatrixXd features_;  // the people's features, a row each (conditioned draws)
+  std::optional<char> members_sex_;
+  double members_age_ = 40;
+  std::string prefix_;
+  int digits_ = 6;
+  std::vector<char> exists_;
+  PopulateSummary out_;
+  model::SynthesisOptions so_;
+  std::optional<model::WeightSampler> sampler_;
+  // The block being made: its weights, bodies, encoded bytes and measurements (a person each).
+  Eigen::MatrixXd w_;
+  body::BodyMatrix bodies_;
+  std::vector<store::EncodedBody> encoded_;
+  std::vector<std::vector<double>> measured_;
+};
+}  // namespace
+
+PopulateSummary populate(store::Connection& db, const PopulateOptions& o, const Conditions* conditions) {
+  return Populating(db, o, conditions).run();
 }
 
 }  // namespace bodyspace::app
