@@ -23,6 +23,7 @@ import csv
 import io
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -98,10 +99,15 @@ def same_csv(got, want, tolerance):
 
 totals = {"shell": 0, "bodyspace": 0, "not here": 0, "mesh": 0}
 failures = []
+# The fixture is made once (with the scan) and copied for each file: each file may write to its
+# database, and making it eight times was most of this test's time.
+made = tempfile.TemporaryDirectory()
+fixture(made.name, True)
 for name in sorted(f for f in os.listdir(os.path.join(source_dir, "tests", "queries")) if f.endswith(".test")):
     text = open(os.path.join(source_dir, "tests", "queries", name)).read()
     with tempfile.TemporaryDirectory() as directory:
-        db = fixture(directory, text.startswith("# requires: scan"))
+        shutil.copytree(made.name, directory, dirs_exist_ok=True)
+        db = os.path.join(directory, "db.bodydb")
         limited = False  # after a `limits` record, the rest of the file runs under the sandbox's limits
         for r in records(text):
             words = r["directive"].split()
