@@ -1,5 +1,9 @@
 #include "helpers.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
@@ -7,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <sys/wait.h>
 
 #include "body/data_dir.h"
@@ -64,6 +69,40 @@ mesh::Mesh icosphere(int levels, double radius) {
   m.triangles.resize(static_cast<Eigen::Index>(f.size()), 3);
   for (size_t i = 0; i < f.size(); ++i) m.triangles.row(static_cast<Eigen::Index>(i)) << f[i][0], f[i][1], f[i][2];
   return m;
+}
+
+namespace {
+// An exclusive lock on a file, held for the object's life.
+class FixtureLock {
+ public:
+  explicit FixtureLock(const std::filesystem::path& path) : fd_(::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644)) {
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0) throw std::runtime_error("fixture: cannot lock " + path.string());
+  }
+  ~FixtureLock() { ::close(fd_); }
+  FixtureLock(const FixtureLock&) = delete;
+  FixtureLock& operator=(const FixtureLock&) = delete;
+
+ private:
+  int fd_;
+};
+}  // namespace
+
+std::filesystem::path cached_fixture(const std::string& name, const std::function<void(const std::filesystem::path&)>& make) {
+  namespace fs = std::filesystem;
+  // Named by the CLI's size and time, so that a rebuilt CLI makes it again.
+  const fs::path cli = BODYSPACE_CLI_PATH;
+  const auto stamp = fs::last_write_time(cli).time_since_epoch().count();
+  const fs::path root = fs::path(BODYSPACE_BINARY_DIR) / "test-fixtures";
+  const fs::path dir = root / (name + "-" + std::to_string(fs::file_size(cli)) + "-" + std::to_string(stamp));
+  fs::create_directories(root);
+  const FixtureLock lock(dir.string() + ".lock");
+  if (!fs::exists(dir / "complete")) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    make(dir);
+    write_text(dir / "complete", "");
+  }
+  return dir;
 }
 
 TempDir::TempDir() {

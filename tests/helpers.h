@@ -1,6 +1,7 @@
 // Test helpers: small meshes built in code, temporary folders, the MakeHuman data and the CLI.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "body/makehuman.h"
@@ -49,6 +50,12 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+/// A folder that `make` fills once for a build of the CLI, shared by every test that asks for
+/// `name` (copy what you change: other tests read it). Making a fixture (bodies generated and
+/// imported, models built) is most of a CLI test's time, and more so under the sanitizers; a
+/// lock orders the tests that ask at once, and one left half-made by a killed test is made again.
+std::filesystem::path cached_fixture(const std::string& name, const std::function<void(const std::filesystem::path&)>& make);
 
 /// Writes `text` to `path` (creating folders).
 void write_text(const std::filesystem::path& path, const std::string& text);
