@@ -1,5 +1,6 @@
 // bodyspace model build|list|show|drop|synthesize|edit|fit-markers|fit-scan|morph|evaluate
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -13,6 +14,7 @@
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/table.h"
+#include "common/text.h"
 #include "context.h"
 #include "mesh/mesh_file.h"
 #include "model/evaluation.h"
@@ -25,35 +27,33 @@
 
 namespace bodyspace::cli {
 namespace {
-std::vector<std::string> split(const std::string& s, char sep) {
+// The fields of a comma list, empty ones left out ("" is none, as --features '' asks).
+std::vector<std::string> list_of(const std::string& s) {
   std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
+  for (std::string_view field : split(s, ','))
+    if (!field.empty()) out.emplace_back(field);
   return out;
 }
 
 // "height=1.8,weight=80" -> {height: 1.8, weight: 80}
 std::map<std::string, double> assignments(const std::string& s, const char* option) {
   std::map<std::string, double> out;
-  for (const auto& part : split(s, ',')) {
+  if (s.empty()) throw_usage(std::string(option) + ": give NAME=VALUE pairs, e.g. height=1.8,weight=80");
+  for (const auto& part : list_of(s)) {
     const auto eq = part.find('=');
-    if (eq == std::string::npos) throw_usage(std::string(option) + ": '" + part + "' is not NAME=VALUE");
+    if (eq == std::string::npos || eq == 0) throw_usage(std::string(option) + ": '" + part + "' is not NAME=VALUE");
+    const std::string name = part.substr(0, eq), text = part.substr(eq + 1);
+    // Decimal numbers only: strtod would also take hex ("0x10" is 16), "nan" and "inf".
+    const bool decimal = !text.empty() && text.find_first_not_of("0123456789+-.eE") == std::string::npos;
+    double v = 0;
     try {
       size_t used = 0;
-      const double v = std::stod(part.substr(eq + 1), &used);
-      if (used != part.size() - eq - 1) throw std::invalid_argument("");
-      out[part.substr(0, eq)] = v;
+      v = decimal ? std::stod(text, &used) : 0;
+      if (!decimal || used != text.size() || !std::isfinite(v)) throw std::invalid_argument("");
     } catch (const std::exception&) {
-      throw_usage(std::string(option) + ": '" + part.substr(eq + 1) + "' is not a number");
+      throw_usage(std::string(option) + ": '" + text + "' is not a number");
     }
+    if (!out.emplace(name, v).second) throw_usage(std::string(option) + ": '" + name + "' is given twice");
   }
   return out;
 }
@@ -69,7 +69,8 @@ void attach_build(CLI::App& build, Context& ctx) {
   build.add_option("NAME", name)->required();
   build.add_option("--where", where, "SQL condition over the bodies view (default: every body)");
   build.add_option("--components,-k", components,
-                   "Components to keep (default: the fewest whose leave-one-out generalisation error is within 1 mm or 5 % of the lowest)");
+                   "Components to keep (default: the fewest whose leave-one-out generalisation error is within 1 mm or 5 % of the lowest)")
+      ->check(CLI::Range(1, 100000));
   CLI::Option* variance_option = build.add_option("--variance", variance, "Keep the fewest components that explain this share instead");
   build.add_option("--pose", pose_kind, "unposed: each body unposed to the template's rest pose first (its components describe "
                                         "identity, not stance); as-fitted: the bodies as fitted")
@@ -100,7 +101,7 @@ void attach_build(CLI::App& build, Context& ctx) {
     if (components > 0) spec.components = components;
     if (variance_option->count() > 0) spec.variance = variance;
     spec.pose = pose_kind == "as-fitted" ? app::ModelSpec::Pose::as_fitted : app::ModelSpec::Pose::unposed;
-    spec.features = split(features, ',');
+    spec.features = list_of(features);
     spec.if_exists = replace ? app::ModelSpec::IfExists::replace : app::ModelSpec::IfExists::fail;
     spec.pca_method = model::parse_pca_method(pca_method);
     spec.oversampling = oversampling;
@@ -208,12 +209,13 @@ void attach_synthesize(CLI::App& synth, Context&) {
   synth.add_option("--count,-n", count, "How many random bodies")->capture_default_str();
   synth.add_option("--seed", seed, "Random seed")->capture_default_str();
   synth.add_option("--truncate", truncate, "Redraw weights beyond this many sigma (0: none)");
-  synth.add_option("--features", with, "The average person with these features instead, e.g. height=1.8,weight=80");
+  CLI::Option* with_option =
+      synth.add_option("--features", with, "The average person with these features instead, e.g. height=1.8,weight=80");
   synth.add_option("--out,-o", out, "Folder (random bodies: synth_0001.ply ...) or file (--features)")->required();
-  synth.callback([] {
+  synth.callback([with_option] {
     const store::Connection db = store::open_database(path, false);
     const store::StoredModel m = store::load_model(db, name);
-    if (!with.empty()) {
+    if (with_option->count() > 0) {
       const mesh::Mesh body = app::person_with_features(db, m, assignments(with, "--features"));
       mesh::write_mesh(body, out);
       std::cout << "wrote " << out << ": stature " << fixed(body::measure(body.positions, body.triangles).stature_m, 4) << " m\n";
@@ -331,8 +333,10 @@ void attach_evaluate(CLI::App& ev, Context&) {
   static std::uint64_t seed = 1;
   ev.add_option("DB", path)->required();
   ev.add_option("NAME", name, "A model: its members are evaluated")->required();
-  ev.add_option("--max-components", max_k)->capture_default_str();
-  ev.add_option("--samples", samples, "Random samples for specificity")->capture_default_str();
+  ev.add_option("--max-components", max_k, "Evaluate k = 1 .. this (the model needs more members than that)")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  ev.add_option("--samples", samples, "Random samples for specificity")->check(CLI::Range(1, 10000000))->capture_default_str();
   ev.add_option("--seed", seed)->capture_default_str();
   ev.add_option("--bodies", evaluated, "Evaluate on an even sample of this many members at most (leave-one-out costs grow as m^4)")
       ->check(CLI::Range(3, 100000))

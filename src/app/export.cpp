@@ -49,6 +49,8 @@ ExportSummary export_fits(const Connection& db, const Conditions& conditions, co
       "SELECT s.external_id, f.id, f.template_id FROM json_each(?) j JOIN fits f ON f.id = j.value "
       "JOIN subjects s ON s.id = f.subject_id ORDER BY j.key");
   st.bind(1, nlohmann::json(fit_ids).dump());
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
+    throw_usage(dir.string() + ": exists and is not a folder (the bodies are written into a folder)");
   std::filesystem::create_directories(dir);
   CodecCache codecs(db);
   int& written = summary.written;

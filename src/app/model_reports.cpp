@@ -5,6 +5,7 @@
 
 #include "app/member_bodies.h"
 #include "app/model_building.h"
+#include "common/errors.h"
 #include "mesh/mesh_file.h"
 #include "store/catalogue.h"
 
@@ -25,6 +26,8 @@ ComponentSpread component_spread(const store::StoredModel& m) {
 long write_random_bodies(const store::Connection& db, const store::StoredModel& m, const model::SynthesisOptions& options,
                          const std::filesystem::path& dir) {
   const body::BodyMatrix bodies = model::synthesize(m.model, model::sample_weights(m.model, options));
+  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
+    throw_usage(dir.string() + ": exists and is not a folder (the bodies are written into a folder)");
   std::filesystem::create_directories(dir);
   const store::TemplateRecord t = store::load_template(db, m.template_id);
   mesh::Mesh mm;

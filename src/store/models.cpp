@@ -12,10 +12,17 @@
 
 namespace bodyspace::store {
 
-std::string feature_sql(const Connection& db, const std::string& column, const std::string& alias) {
+namespace {
+// A feature names a column: letters, digits and '_' only, checked before any SQL is made of it.
+void require_column_name(const std::string& column) {
   bool ok = !column.empty();
   for (char ch : column) ok = ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
   if (!ok) throw_usage("feature '" + column + "' is not a column name");
+}
+}  // namespace
+
+std::string feature_sql(const Connection& db, const std::string& column, const std::string& alias) {
+  require_column_name(column);
   const bool is_column =
       db.scalar("SELECT count(*) FROM pragma_table_info('subjects') WHERE name = '" + column + "'") > 0;
   return is_column ? alias + "." + column : "json_extract(" + alias + ".attributes, '$." + column + "')";
@@ -29,6 +36,7 @@ Selection read_selection(const Connection& db, const std::vector<std::int64_t>& 
   for (const auto& name : features) {
     // A stored measurement of the fit (stature_m, waist_girth_m, ...), or a subject's column.
     const std::string column = body::feature_column(name);
+    require_column_name(column);
     const bool measured = db.scalar("SELECT count(*) FROM pragma_table_info('fit_measurements') WHERE name = '" + column +
                                     "' AND name NOT IN ('fit_id', 'measured_at')") > 0;
     sql += ", " + (measured ? "m." + column : feature_sql(db, column, "s"));

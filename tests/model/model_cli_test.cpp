@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+
 #include <sstream>
 
 #include "body/population.h"
@@ -61,6 +63,25 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   REQUIRE(at != std::string::npos);
   CHECK(std::stod(tall.output.substr(at + 8)) == Approx(1.8).margin(0.015));
   CHECK(test::run_cli("model synthesize " + db + " all --features height=1.8 --out x.ply").code != 0);  // weight missing
+  // Values that are not decimal numbers, names given twice, an empty list, a feature that is not
+  // a column name, an output folder that is a file: refused before anything is made, by name.
+  for (const auto& [features, says] : std::vector<std::pair<std::string, std::string>>{
+           {"height=nan,weight=80", "'nan' is not a number"},
+           {"height=0x10,weight=80", "'0x10' is not a number"},
+           {"height=1.8,height=1.9,weight=80", "'height' is given twice"},
+           {"''", "give NAME=VALUE pairs"}}) {
+    const auto bad = test::run_cli("model synthesize " + db + " all --features " + features + " --out " + (dir / "bad.ply").string());
+    CHECK(bad.code == 2);
+    CHECK_THAT(bad.output, Contains("--features: " + says));
+  }
+  CHECK_FALSE(std::filesystem::exists(dir / "bad.ply"));
+  const auto quoted = test::run_cli("model build " + db + " q --components 2 --features \"fit_id'--'\"");
+  CHECK(quoted.code == 2);
+  CHECK_THAT(quoted.output, Contains("feature 'fit_id'--'' is not a column name"));
+  const auto onto_file = test::run_cli("model synthesize " + db + " all -n 2 --out " + pop + "/manifest.csv");
+  CHECK(onto_file.code == 2);
+  CHECK_THAT(onto_file.output, Contains("manifest.csv: exists and is not a folder"));
+  CHECK(test::run_cli("model build " + db + " negative --components -3").code == 2);
   // Features that are stored measurements: the body made is measured again until it has them.
   REQUIRE(test::run_cli("-q model build " + db + " measured -k 8 --features stature_m,waist_girth_m,hip_girth_m").code == 0);
   const std::string made = (dir / "made.ply").string();
