@@ -352,7 +352,15 @@ void attach_evaluate(CLI::App& ev, Context&) {
     o.seed = seed;
     if (m.members.size() > static_cast<size_t>(evaluated))
       std::cout << "evaluating an even sample of " << evaluated << " of the model's " << m.members.size() << " members\n";
-    const model::Evaluation e = app::evaluate_members(db, m, static_cast<std::size_t>(evaluated), o).evaluation;
+    const model::Evaluation e = [&] {
+      try {
+        return app::evaluate_members(db, m, static_cast<std::size_t>(evaluated), o).evaluation;
+      } catch (const Error& err) {
+        // Too few members for the components asked: say which option asks.
+        if (err.kind() != ErrorKind::usage || std::string_view(err.what()).find("components needs more than") == std::string_view::npos) throw;
+        throw_usage(std::string(err.what()) + " (--max-components sets how many)");
+      }
+    }();
     write_file_atomic(out, model::evaluation_csv(e));
     if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
     std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness " << fixed(e.compactness.back(), 3)

@@ -112,11 +112,13 @@ EditedBody edit_subject(const Connection& db, const StoredModel& m, const std::s
   return out;
 }
 
-LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const std::string& file_or_set) {
+LandmarkChoice::LandmarkChoice(const Connection& db, const StoredModel& m, const std::string& file_or_set,
+                               const std::filesystem::path& file) {
   if (file_or_set.empty()) return;
-  if (std::filesystem::exists(file_or_set)) {
+  const std::filesystem::path path = file.empty() ? std::filesystem::path(file_or_set) : file;
+  if (std::filesystem::exists(path)) {
     const TemplateRecord t = load_template(db, m.template_id);
-    landmarks_ = body::parse_landmarks(read_file(file_or_set), file_or_set, static_cast<int>(t.rest_positions.rows()));
+    landmarks_ = body::parse_landmarks(read_file(path), path.string(), static_cast<int>(t.rest_positions.rows()));
     return;
   }
   landmarks_ = load_landmark_set(db, file_or_set);

@@ -2,6 +2,7 @@
 // average person with given features, a subject edited by delta-features, fits to markers or
 // to a scan. Part of the application layer.
 #pragma once
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
@@ -68,7 +69,10 @@ class LandmarkChoice {
  public:
   /// \throw Error(input) naming the file and line of a malformed landmark file, or a name that
   /// is neither a file nor a stored set (the sets are listed).
-  LandmarkChoice(const store::Connection& db, const store::StoredModel& m, const std::string& file_or_set);
+  /// `file` is where a file of that name would be (the query language resolves names against its
+  /// base folder); empty: `file_or_set` itself.
+  LandmarkChoice(const store::Connection& db, const store::StoredModel& m, const std::string& file_or_set,
+                 const std::filesystem::path& file = {});
   MarkerNames names() const { return {landmarks_ ? &*landmarks_ : nullptr}; }
 
  private:

@@ -24,7 +24,8 @@ void check_sizes(Eigen::Index m, const EvaluationOptions& o) {
   if (m < 3) throw_usage("evaluating a model needs at least 3 bodies, got " + std::to_string(m));
   if (o.max_components < 1 || o.max_components >= m - 1)
     throw_usage("evaluation up to " + std::to_string(o.max_components) + " components needs more than " +
-                std::to_string(o.max_components + 1) + " bodies");
+                std::to_string(o.max_components + 1) + " bodies; there are " + std::to_string(m) + ", so at most " +
+                std::to_string(std::max<Eigen::Index>(1, m - 2)) + " components");
 }
 
 // Everything from the centred Gram matrix G of m bodies of n vertices.

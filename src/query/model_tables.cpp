@@ -46,12 +46,14 @@ class ModelTable : public TableFunction {
  protected:
   const store::StoredModel& model(const Arguments& a) { return c_.model(text_argument(name(), a, 0)); }
   // The landmarks => argument: a name,vertex CSV naming the markers' template vertices
-  // (resolved like the other files), or "" for the template's own landmarks.
-  std::string landmark_file(const Arguments& a) const {
+  // (resolved like the other files), a landmark set stored in the database, or none (the
+  // template's own landmarks).
+  app::LandmarkChoice landmark_choice(const Arguments& a, const store::StoredModel& m) const {
     const auto it = a.named.find("landmarks");
-    if (it == a.named.end()) return "";
-    if (it->second.type != SqlValue::text) throw_usage(name() + "(): landmarks must be a file name, not " + it->second.type_name());
-    return c_.resolve(it->second.s).string();
+    if (it == a.named.end()) return app::LandmarkChoice(c_.db(), m, "");
+    if (it->second.type != SqlValue::text)
+      throw_usage(name() + "(): landmarks must be a file or landmark set name, not " + it->second.type_name());
+    return app::LandmarkChoice(c_.db(), m, it->second.s, c_.resolve(it->second.s));
   }
   BodyContext& c_;
 };
@@ -220,7 +222,7 @@ class FitMarkersTable : public ModelTable {
     const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
     if (!(sigma_mm > 0)) throw_usage("fit_markers(): sigma_mm must be > 0");
     const auto markers = scan::parse_markers(read_file(path), path.string());
-    const app::LandmarkChoice names(c_.db(), m, landmark_file(a));
+    const app::LandmarkChoice names = landmark_choice(a, m);
     const app::ModelFit r = app::fit_markers_result(c_.db(), m, markers, sigma_mm / 1000, names.names(), c_.cancelled);
     auto row = std::make_unique<FitRow>();
     row->template_id = m.template_id;
@@ -252,7 +254,7 @@ class FitScanTable : public ModelTable {
       const auto mpath = c_.resolve(mk->second.s);
       const double sigma_mm = named_number(name(), a, "sigma_mm", 5);
       if (!(sigma_mm > 0)) throw_usage("fit_scan(): sigma_mm must be > 0");
-      const app::LandmarkChoice names(c_.db(), m, landmark_file(a));
+      const app::LandmarkChoice names = landmark_choice(a, m);
       r = app::fit_scan_markers_result(c_.db(), m, mesh::read_mesh(path), scan::parse_markers(read_file(mpath), mpath.string()), sigma_mm / 1000,
                                           names.names(), c_.cancelled);
     } else {

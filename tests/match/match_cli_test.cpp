@@ -164,6 +164,11 @@ TEST_CASE("a lab's own marker names: a landmark file, or a set stored in the dat
   const auto stored = test::run_cli(fit_markers + " --landmarks lab -o " + (f.dir / "lab2.ply").string());
   CHECK(stored.code == 0);
   CHECK(mesh::read_mesh(f.dir / "lab2.ply").positions == mesh::read_mesh(f.dir / "lab.ply").positions);
+  // The query language takes the stored set by name too (a file of that name would come first).
+  const auto in_query = test::run_cli("query " + f.db + " \"SELECT markers FROM fit_markers('unposed', 'lab_markers.csv', landmarks => 'lab')\" --format csv --base-dir " +
+                                      f.dir.path().string());
+  CHECK(in_query.code == 0);
+  CHECK_THAT(in_query.output, Contains("116"));
   const auto no_set = test::run_cli(fit_markers + " --landmarks labs -o " + (f.dir / "lab3.ply").string());
   CHECK(no_set.code != 0);
   CHECK_THAT(no_set.output, Contains("'labs' is neither a landmark file nor a landmark set") && Contains("sets: lab"));

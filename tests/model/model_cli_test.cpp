@@ -82,6 +82,10 @@ TEST_CASE("bodyspace model: build, show, synthesize, edit, fit-markers, morph, e
   CHECK(onto_file.code == 2);
   CHECK_THAT(onto_file.output, Contains("manifest.csv: exists and is not a folder"));
   CHECK(test::run_cli("model build " + db + " negative --components -3").code == 2);
+  // The default 30 components of a 12-body model: the message says how many it can take, and which option asks.
+  const auto too_few = test::run_cli("model evaluate " + db + " all --out " + (dir / "ev_bad.csv").string());
+  CHECK(too_few.code == 2);
+  CHECK_THAT(too_few.output, Contains("there are 12, so at most 10 components") && Contains("--max-components"));
   // Features that are stored measurements: the body made is measured again until it has them.
   REQUIRE(test::run_cli("-q model build " + db + " measured -k 8 --features stature_m,waist_girth_m,hip_girth_m").code == 0);
   const std::string made = (dir / "made.ply").string();
