@@ -165,12 +165,7 @@ void attach_schema(CLI::App& schema, Context&) {
 }
 
 // The subcommands of `bodyspace db`, a row each (as ninja lists its tools).
-struct DbCommand {
-  const char* name;
-  const char* summary;
-  void (*attach)(CLI::App&, Context&);
-};
-const DbCommand kDbCommands[] = {
+const Command kDbCommands[] = {
     {"init", "Create an empty database with the current schema", attach_init},
     {"info", "Counts per table and per sex, file size, schema version", attach_info},
     {"check", "SQLite's integrity and foreign-key checks, every fit decoded and every model loaded", attach_check},
@@ -184,8 +179,7 @@ const DbCommand kDbCommands[] = {
 }  // namespace
 
 void attach_db(CLI::App& db, Context& ctx) {
-  db.require_subcommand(1);
-  for (const DbCommand& c : kDbCommands) c.attach(*db.add_subcommand(c.name, c.summary), ctx);
+  attach_table(db, kDbCommands, ctx);
 }
 
 }  // namespace bodyspace::cli

@@ -370,12 +370,7 @@ void attach_evaluate(CLI::App& ev, Context&) {
 }
 
 // The subcommands of `bodyspace model`, a row each (as ninja lists its tools).
-struct ModelCommand {
-  const char* name;
-  const char* summary;
-  void (*attach)(CLI::App&, Context&);
-};
-const ModelCommand kModelCommands[] = {
+const Command kModelCommands[] = {
     {"build", "PCA of a selection of bodies, stored in the database", attach_build},
     {"list", "The models in a database", attach_list},
     {"show", "A model's components, variances and feature map", attach_show},
@@ -392,8 +387,7 @@ const ModelCommand kModelCommands[] = {
 }  // namespace
 
 void attach_model(CLI::App& app, Context& ctx) {
-  app.require_subcommand(1);
-  for (const ModelCommand& c : kModelCommands) c.attach(*app.add_subcommand(c.name, c.summary), ctx);
+  attach_table(app, kModelCommands, ctx);
 }
 
 }  // namespace bodyspace::cli

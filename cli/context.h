@@ -32,6 +32,13 @@ struct Command {
   void (*attach)(CLI::App& sub, Context& ctx);
 };
 
+/// Adds a table's subcommands to `parent`, one of which must be given (`model`, `db`).
+template <std::size_t N>
+void attach_table(CLI::App& parent, const Command (&table)[N], Context& ctx) {
+  parent.require_subcommand(1);
+  for (const Command& c : table) c.attach(*parent.add_subcommand(c.name, c.help), ctx);
+}
+
 void attach_template(CLI::App& sub, Context& ctx);
 void attach_makehuman(CLI::App& sub, Context& ctx);
 void attach_mesh(CLI::App& sub, Context& ctx);
