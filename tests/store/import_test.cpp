@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -143,9 +145,20 @@ TEST_CASE("import, export and merge from the command line", "[store][cli][data]"
   CHECK(imp.code == 0);
   CHECK_THAT(imp.output, Contains("imported 2"));
   CHECK(test::run_cli("-q import " + two + " --create --jobs 2 --manifest " + (dir / "two.csv").string()).code == 0);
+  // A model in one shard: the merge keeps it whole, its members renumbered, its counts and options.
+  REQUIRE(test::run_cli("-q model build " + two + " pair -k 1 --features ''").code == 0);
   const auto merged = test::run_cli("db merge " + all + " " + one + " " + two);
   CHECK(merged.code == 0);
-  CHECK_THAT(merged.output, Contains("3 subjects (1 in several inputs)") && Contains("4 fits"));
+  CHECK_THAT(merged.output, Contains("3 subjects (1 in several inputs)") && Contains("4 fits") && Contains("1 model(s)"));
+  {
+    const auto shown = nlohmann::json::parse(test::run_cli("model show " + all + " pair --json").output);
+    CHECK(shown.at("members") == 2);
+    CHECK(shown.at("components") == 1);
+    CHECK(test::scalar_text(all, "SELECT component_count || ',' || member_count FROM models WHERE name = 'pair'") == "1,2");
+    // Its members are the merged database's fits of the shard's subjects.
+    CHECK(test::scalar_text(all, "SELECT count(*) FROM models m, json_each(m.members) j JOIN fits f ON f.id = j.value "
+                                 "JOIN subjects s ON s.id = f.subject_id WHERE s.external_id IN ('b', 'shared')") == "2");
+  }
   const auto info = test::run_cli("db info " + all);
   CHECK_THAT(info.output, Contains("3 (1 F, 2 M)") && Contains("schema version  " + std::to_string(store::schema_version())));
   CHECK(test::run_cli("db check " + all).code == 0);
