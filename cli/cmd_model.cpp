@@ -352,15 +352,14 @@ void attach_evaluate(CLI::App& ev, Context&) {
     o.seed = seed;
     if (m.members.size() > static_cast<size_t>(evaluated))
       std::cout << "evaluating an even sample of " << evaluated << " of the model's " << m.members.size() << " members\n";
-    const model::Evaluation e = [&] {
-      try {
-        return app::evaluate_members(db, m, static_cast<std::size_t>(evaluated), o).evaluation;
-      } catch (const Error& err) {
-        // Too few members for the components asked: say which option asks.
-        if (err.kind() != ErrorKind::usage || std::string_view(err.what()).find("components needs more than") == std::string_view::npos) throw;
-        throw_usage(std::string(err.what()) + " (--max-components sets how many)");
-      }
-    }();
+    // Too few members for the components asked: said here, where the option's name is known
+    // (fewer than 3 is the evaluation's own error).
+    const std::size_t sampled = std::min(m.members.size(), static_cast<std::size_t>(evaluated));
+    if (sampled >= 3 && static_cast<std::size_t>(max_k) + 1 >= sampled)
+      throw_usage("--max-components " + std::to_string(max_k) + ": evaluation up to " + std::to_string(max_k) +
+                  " components needs more than " + std::to_string(max_k + 1) + " bodies; there are " + std::to_string(sampled) +
+                  ", so at most " + std::to_string(sampled - 2) + " components");
+    const model::Evaluation e = app::evaluate_members(db, m, static_cast<std::size_t>(evaluated), o).evaluation;
     write_file_atomic(out, model::evaluation_csv(e));
     if (!plot.empty()) write_png(render::plot_evaluation(e), plot);
     std::cout << "wrote " << out << " (k = 1.." << max_k << "): at k = " << max_k << " compactness " << fixed(e.compactness.back(), 3)

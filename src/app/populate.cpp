@@ -1,5 +1,6 @@
 #include "app/populate.h"
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -159,6 +160,9 @@ class Populating {
       throw_usage("model '" + m_.name + "' has members of both sexes: give the people's sex (--sex F|M, or a sex column in the CSV)");
     prefix_ = o_.prefix.empty() ? m_.name + "-s" + std::to_string(o_.seed) + "-" : o_.prefix;
     digits_ = std::max(6, static_cast<int>(std::to_string(count_).size()));
+    if (csv_)
+      columns_ = {csv_->column("sex"), csv_->column("age_years"), csv_->column("height_m"), csv_->column("weight_kg"),
+                  csv_->column("ethnicity")};
   }
 
   std::string id_of(long i) const { return prefix_ + padded(i + 1, digits_); }
@@ -237,8 +241,7 @@ class Populating {
       if (!v) throw_input(where + ": " + name + " '" + p.fields[static_cast<std::size_t>(column)] + "' is not a number");
       return *v;
     };
-    const int sex_column = csv_->column("sex"), age_column = csv_->column("age_years"), height_column = csv_->column("height_m");
-    const int weight_column = csv_->column("weight_kg"), ethnicity_column = csv_->column("ethnicity");
+    const auto [sex_column, age_column, height_column, weight_column, ethnicity_column] = columns_;
     if (sex_column >= 0 && !o_.sex) {
       const std::string& v = p.fields[static_cast<std::size_t>(sex_column)];
       if (v != "F" && v != "M") throw_input(where + ": sex '" + v + "' is not F or M");
@@ -299,6 +302,8 @@ class Populating {
   const People* csv_;
   const long count_;
   Eigen::MatrixXd features_;  // the people's features, a row each (conditioned draws)
+  // The CSV's demographic columns (sex, age_years, height_m, weight_kg, ethnicity), -1 where absent.
+  std::array<int, 5> columns_{-1, -1, -1, -1, -1};
   std::optional<char> members_sex_;
   double members_age_ = 40;
   std::string prefix_;
