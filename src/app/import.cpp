@@ -43,9 +43,10 @@ struct Storing {
   const BodyCodec& codec;
   const CodecOptions& options;
   const anthropometry::StoredMeasurements& measuring;
+  const match::PoseEstimator* poses;  ///< the template's (none without a rig), prepared once for every row
 };
-void finish(const TemplateRecord& tmpl, const Storing& storing, Prepared& out) {
-  if (tmpl.rig) out.pose = match::estimate_pose(*tmpl.rig, tmpl.rest_positions, tmpl.triangles, out.positions);
+void finish(const Storing& storing, Prepared& out) {
+  if (storing.poses) out.pose = storing.poses->estimate(out.positions);
   mesh::Points stored;
   out.encoded = storing.codec.encode(out.positions, storing.options, &stored);
   out.measurements = storing.measuring.take(stored);
@@ -69,7 +70,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
       if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
         throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
       out.positions = body.positions;
-      finish(tmpl, storing, out);
+      finish(storing, out);
       return out;
     }
     const std::string bytes = read_file(*row.scan);
@@ -111,7 +112,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
       out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
       out.metrics = r.to_json().dump();
     }
-    finish(tmpl, storing, out);
+    finish(storing, out);
     ScanRecord s;
     s.source_path = row.scan->string();
     s.source_hash = fnv1a64_hex(bytes);
@@ -247,7 +248,9 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   }
   const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
   const anthropometry::StoredMeasurements measuring(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()), tmpl.landmarks);
-  const Storing storing{codec, o.codec, measuring};
+  std::optional<match::PoseEstimator> poses;
+  if (tmpl.rig) poses.emplace(*tmpl.rig, tmpl.rest_positions, tmpl.triangles);
+  const Storing storing{codec, o.codec, measuring, poses ? &*poses : nullptr};
   ImportSummary summary;
   // A shard covers its rows only; the rest of the manifest is another task's.
   const size_t n = manifest.rows.size();

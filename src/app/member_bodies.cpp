@@ -93,6 +93,7 @@ int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
   body::BodyMatrix one;
   std::vector<body::BodyPose> poses;
   Progress shown("estimating the members' poses", static_cast<long>(todo.size()), progress);
+  const match::PoseEstimator estimator(rig, template_.rest_positions, template_.triangles);
   for (std::size_t at = 0; at < todo.size(); at += kBlock) {
     const std::size_t rows = std::min<std::size_t>(kBlock, todo.size() - at);
     body::BodyMatrix block(static_cast<Eigen::Index>(rows), dimension());
@@ -104,7 +105,7 @@ int MemberBodies::prepare_poses(store::Connection& writer, bool progress) {
     parallel_for(static_cast<std::int64_t>(rows), 0, [&](std::int64_t r, int) {
       const auto row = block.row(r);
       const mesh::Points body = Eigen::Map<const mesh::Points>(row.data(), n, 3);
-      poses[static_cast<size_t>(r)] = match::estimate_pose(rig, template_.rest_positions, template_.triangles, body);
+      poses[static_cast<size_t>(r)] = estimator.estimate(body);
     });
     if (stored) {
       store::Transaction tx(writer);

@@ -37,67 +37,92 @@ void check_topology(const body::BodyRig& rig, const mesh::Points& body, const ch
 }
 }  // namespace
 
-body::BodyPose estimate_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
-                       const ShapeSpace* space) {
-  check_topology(rig, body, "the body");
+// Each sample's offset from the posed reference, in metres over this, in the solver's cost.
+constexpr double kPoseSampleSigmaM = 0.01;
+
+struct PoseEstimator::Impl {
+  const body::BodyRig& rig;
+  mesh::Points reference;
+  Eigen::VectorXd own_mean;  ///< the reference as a shape space's mean (without a space)
+  std::unique_ptr<ArticulatedBody> model;
+  std::vector<int> samples;
+  Eigen::Matrix3Xd start;  ///< the reference (or the space's mean) at the samples
+  bool with_space = false;
+  double pose_sigma_rad = 0.35;
+};
+
+PoseEstimator::PoseEstimator(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles,
+                             const ShapeSpace* space)
+    : impl_(std::make_unique<Impl>(Impl{rig, reference, {}, nullptr, {}, {}, space != nullptr, 0.35})) {
+  Impl& im = *impl_;
   check_topology(rig, reference, "the reference body");
   // Without a shape space, the reference with the rig's generic shape basis (and a global scale).
-  Eigen::VectorXd mean;
-  ShapeSpace own = space ? *space : ShapeSpace{};
   if (!space) {
-    mean.resize(3 * reference.rows());
-    for (Eigen::Index v = 0; v < reference.rows(); ++v) mean.segment<3>(3 * v) = reference.row(v).transpose();
-    own = {&mean, &rig.shape_basis, &rig.shape_variances};
+    im.own_mean.resize(3 * reference.rows());
+    for (Eigen::Index v = 0; v < reference.rows(); ++v) im.own_mean.segment<3>(3 * v) = reference.row(v).transpose();
   }
-  const ArticulatedBody model(own, rig);
-  const std::vector<int> samples = weighted_samples(vertex_areas(reference, triangles), kPoseSamples, 1);
-  // The start: the similarity that best carries the reference's samples onto the body's.
-  Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(samples.size())), to(3, static_cast<Eigen::Index>(samples.size()));
-  const mesh::Points start = space ? model.rest_body(Eigen::VectorXd::Zero(model.layout().components)) : reference;
-  for (size_t i = 0; i < samples.size(); ++i) {
-    from.col(static_cast<Eigen::Index>(i)) = start.row(samples[i]).transpose();
-    to.col(static_cast<Eigen::Index>(i)) = body.row(samples[i]).transpose();
-  }
-  const Eigen::Matrix4d sim = Eigen::umeyama(from, to, true);
-  const double s = sim.topLeftCorner<3, 3>().col(0).norm();
-  BodyParameters p = model.rest_parameters();
-  p.base_rotation = sim.topLeftCorner<3, 3>() / s;
-  p.x.segment<3>(ParameterLayout::kTranslation) = sim.topRightCorner<3, 1>();
-  if (!space) p.x(ParameterLayout::kScale) = std::log(s);
-  TermGroup g;
-  g.loss = Loss::cauchy;
-  g.loss_scale = 2;
-  for (int v : samples) g.terms.push_back(marker_term(v, body.row(v).transpose(), 0.01));
-  SolveOptions o;
-  o.solve_scale = !space;
-  o.solve_pose = false;
-  o.max_iterations = 10;
-  solve_body(model, p, {g}, o);
-  o.solve_pose = true;
+  im.model = std::make_unique<ArticulatedBody>(space ? *space : ShapeSpace{&im.own_mean, &rig.shape_basis, &rig.shape_variances}, rig);
+  im.samples = weighted_samples(vertex_areas(reference, triangles), kPoseSamples, 1);
+  const mesh::Points mean = space ? im.model->rest_body(Eigen::VectorXd::Zero(im.model->layout().components)) : reference;
+  im.start.resize(3, static_cast<Eigen::Index>(im.samples.size()));
+  for (size_t i = 0; i < im.samples.size(); ++i) im.start.col(static_cast<Eigen::Index>(i)) = mean.row(im.samples[i]).transpose();
   // Without a shape space the reference's shape differs from the body's by centimetres, and a
   // weak prior lets the joints trade that for rotations no one stands in (the spine turned by
   // 90 degrees, measured); real stances stay within 20-30 degrees of rest.
-  o.pose_sigma_rad = rig.shape_basis.cols() > 0 || space ? 0.35 : 0.15;
-  // Converged tightly: a stored pose, and the models built from it, must not depend on
-  // where a looser stop happened to fall (two compilers' rounding then gave 4th-decimal
-  // differences in a model's variance, measured).
+  im.pose_sigma_rad = rig.shape_basis.cols() > 0 || space ? 0.35 : 0.15;
+}
+PoseEstimator::~PoseEstimator() = default;
+PoseEstimator::PoseEstimator(PoseEstimator&&) noexcept = default;
+PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
+
+body::BodyPose PoseEstimator::estimate(const mesh::Points& body) const {
+  const Impl& im = *impl_;
+  check_topology(im.rig, body, "the body");
+  const auto count = static_cast<Eigen::Index>(im.samples.size());
+  // The start: the similarity that best carries the reference's samples onto the body's.
+  Eigen::Matrix3Xd seen(3, count);
+  for (Eigen::Index i = 0; i < count; ++i) seen.col(i) = body.row(im.samples[static_cast<size_t>(i)]).transpose();
+  const Eigen::Matrix4d sim = Eigen::umeyama(im.start, seen, true);
+  const double s = sim.topLeftCorner<3, 3>().col(0).norm();
+  BodyParameters p = im.model->rest_parameters();
+  p.base_rotation = sim.topLeftCorner<3, 3>() / s;
+  p.x.segment<3>(ParameterLayout::kTranslation) = sim.topRightCorner<3, 1>();
+  if (!im.with_space) p.x(ParameterLayout::kScale) = std::log(s);
+  TermGroup g;
+  g.loss = Loss::cauchy;
+  g.loss_scale = 2;
+  for (int v : im.samples) g.terms.push_back(marker_term(v, body.row(v).transpose(), kPoseSampleSigmaM));
+  // Pose, shape and placement in one solve. (A first solve of the shape and placement alone,
+  // as before, reached the same minimum in 11 more iterations: bench_pose, "apart 0.00".)
+  // Converged tightly: a stored pose, and the models built from it, must not depend on where
+  // a looser stop happened to fall (two compilers' rounding then gave 4th-decimal differences
+  // in a model's variance, measured).
+  SolveOptions o;
+  o.solve_scale = !im.with_space;
+  o.pose_sigma_rad = im.pose_sigma_rad;
   o.max_iterations = 50;
   o.function_tolerance = 1e-13;
   o.parameter_tolerance = 1e-12;
-  solve_body(model, p, {g}, o);
+  solve_body(*im.model, p, {g}, o);
 
   body::BodyPose out;
   out.rotation = body::rotation_of(p.x.segment<3>(ParameterLayout::kRotation)) * p.base_rotation;
   out.translation = p.translation();
-  out.joints.assign(static_cast<size_t>(rig.joint_count()), Eigen::Vector3d::Zero());
-  for (int j = 1; j < rig.joint_count(); ++j) out.joints[static_cast<size_t>(j)] = p.x.segment<3>(model.layout().pose(j));
+  out.joints.assign(static_cast<size_t>(im.rig.joint_count()), Eigen::Vector3d::Zero());
+  for (int j = 1; j < im.rig.joint_count(); ++j) out.joints[static_cast<size_t>(j)] = p.x.segment<3>(im.model->layout().pose(j));
   ArticulatedBody::State st;
-  model.set(p, st);
+  im.model->set(p, st);
   double ss = 0;
-  for (int v : samples) ss += (model.vertex(st, v) - body.row(v).transpose()).squaredNorm();
-  out.residual_m = std::sqrt(ss / static_cast<double>(std::max<size_t>(1, samples.size())));
-  unpose(rig, body, out, reference);  // the placement that reposes the unposed body onto this one
+  for (int v : im.samples) ss += (im.model->vertex(st, v) - body.row(v).transpose()).squaredNorm();
+  out.residual_m = std::sqrt(ss / static_cast<double>(std::max<Eigen::Index>(1, count)));
+  unpose(im.rig, body, out, im.reference);  // the placement that reposes the unposed body onto this one
   return out;
+}
+
+body::BodyPose estimate_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
+                             const ShapeSpace* space) {
+  check_topology(rig, body, "the body");
+  return PoseEstimator(rig, reference, triangles, space).estimate(body);
 }
 
 mesh::Points unpose(const body::BodyRig& rig, const mesh::Points& body, body::BodyPose& pose, const mesh::Points& reference) {
@@ -112,9 +137,16 @@ mesh::Points unpose(const body::BodyRig& rig, const mesh::Points& body, body::Bo
   // A body in the rest pose (a synthesized person) needs no skinning inverted: every joint's
   // motion is the identity.
   const bool at_rest = std::all_of(pose.joints.begin(), pose.joints.end(), [](const Eigen::Vector3d& a) { return a.isZero(0); });
+  // The joint centres read only the regressor's vertices, so the rounds before the last move
+  // only those (the same fixed point, a tenth of the work); the last moves every vertex.
+  std::vector<int> heads(rig.head_vertex);
+  std::sort(heads.begin(), heads.end());
+  heads.erase(std::unique(heads.begin(), heads.end()), heads.end());
   for (int round = 0; round < (at_rest ? 0 : kFixedPointRounds); ++round) {
     const std::vector<Eigen::Affine3d> g = joint_motions(rig, body::joint_centres(rig, rest), pose.joints);
-    for (int v = 0; v < n; ++v) {
+    const bool last = round + 1 == kFixedPointRounds;
+    for (int k = 0; k < (last ? n : static_cast<int>(heads.size())); ++k) {
+      const int v = last ? k : heads[static_cast<size_t>(k)];
       Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
       Eigen::Vector3d a = Eigen::Vector3d::Zero();
       for (int e = rig.skin_offsets[static_cast<size_t>(v)]; e < rig.skin_offsets[static_cast<size_t>(v) + 1]; ++e) {

@@ -2,12 +2,22 @@
 //
 // Allen et al. (2003) note that the pose differences their template fit copes with leak into
 // the PCA components. Here each fit's pose is estimated (the rig's joint rotations that carry
-// a reference body onto the fit, by the articulated solver on the fit's own vertices, which
-// are in correspondence with the template's), and the fit is unposed by inverting its linear
-// blend skinning, with its joints regressed from the unposed body itself (a fixed point, so
-// that reposing the unposed body returns the fit). A model built from unposed fits describes
+// a reference body onto the fit), and the fit is unposed by inverting its linear blend
+// skinning, with its joints regressed from the unposed body itself (a fixed point, so that
+// reposing the unposed body returns the fit). A model built from unposed fits describes
 // identity rather than stance.
+//
+// A fit is in the template's vertex order, so every vertex's counterpart on the reference is
+// known and the pose needs no search: each rig segment's orientation is the rotation that
+// best carries the reference's vertices on it (weighted by their skin weights) onto the
+// fit's, which is closed form (Procrustes); the reference's shape follows the fit's along a
+// shape space, which is a linear least-squares problem with a fixed matrix. The two are
+// alternated (block coordinate descent on one weighted least-squares cost, a weak prior
+// keeping each joint near rest). This takes about a millisecond, where the articulated
+// solver on the same samples took 60-70 (measured on bench_store's import), and it does not
+// depend on a solver's stopping point.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,10 +29,32 @@
 
 namespace bodyspace::match {
 
-/// Estimates the pose of `body` (template topology) against `reference` (a rest-pose body in
-/// the same topology: the template, or a model's mean; `space`, when given, lets the
-/// reference's shape follow the body's, which takes shape out of the estimate).
-/// The placement returned is the one that reposes unpose(body) onto the body.
+/// What pose estimation prepares once per reference (the samples, their skin weights and
+/// the shape space's normal matrix), for estimating the poses of many bodies against it.
+/// It keeps references to `rig` and `space`'s arrays, which must outlive it.
+class PoseEstimator {
+ public:
+  /// `reference`: a rest-pose body in the rig's topology (the template, or a model's mean).
+  /// `space`, when given, is the shape space the reference's shape follows (its mean is then
+  /// the reference); otherwise the rig's generic shape basis about `reference`.
+  /// \throw Error(usage) when the reference is not in the rig's topology.
+  PoseEstimator(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles,
+                const ShapeSpace* space = nullptr);
+  ~PoseEstimator();
+  PoseEstimator(PoseEstimator&&) noexcept;
+  PoseEstimator& operator=(PoseEstimator&&) noexcept;
+
+  /// The pose of `body` (the rig's topology): the placement returned is the one that reposes
+  /// unpose(body) onto the body. Safe to call from several threads at once.
+  /// \throw Error(usage) when the body is not in the rig's topology.
+  body::BodyPose estimate(const mesh::Points& body) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One body's pose: PoseEstimator(rig, reference, triangles, space).estimate(body).
 /// \throw Error(usage) when the body is not in the rig's topology.
 body::BodyPose estimate_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles, const mesh::Points& body,
                        const ShapeSpace* space = nullptr);
