@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -101,6 +102,15 @@ std::filesystem::path cached_fixture(const std::string& name, const std::functio
     fs::create_directories(dir);
     make(dir);
     write_text(dir / "complete", "");
+    // The same fixture made by earlier builds' CLIs is stale: removed, so that the build
+    // folder does not grow by a fixture a rebuild.
+    std::error_code ec;
+    const std::string prefix = name + "-", own = dir.filename().string();
+    for (const auto& entry : fs::directory_iterator(root, ec)) {
+      const std::string file = entry.path().filename().string();
+      const bool same_name = file.rfind(prefix, 0) == 0 && file.size() > prefix.size() && std::isdigit(static_cast<unsigned char>(file[prefix.size()]));
+      if (same_name && file != own && file != own + ".lock") fs::remove_all(entry.path(), ec);
+    }
   }
   return dir;
 }

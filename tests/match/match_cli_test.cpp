@@ -133,6 +133,18 @@ TEST_CASE("model fit-scan with the scan's markers: the model as the registration
   CHECK(error < 0.0045);
 }
 
+TEST_CASE("model fit-markers: the markers alone place the model to its documented error", "[match][cli][data]") {
+  const PosedMen f;
+  const auto markers_only = test::run_cli("model fit-markers " + f.db + " unposed --markers " + f.newcomer + "/scan/markers.csv -o " +
+                                          (f.dir / "markers.ply").string());
+  REQUIRE(markers_only.code == 0);
+  const double error = f.error_to_truth_m(mesh::read_mesh(f.dir / "markers.ply").positions);
+  // docs/performance.md: marker-only fits with a model of the generator's truth, 4.0-4.2 mm on
+  // bench_match's people; 3.0 mm for this newcomer against this model (measured).
+  INFO("the marker-only fit: mean vertex error " << error * 1000 << " mm");
+  CHECK(error < 0.0033);
+}
+
 TEST_CASE("a lab's own marker names: a landmark file, or a set stored in the database", "[match][cli][data]") {
   const PosedMen f;
   std::string lab = "name,vertex\n", renamed = "name,x,y,z\n";
