@@ -245,6 +245,12 @@ int main(int argc, char** argv) {
     return fit::RegistrationCache::process().acquire(registration_template, fo);
   };
   auto template_fit = [&](const scan::Scan& s, int threads) { return registration(threads)->fit(s.mesh, s.markers); };
+  // The refinement's registration, as the program's (match::refinement_options).
+  auto refinement = [&](bool use_markers) {
+    fit::FitOptions fo;
+    fo.use_markers = use_markers;
+    return fit::RegistrationCache::process().acquire(registration_template, match::refinement_options(fo));
+  };
 
   // Models per sex: from the generator's rest-pose bodies (truth), or from the registration's
   // fits of scans of posed people, unposed by their estimated poses (fits).
@@ -319,7 +325,7 @@ int main(int argc, char** argv) {
       // One scan target for the search and the registration after it, as the program has.
       t1 = now();
       const fit::ScanTarget target(s.mesh);
-      fit::RegistrationCache::Lease refining = registration(0, soft_markers);
+      fit::RegistrationCache::Lease refining = refinement(soft_markers);
       match::MatchOptions mo;
       mo.region_factor = refining->poor_region_factors();
       const match::BodyMatch found = match::match_scan(body, tri, s.mesh, target, {}, mo);

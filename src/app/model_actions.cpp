@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <optional>
 
 #include "app/export.h"
@@ -158,9 +159,8 @@ match::MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<s
 }
 
 // The template's registration, prepared once a process (fit/registration_cache.h).
-fit::RegistrationCache::Lease template_registration(const TemplateRecord& t, const MarkerNames& names) {
-  fit::RegistrationTemplate rt{t.rest_positions, t.triangles, landmarks_of(t, names), t.poor_region, landmarks_name(t, names)};
-  return fit::RegistrationCache::process().acquire(rt, fit::FitOptions{});
+fit::RegistrationTemplate registration_template(const TemplateRecord& t, const MarkerNames& names) {
+  return {t.rest_positions, t.triangles, landmarks_of(t, names), t.poor_region, landmarks_name(t, names)};
 }
 
 double marker_rms(const mesh::Points& body, const match::MarkerTargets& mt) {
@@ -219,13 +219,18 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
   // One target for the scan, which the search and the registration after it both query; the
   // template's registration, whose region factors the search weighs its data by too.
   const fit::ScanTarget target(scan);
-  fit::RegistrationCache::Lease registration = template_registration(t, names);
+  // The registration the refinement needs is prepared (the first time in a process) on the
+  // other core while the search runs.
+  const fit::RegistrationTemplate rt = registration_template(t, names);
+  std::future<fit::RegistrationCache::Lease> registration;
+  if (refine)
+    registration = std::async(std::launch::async, [&rt] { return fit::RegistrationCache::process().acquire(rt, match::refinement_options()); });
   match::MatchOptions o = match_options(marker_sigma_m, cancelled);
-  o.region_factor = registration->poor_region_factors();
+  o.region_factor = fit::template_region_factors(rt, fit::FitOptions{});
   ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, target, mt, o));
   fit::throw_if_cancelled(out.match.termination);
   out.marker_rms_m = marker_rms(out.match.positions, mt);
-  if (refine) refine_fit(*registration, scan, target, markers, cancelled, out);
+  if (refine) refine_fit(*registration.get(), scan, target, markers, cancelled, out);
   return out;
 }
 

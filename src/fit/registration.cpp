@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <map>
 #include <optional>
 
@@ -223,25 +224,33 @@ Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options)
   const auto n = static_cast<int>(s.template_source.rows());
 
   s.high.triangles = s.tmpl.triangles;
-  s.high.region =
-      region_factors(s.template_source, s.tmpl.triangles, s.tmpl.poor_region, options.region_taper_m * s.scale);
-  finish_topology(s.high, s.template_source, options.fold_radius_m * s.scale, options.solver);
+  s.high.region = template_region_factors(s.tmpl, options);
 
   s.any_low = std::any_of(options.schedule.stages.begin(), options.schedule.stages.end(),
                           [](const Stage& st) { return st.resolution == Resolution::low; });
-  if (s.any_low) {
-    // The coarse template comes from the template itself, not from each fit's warped copy, so
-    // that its topology (and so the solver's analysis) is the same for every fit; the
-    // decimation keeps vertex positions, so a fit's coarse source is a subset of its rows.
-    s.coarse =
-        mesh::decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n));
-    s.low.triangles = s.coarse.triangles;
-    s.low.region.resize(s.coarse.positions.rows());
-    for (size_t c = 0; c < s.coarse.coarse_to_fine.size(); ++c)
-      s.low.region(static_cast<Eigen::Index>(c)) = s.high.region(s.coarse.coarse_to_fine[c]);
-    finish_topology(s.low, s.coarse.positions, options.fold_radius_m * s.scale, options.solver);
-  }
+  // The two resolutions are prepared side by side (the decimation is most of the wait: 0.33 of
+  // 0.45 s on one core, measured).
+  std::future<void> low;
+  if (s.any_low)
+    low = std::async(std::launch::async, [&s, &options, n] {
+      // The coarse template comes from the template itself, not from each fit's warped copy,
+      // so that its topology (and so the solver's analysis) is the same for every fit; the
+      // decimation keeps vertex positions, so a fit's coarse source is a subset of its rows.
+      s.coarse = mesh::decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n));
+      s.low.triangles = s.coarse.triangles;
+      s.low.region.resize(s.coarse.positions.rows());
+      for (size_t c = 0; c < s.coarse.coarse_to_fine.size(); ++c)
+        s.low.region(static_cast<Eigen::Index>(c)) = s.high.region(s.coarse.coarse_to_fine[c]);
+      finish_topology(s.low, s.coarse.positions, options.fold_radius_m * s.scale, options.solver);
+    });
+  finish_topology(s.high, s.template_source, options.fold_radius_m * s.scale, options.solver);
+  if (low.valid()) low.get();  // rethrows what the coarse side threw
   s.preparation_s = seconds_since(t0);
+}
+
+Eigen::VectorXd template_region_factors(const RegistrationTemplate& tmpl, const FitOptions& options) {
+  const double scale = options.units_per_metre;
+  return region_factors(tmpl.positions * scale, tmpl.triangles, tmpl.poor_region, options.region_taper_m * scale);
 }
 
 Registration::~Registration() = default;
@@ -262,6 +271,7 @@ FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Mar
 }
 
 FitSummary Registration::fit(const FitRequest& request, const FitControl& control) { return impl_->run(request, control); }
+
 
 FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& control) {
   const auto t_all = now();

@@ -40,6 +40,11 @@ struct FitControl {
   std::function<bool()> cancelled;
 };
 
+/// The template's poor-region factors (region_factors at the options' taper) that a
+/// Registration of it weighs its data by: what a caller needs before the registration is
+/// prepared (the articulated search, while the registration is prepared beside it).
+Eigen::VectorXd template_region_factors(const RegistrationTemplate& tmpl, const FitOptions& options);
+
 /// One fit of a prepared template: the scan, its markers, and where to start from.
 struct FitRequest {
   const mesh::Mesh* scan = nullptr;  ///< metres; per-vertex confidence used when present

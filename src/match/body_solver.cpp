@@ -1,6 +1,7 @@
 #include "match/body_solver.h"
 
 #include <memory>
+#include <vector>
 
 #include <ceres/ceres.h>
 
@@ -26,17 +27,28 @@ class SharedState : public ceres::EvaluationCallback {
   bool ready_ = false;
 };
 
+// The parameter vector cut into Ceres parameter blocks along the layout (rotation,
+// translation, scale, the joints, the free and the held shape weights), so that a block the
+// solve holds is constant in Ceres' sense and leaves the Jacobian. (One block held through a
+// SubsetManifold cost a dense 3 x P by P x P' product in every term's every evaluation: a
+// fifth of a markerless fit's time, measured.)
+struct ParameterBlocks {
+  std::vector<int> offset, size;
+  std::vector<bool> held;
+};
+
 class PointCost : public ceres::CostFunction {
  public:
-  PointCost(const ArticulatedBody& body, const SharedState& shared, const PointTerm& term)
-      : body_(body), shared_(shared), term_(term), metric_(term.metric()) {
+  PointCost(const ArticulatedBody& body, const SharedState& shared, const PointTerm& term, const ParameterBlocks& blocks)
+      : body_(body), shared_(shared), term_(term), metric_(term.metric()), blocks_(blocks) {
     set_num_residuals(3);
-    mutable_parameter_block_sizes()->push_back(body.layout().size());
+    for (int size : blocks.size) mutable_parameter_block_sizes()->push_back(size);
   }
   bool Evaluate(double const* const*, double* residuals, double** jacobians) const override {
     const auto& s = shared_.state();
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
-    const bool want = jacobians && jacobians[0];
+    bool want = false;
+    for (size_t b = 0; jacobians && b < blocks_.size.size(); ++b) want = want || jacobians[b];
     const int P = body_.layout().size();
     thread_local Eigen::Matrix<double, 3, Eigen::Dynamic> one, sum;
     if (want) sum.setZero(3, P), one.resize(3, P);
@@ -50,7 +62,10 @@ class PointCost : public ceres::CostFunction {
     }
     Eigen::Map<Eigen::Vector3d> r(residuals);
     r = metric_ * (x - term_.target.transpose());
-    if (want) Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[0], 3, P) = metric_ * sum;
+    for (size_t b = 0; want && b < blocks_.size.size(); ++b)
+      if (jacobians[b])
+        Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[b], 3, blocks_.size[b]) =
+            metric_ * sum.middleCols(blocks_.offset[b], blocks_.size[b]);
     return true;
   }
 
@@ -59,27 +74,32 @@ class PointCost : public ceres::CostFunction {
   const SharedState& shared_;
   PointTerm term_;
   Eigen::Matrix3d metric_;  // A, once
+  const ParameterBlocks& blocks_;
 };
 
-// The Gaussian prior: p_j / sigma_j for the shape, theta / sigma_pose for the joints.
+// The Gaussian prior: p_j / sigma_j for the shape, theta / sigma_pose for the joints. It reads
+// the blocks from the joints on (`first` is the joints' block; those after it are the shape's).
 class PriorCost : public ceres::CostFunction {
  public:
-  PriorCost(const ArticulatedBody& body, const SolveOptions& o) : layout_(body.layout()) {
+  PriorCost(const ArticulatedBody& body, const SolveOptions& o, const ParameterBlocks& blocks, size_t first)
+      : layout_(body.layout()), blocks_(blocks), first_(first) {
     const int k = layout_.components, pose = 3 * (layout_.joints - 1);
     scale_ = Eigen::VectorXd::Zero(k + pose);
     scale_.head(pose).setConstant(1.0 / o.pose_sigma_rad);
     scale_.tail(k) = std::sqrt(o.shape_prior) * body.variances().cwiseSqrt().cwiseInverse();
     set_num_residuals(k + pose);
-    mutable_parameter_block_sizes()->push_back(layout_.size());
+    for (size_t b = first; b < blocks.size.size(); ++b) mutable_parameter_block_sizes()->push_back(blocks.size[b]);
   }
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
     const auto n = scale_.size();
     Eigen::Map<Eigen::VectorXd> r(residuals, n);
-    r = scale_.cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x[0] + ParameterLayout::kPose, n));
-    if (jacobians && jacobians[0]) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[0], n, layout_.size());
+    for (size_t b = first_; b < blocks_.size.size(); ++b) {
+      const int at = blocks_.offset[b] - ParameterLayout::kPose, size = blocks_.size[b];
+      r.segment(at, size) = scale_.segment(at, size).cwiseProduct(Eigen::Map<const Eigen::VectorXd>(x[b - first_], size));
+      if (!jacobians || !jacobians[b - first_]) continue;
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobians[b - first_], n, size);
       J.setZero();
-      for (Eigen::Index i = 0; i < n; ++i) J(i, ParameterLayout::kPose + i) = scale_(i);
+      for (int i = 0; i < size; ++i) J(at + i, i) = scale_(at + i);
     }
     return true;
   }
@@ -89,6 +109,8 @@ class PriorCost : public ceres::CostFunction {
 
  private:
   ParameterLayout layout_;
+  const ParameterBlocks& blocks_;
+  size_t first_;
   Eigen::VectorXd scale_;
 };
 
@@ -116,10 +138,28 @@ ceres::LossFunction* loss_of(const TermGroup& g) {
   }
   return nullptr;
 }
+
+// The blocks of this solve: what it holds is a block of its own.
+ParameterBlocks parameter_blocks(const ParameterLayout& L, const SolveOptions& o) {
+  const int free_shape = !o.solve_shape ? 0 : o.free_components < 0 ? L.components : std::min(o.free_components, L.components);
+  ParameterBlocks b;
+  auto add = [&](int offset, int size, bool held) {
+    if (size <= 0) return;
+    b.offset.push_back(offset), b.size.push_back(size), b.held.push_back(held);
+  };
+  add(ParameterLayout::kRotation, 3, !o.solve_rotation);
+  add(ParameterLayout::kTranslation, 3, false);
+  add(ParameterLayout::kScale, 1, !o.solve_scale);
+  add(ParameterLayout::kPose, L.shape() - ParameterLayout::kPose, !o.solve_pose);
+  add(L.shape(), free_shape, false);
+  add(L.shape() + free_shape, L.components - free_shape, true);
+  return b;
+}
 }  // namespace
 
 double prior_cost(const ArticulatedBody& body, const BodyParameters& p, const SolveOptions& options) {
-  return PriorCost(body, options).cost(p.x);
+  const ParameterBlocks blocks = parameter_blocks(body.layout(), options);
+  return PriorCost(body, options, blocks, 3).cost(p.x);
 }
 
 SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const std::vector<TermGroup>& groups, const SolveOptions& o) {
@@ -129,20 +169,17 @@ SolveSummary solve_body(const ArticulatedBody& body, BodyParameters& p, const st
   ceres::Problem::Options po;
   po.evaluation_callback = &shared;
   ceres::Problem problem(po);
-  double* x = p.x.data();
+  const ParameterBlocks blocks = parameter_blocks(L, o);
+  std::vector<double*> x;
+  for (int offset : blocks.offset) x.push_back(p.x.data() + offset);
   for (const TermGroup& g : groups) {
-    for (const PointTerm& t : g.terms) problem.AddResidualBlock(new PointCost(body, shared, t), loss_of(g), x);
+    for (const PointTerm& t : g.terms) problem.AddResidualBlock(new PointCost(body, shared, t, blocks), loss_of(g), x);
   }
-  problem.AddResidualBlock(new PriorCost(body, o), nullptr, x);
-  std::vector<int> held;
-  if (!o.solve_rotation)
-    for (int i = 0; i < 3; ++i) held.push_back(ParameterLayout::kRotation + i);
-  if (!o.solve_scale) held.push_back(ParameterLayout::kScale);
-  if (!o.solve_pose)
-    for (int i = ParameterLayout::kPose; i < L.shape(); ++i) held.push_back(i);
-  const int free_shape = !o.solve_shape ? 0 : o.free_components < 0 ? L.components : std::min(o.free_components, L.components);
-  for (int i = L.shape() + free_shape; i < L.size(); ++i) held.push_back(i);
-  if (!held.empty()) problem.SetManifold(x, new ceres::SubsetManifold(L.size(), held));
+  // The prior reads the joints' block and the shape's (the fourth on: rotation, translation
+  // and scale always have one each).
+  if (x.size() > 3) problem.AddResidualBlock(new PriorCost(body, o, blocks, 3), nullptr, std::vector<double*>(x.begin() + 3, x.end()));
+  for (size_t b = 0; b < blocks.held.size(); ++b)
+    if (blocks.held[b]) problem.SetParameterBlockConstant(x[b]);
 
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;

@@ -1,8 +1,17 @@
 #include "match/refine.h"
 
+#include <algorithm>
+
 #include "fit/poor_regions.h"
 
 namespace bodyspace::match {
+
+fit::FitOptions refinement_options(fit::FitOptions base) {
+  std::vector<fit::Stage>& stages = base.schedule.stages;
+  stages.erase(std::remove_if(stages.begin(), stages.end(), [](const fit::Stage& s) { return s.resolution == fit::Resolution::low; }),
+               stages.end());
+  return base;
+}
 
 std::vector<scan::Marker> soft_markers(const mesh::Points& body, const std::vector<body::Landmark>& landmarks) {
   std::vector<scan::Marker> out;

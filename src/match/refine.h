@@ -16,6 +16,14 @@
 
 namespace bodyspace::match {
 
+/// The registration options a refinement runs with: `base` with its schedule's low-resolution
+/// stages left out. The coarse-to-fine start exists to bring the template from far away; the
+/// refinement starts from the model body, already on the scan (1-2 mm off), so the coarse
+/// stages moved the result by 0.002 mm (markerless, the posed-men test's newcomer) while costing
+/// the template's decimation (0.33 s a process), the scan's smoothing and a coarse fit
+/// (0.3 s a fit), measured.
+fit::FitOptions refinement_options(fit::FitOptions base = {});
+
 /// The start body's landmark vertices as markers.
 std::vector<scan::Marker> soft_markers(const mesh::Points& body, const std::vector<body::Landmark>& landmarks);
 

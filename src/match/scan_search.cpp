@@ -1,6 +1,7 @@
 #include "match/scan_search.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -130,26 +131,28 @@ class Matcher {
   // Once cancelled, every later round returns at once: the parameters stay where they were.
   bool cancelled() const { return cancelled_; }
 
-  // One round: correspondences at p, then the solver from p.
-  void round(BodyParameters& p, const Round& r, const MarkerTargets& markers) {
+  // One round: correspondences at p, then the solver from p, on `threads` cores (0: the
+  // options'). Rounds of different hypotheses may run at once.
+  void round(BodyParameters& p, const Round& r, const MarkerTargets& markers, int threads = 0) {
     if (cancelled_ || (o_.cancelled && o_.cancelled())) {
       cancelled_ = true;
       return;
     }
+    const int workers = threads > 0 ? threads : o_.threads;
     std::vector<TermGroup> groups;
     if (scan_) {
       ArticulatedBody::State s;
       body_.set(p, s);
       const mesh::Points posed = body_.positions(s);
-      groups.push_back(model_to_scan(posed, r.max_distance));
-      groups.push_back(scan_to_model(posed, r.max_distance));
+      groups.push_back(model_to_scan(posed, r.max_distance, workers));
+      groups.push_back(scan_to_model(posed, r.max_distance, workers));
     }
     if (!markers.vertices.empty()) groups.push_back(marker_group(markers));
     SolveOptions so;
     so.max_iterations = r.iterations;
     so.pose_sigma_rad = r.pose_sigma;
     so.free_components = r.components <= 0 ? -1 : r.components;
-    so.threads = parallel_workers(1 << 20, o_.threads);
+    so.threads = parallel_workers(1 << 20, workers);
     so.cancelled = o_.cancelled;
     if (solve_body(body_, p, groups, so).termination == fit::Termination::cancelled) cancelled_ = true;
   }
@@ -190,10 +193,10 @@ class Matcher {
   }
 
  private:
-  TermGroup model_to_scan(const mesh::Points& posed, double max_distance) const {
+  TermGroup model_to_scan(const mesh::Points& posed, double max_distance, int threads) const {
     const mesh::Points normals = mesh::vertex_normals(posed, *triangles_);
     std::vector<std::optional<PointTerm>> found(model_samples_.size());
-    parallel_for(static_cast<std::int64_t>(model_samples_.size()), o_.threads, [&](std::int64_t i, int) {
+    parallel_for(static_cast<std::int64_t>(model_samples_.size()), threads, [&](std::int64_t i, int) {
       const int v = model_samples_[static_cast<size_t>(i)];
       const auto cp = target_->bvh().closest_point(posed.row(v).transpose(), max_distance);
       if (!cp.found() || cp.on_boundary) return;  // nothing near, or a hole's rim: filled from the model
@@ -215,11 +218,11 @@ class Matcher {
     return g;
   }
 
-  TermGroup scan_to_model(const mesh::Points& posed, double max_distance) const {
+  TermGroup scan_to_model(const mesh::Points& posed, double max_distance, int threads) const {
     const spatial::TriangleBvh model(posed, *triangles_);
     const mesh::Points faces = mesh::face_normals(posed, *triangles_);
     std::vector<std::optional<PointTerm>> found(scan_samples_.size());
-    parallel_for(static_cast<std::int64_t>(scan_samples_.size()), o_.threads, [&](std::int64_t i, int) {
+    parallel_for(static_cast<std::int64_t>(scan_samples_.size()), threads, [&](std::int64_t i, int) {
       const int q = scan_samples_[static_cast<size_t>(i)];
       const Eigen::Vector3d point = scan_->positions.row(q).transpose();
       const auto cp = model.closest_point(point, max_distance);
@@ -251,7 +254,7 @@ class Matcher {
   const mesh::Mesh* scan_ = nullptr;
   const fit::ScanTarget* target_ = nullptr;
   mesh::Points scan_normals_;
-  bool cancelled_ = false;
+  std::atomic<bool> cancelled_ = false;
 };
 
 BodyMatch finish(const ArticulatedBody& body, const BodyParameters& p, const Matcher* matcher, bool cancelled, SteadyTime t0) {
@@ -321,35 +324,42 @@ BodyMatch match_scan(const ArticulatedBody& body, const mesh::Triangles& triangl
   const mesh::Points mean = body.rest_body(Eigen::VectorXd::Zero(body.layout().components));
   const Eigen::Vector3d mean_centre = mean.colwise().mean().transpose();
   static const std::vector<Round> coarse = {{4, 0.30, 6, 0.1}, {4, 0.15, 6, 0.2}, {8, 0.10, 6, 0.3}};
-  std::vector<BodyParameters> starts;
-  std::vector<double> scores;
-  for (double yaw : yaws) {
-    BodyParameters p = body.rest_parameters();
-    p.base_rotation = yaw_rotation(yaw);
+  // The hypotheses are independent: each on a core of its own (one solve on two cores spends
+  // much of its time handing work over).
+  std::vector<BodyParameters> starts(yaws.size());
+  std::vector<double> scores(yaws.size());
+  parallel_for(static_cast<std::int64_t>(yaws.size()), o.threads, [&](std::int64_t h, int) {
+    BodyParameters& p = starts[static_cast<size_t>(h)];
+    p = body.rest_parameters();
+    p.base_rotation = yaw_rotation(yaws[static_cast<size_t>(h)]);
     const mesh::Points turned = mean * p.base_rotation.transpose();
     Eigen::Vector3d t = frame.centre - p.base_rotation * mean_centre;
     t.y() = frame.floor_y - turned.col(1).minCoeff();
     p.x.segment<3>(ParameterLayout::kTranslation) = t;
-    for (const Round& r : coarse) m.round(p, r, markers);
-    if (m.cancelled()) return finish(body, p, &m, true, t0);
-    scores.push_back(m.score(p));
-    starts.push_back(std::move(p));
-  }
+    for (const Round& r : coarse) m.round(p, r, markers, 1);
+    scores[static_cast<size_t>(h)] = m.score(p);
+  });
+  if (m.cancelled()) return finish(body, starts.front(), &m, true, t0);
   // The two best hypotheses go on to the fine rounds (a coarse fit can rank a good start
   // second when an arm has not found its place yet); the better fit at the end wins.
   std::vector<size_t> order(starts.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return scores[a] < scores[b]; });
+  const size_t finalists = std::min<size_t>(2, order.size());
+  std::vector<BodyParameters> fine(finalists);
+  std::vector<double> fine_scores(finalists);
+  parallel_for(static_cast<std::int64_t>(finalists), o.threads, [&](std::int64_t r, int) {
+    BodyParameters& p = fine[static_cast<size_t>(r)];
+    p = starts[order[static_cast<size_t>(r)]];
+    for (const Round& f : fine_rounds()) m.round(p, f, markers, 1);
+    fine_scores[static_cast<size_t>(r)] = m.score(p, 0.02);
+  });
+  if (m.cancelled()) return finish(body, fine.front(), &m, true, t0);
   BodyParameters chosen;
   double chosen_score = std::numeric_limits<double>::infinity();
   double chosen_yaw = 0;
-  for (size_t r = 0; r < std::min<size_t>(2, order.size()); ++r) {
-    BodyParameters p = starts[order[r]];
-    for (const Round& fine : fine_rounds()) m.round(p, fine, markers);
-    if (m.cancelled()) return finish(body, p, &m, true, t0);
-    const double score = m.score(p, 0.02);
-    if (score < chosen_score) chosen_score = score, chosen = std::move(p), chosen_yaw = yaws[order[r]] * 180 / M_PI;
-  }
+  for (size_t r = 0; r < finalists; ++r)
+    if (fine_scores[r] < chosen_score) chosen_score = fine_scores[r], chosen = fine[r], chosen_yaw = yaws[order[r]] * 180 / M_PI;
   BodyMatch out = finish(body, chosen, &m, false, t0);
   out.yaw_deg = chosen_yaw;
   out.hypothesis_scores = scores;
