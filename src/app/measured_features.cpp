@@ -72,7 +72,7 @@ Conformed made_to_measure(const store::Connection& db, const store::StoredModel&
       if (asked < lo - slack) part = fixed(asked, 3) + " is " + fixed(100 * (lo - asked), 1) + " cm below the members' least (" + fixed(lo, 3) + ")";
       if (asked > hi + slack) part = fixed(asked, 3) + " is " + fixed(100 * (asked - hi), 1) + " cm above the members' greatest (" + fixed(hi, 3) + ")";
     }
-    if (part.empty() && !(std::abs(c.missed[i]) <= kMeasuredReach_m))
+    if (part.empty() && !(std::abs(c.missed[i]) <= kMeasuredReachMetres))
       part = fixed(asked, 3) + ": the closest body has " + fixed(c.measured[i], 3);
     if (!part.empty()) why += (why.empty() ? "" : "; ") + column + " => " + part;
   }

@@ -22,7 +22,7 @@ namespace bodyspace::app {
 /// features, and the measurement's name.
 /// How far from a requested measurement a made body may stay before the request counts as
 /// outside what the model can reach.
-constexpr double kMeasuredReach_m = 0.005;
+constexpr double kMeasuredReachMetres = 0.005;
 
 struct MeasuredFeature {
   std::size_t feature = 0;
@@ -57,7 +57,7 @@ constexpr double kRangeSlack = 0.1;
 /// The average person with these features (in the map's order), made to measure.
 /// \throw Error(usage), starting with `who` ("synthesize()", "model 'm'"), for a request
 /// outside what the model can reach: each measurement the made body misses by more than
-/// kMeasuredReach_m, or that lies beyond the members' range by more than kRangeSlack of it,
+/// kMeasuredReachMetres, or that lies beyond the members' range by more than kRangeSlack of it,
 /// named with the range and how far outside it is; and the component it would take more
 /// than kMaxSigma along.
 Conformed made_to_measure(const store::Connection& db, const store::StoredModel& m, const anthropometry::Measurer& measurer,

@@ -1,6 +1,9 @@
 // What a registration is asked to do: the schedule, the solver and the method's parameters,
 // with their defaults and why (Ceres-style options that validate themselves).
 #pragma once
+#include <filesystem>
+
+#include "common/cache_folder.h"
 #include "fit/schedule.h"
 
 namespace bodyspace::fit {
@@ -39,6 +42,9 @@ struct FitOptions {
   /// E keeps falling by percents while the vertices creep by micrometres.
   double min_step_m = 1e-5;
   int threads = 0;  ///< closest-point threads; 0: one a core
+  /// Where the template's decimation (the low resolution) is remembered between runs
+  /// (mesh/decimation_cache.h); empty: made afresh each time. It changes no result.
+  std::filesystem::path cache_folder = bodyspace::cache_folder();
 
   /// \throw Error(usage) naming the field at fault and its value (e.g. "FitOptions.max_distance_m
   ///        must be > 0, got -1"), or the schedule's stage.

@@ -16,6 +16,7 @@
 #include "fit/poor_regions.h"
 #include "fit/stage_runner.h"
 #include "mesh/decimate.h"
+#include "mesh/decimation_cache.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 
@@ -236,7 +237,8 @@ Registration::Registration(RegistrationTemplate tmpl, const FitOptions& options)
       // The coarse template comes from the template itself, not from each fit's warped copy,
       // so that its topology (and so the solver's analysis) is the same for every fit; the
       // decimation keeps vertex positions, so a fit's coarse source is a subset of its rows.
-      s.coarse = mesh::decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n));
+      s.coarse = mesh::cached_decimate(s.template_source, s.tmpl.triangles, std::min(options.schedule.low_resolution_vertices, n),
+                                       options.cache_folder);
       s.low.triangles = s.coarse.triangles;
       s.low.region.resize(s.coarse.positions.rows());
       for (size_t c = 0; c < s.coarse.coarse_to_fine.size(); ++c)

@@ -143,7 +143,7 @@ class SynthesizeTable : public ModelTable {
       const app::Conformed c = app::conform_to_measurements(m.model, map, measurer, which, f, w);
       // A person drawn far out among those of these features may not come within reach:
       // then the average person with them, which does.
-      return c.worst_miss() <= app::kMeasuredReach_m ? c.weights : fallback;
+      return c.worst_miss() <= app::kMeasuredReachMetres ? c.weights : fallback;
     };
     return std::make_unique<Synthesis>(m, static_cast<std::int64_t>(count), std::move(sampler), conform);
   }

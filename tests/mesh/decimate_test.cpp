@@ -1,8 +1,13 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <string>
+
 #include "common/errors.h"
+#include "common/file_util.h"
 #include "helpers.h"
 #include "mesh/decimate.h"
+#include "mesh/decimation_cache.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
 
@@ -49,4 +54,46 @@ TEST_CASE("decimation refuses nonsense targets", "[mesh][decimate][errors]") {
   const mesh::Mesh cube = test::unit_cube();
   CHECK_THROWS_AS(mesh::decimate(cube.positions, cube.triangles, 2), Error);
   CHECK_THROWS_AS(mesh::decimate(cube.positions, mesh::Triangles(0, 3), 10), Error);
+}
+
+namespace {
+bool same_decimation(const mesh::DecimationResult& a, const mesh::DecimationResult& b) {
+  if (a.positions != b.positions || a.triangles != b.triangles || a.coarse_to_fine != b.coarse_to_fine ||
+      a.fine_to_coarse.size() != b.fine_to_coarse.size())
+    return false;
+  for (size_t i = 0; i < a.fine_to_coarse.size(); ++i)
+    if (a.fine_to_coarse[i].triangle != b.fine_to_coarse[i].triangle || a.fine_to_coarse[i].barycentric != b.fine_to_coarse[i].barycentric)
+      return false;
+  return true;
+}
+}  // namespace
+
+TEST_CASE("a decimation kept in the cache folder reads back exactly, and a damaged or foreign entry is made again", "[mesh][decimate]") {
+  const mesh::Mesh fine = test::icosphere(3, 1.0);
+  const test::TempDir dir;
+  const std::filesystem::path folder = dir / "cache";
+  const mesh::DecimationResult fresh = mesh::decimate(fine.positions, fine.triangles, 200);
+  const std::filesystem::path entry = mesh::decimation_cache_entry(fine.positions, fine.triangles, 200, folder);
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));  // made, and kept
+  REQUIRE(std::filesystem::exists(entry));
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));  // read back
+  // Another target or another mesh is another entry.
+  CHECK(mesh::decimation_cache_entry(fine.positions, fine.triangles, 201, folder) != entry);
+  mesh::Points moved = fine.positions;
+  moved(0, 0) += 1e-9;
+  CHECK(mesh::decimation_cache_entry(moved, fine.triangles, 200, folder) != entry);
+  // A damaged entry (cut short, or its indices out of range) is no result: made again and replaced.
+  const std::string whole = read_file(entry);
+  test::write_text(entry, whole.substr(0, whole.size() / 2));
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));
+  CHECK(read_file(entry) == whole);
+  std::string bad = whole;
+  for (size_t i = 40; i < 60 && i < bad.size(); ++i) bad[i] = '\xff';
+  test::write_text(entry, bad);
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));
+  // A folder that cannot be made (a file stands there) is no error; nothing is kept.
+  test::write_text(dir / "file", "x");
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, dir / "file" / "cache"), fresh));
+  // No folder: no caching.
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, {}), fresh));
 }
