@@ -1,5 +1,6 @@
 #include "common/cache_folder.h"
 
+#include <cctype>
 #include <cstdlib>
 #include <string>
 
@@ -11,7 +12,9 @@ std::filesystem::path cache_folder() {
     return v ? std::string(v) : std::string();
   };
   const std::string own = set("BODYSPACE_CACHE_DIR");
-  if (own == "off") return {};
+  std::string lower = own;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == "off") return {};
   if (!own.empty()) return own;
   const std::string xdg = set("XDG_CACHE_HOME");
   if (!xdg.empty() && std::filesystem::path(xdg).is_absolute()) return std::filesystem::path(xdg) / "bodyspace";

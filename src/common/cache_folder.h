@@ -7,7 +7,7 @@
 namespace bodyspace {
 
 /// $BODYSPACE_CACHE_DIR; else $XDG_CACHE_HOME/bodyspace; else $HOME/.cache/bodyspace (the XDG
-/// base directory rule). Empty (no caching) when BODYSPACE_CACHE_DIR is "off", or no folder
+/// base directory rule). Empty (no caching) when BODYSPACE_CACHE_DIR is "off" (any case), or no folder
 /// can be named. Not created here.
 std::filesystem::path cache_folder();
 

@@ -39,6 +39,8 @@ void check_topology(const body::BodyRig& rig, const mesh::Points& body, const ch
 
 // Each sample's offset from the posed reference, in metres over this, in the solver's cost.
 constexpr double kPoseSampleSigmaM = 0.01;
+// A body whose bounding box's diagonal is shorter than this has no pose to estimate.
+constexpr double kPoseLeastExtentM = 0.01;
 
 struct PoseEstimator::Impl {
   const body::BodyRig& rig;
@@ -78,6 +80,12 @@ PoseEstimator& PoseEstimator::operator=(PoseEstimator&&) noexcept = default;
 body::BodyPose PoseEstimator::estimate(const mesh::Points& body) const {
   const Impl& im = *impl_;
   check_topology(im.rig, body, "the body");
+  // A body without extent has no pose (the solver's answer was NaN, refused only by the
+  // database's NOT NULL: found by a hostile probe).
+  if (!body.allFinite()) throw_input("the body has coordinates that are not finite numbers: it has no pose");
+  const double extent = (body.colwise().maxCoeff() - body.colwise().minCoeff()).norm();
+  if (!(extent > kPoseLeastExtentM))
+    throw_input("the body is degenerate: its vertices span " + std::to_string(extent) + " m, too little to have a pose");
   const auto count = static_cast<Eigen::Index>(im.samples.size());
   // The start: the similarity that best carries the reference's samples onto the body's.
   Eigen::Matrix3Xd seen(3, count);
@@ -116,6 +124,9 @@ body::BodyPose PoseEstimator::estimate(const mesh::Points& body) const {
   for (int v : im.samples) ss += (im.model->vertex(st, v) - body.row(v).transpose()).squaredNorm();
   out.residual_m = std::sqrt(ss / static_cast<double>(std::max<Eigen::Index>(1, count)));
   unpose(im.rig, body, out, im.reference);  // the placement that reposes the unposed body onto this one
+  bool finite = out.rotation.allFinite() && out.translation.allFinite() && std::isfinite(out.residual_m);
+  for (const Eigen::Vector3d& j : out.joints) finite = finite && j.allFinite();
+  if (!finite) throw_input("the body's pose could not be estimated (the solver found no finite pose: a degenerate body)");
   return out;
 }
 

@@ -16,8 +16,11 @@ namespace {
 
 // The entry's layout (native byte order: the cache is this machine's): the magic, the fine
 // vertex count, the coarse vertex and triangle counts, then coarse_to_fine, the coarse
-// triangles, and each fine vertex's coarse triangle and barycentric weights.
-constexpr std::string_view kDecimationMagic = "bodyspace decimation 1\n";
+// triangles, each fine vertex's coarse triangle and barycentric weights, and last the FNV-1a
+// hash of all that (a flipped bit in a weight passes every range check, and moved 11,594 of
+// a fit's vertices by up to 2.7 mm: found by a hostile probe).
+constexpr std::string_view kDecimationMagic = "bodyspace decimation 2\n";
+constexpr size_t kDecimationHashBytes = 16;  // fnv1a64_hex
 
 template <class T>
 void put(std::string& out, const T& value) {
@@ -36,7 +39,14 @@ std::string encode_decimation(const DecimationResult& r, int fine) {
     put(out, static_cast<std::int32_t>(p.triangle));
     for (int k = 0; k < 3; ++k) put(out, p.barycentric(k));
   }
-  return out;
+  return out + fnv1a64_hex(out);
+}
+
+// The largest entry a mesh of `fine` vertices can have (coarse <= fine, its triangles at most
+// 3 fine): what is bigger is not read (a huge file or a link to one was read whole before).
+std::uintmax_t largest_entry(Eigen::Index fine) {
+  const auto n = static_cast<std::uintmax_t>(fine);
+  return kDecimationMagic.size() + 12 + 4 * n + 36 * n + 28 * n + kDecimationHashBytes;
 }
 
 // Reads sizeof(T) bytes at `at`, or fails once past the end.
@@ -63,7 +73,10 @@ class Reader {
 };
 
 // The entry as decimate() made it, or nothing when it is not whole or not of this mesh.
-std::optional<DecimationResult> decode_decimation(std::string_view bytes, const Points& positions) {
+std::optional<DecimationResult> decode_decimation(std::string_view whole, const Points& positions) {
+  if (whole.size() < kDecimationHashBytes) return std::nullopt;
+  const std::string_view bytes = whole.substr(0, whole.size() - kDecimationHashBytes);
+  if (fnv1a64_hex(bytes) != whole.substr(bytes.size())) return std::nullopt;
   Reader in(bytes);
   std::int32_t fine = 0, coarse = 0, triangles = 0;
   if (!in.skip(kDecimationMagic) || !in.get(fine) || !in.get(coarse) || !in.get(triangles)) return std::nullopt;
@@ -112,7 +125,7 @@ DecimationResult cached_decimate(const Points& positions, const Triangles& trian
   if (folder.empty()) return decimate(positions, triangles, target_vertices);
   const std::filesystem::path entry = decimation_cache_entry(positions, triangles, target_vertices, folder);
   std::error_code ec;
-  if (std::filesystem::is_regular_file(entry, ec)) {
+  if (std::filesystem::is_regular_file(entry, ec) && std::filesystem::file_size(entry, ec) <= largest_entry(positions.rows()) && !ec) {
     try {
       if (std::optional<DecimationResult> kept = decode_decimation(read_file(entry), positions)) return std::move(*kept);
     } catch (const Error&) {

@@ -219,4 +219,8 @@ TEST_CASE("body pose: bodies of another topology have no pose", "[match]") {
   const auto& tmpl = test::makehuman().body_template();
   CHECK_THROWS_WITH(match::estimate_pose(rig(), tmpl.mesh.positions, tmpl.mesh.triangles, small),
                     Catch::Contains("10 vertices") && Catch::Contains("template topology"));
+  // Nor do bodies of the template's topology without extent (every vertex at the origin).
+  const match::PoseEstimator estimator(rig(), tmpl.mesh.positions, tmpl.mesh.triangles);
+  const mesh::Points point = mesh::Points::Zero(tmpl.mesh.positions.rows(), 3);
+  CHECK_THROWS_WITH(estimator.estimate(point), Catch::Contains("degenerate") && Catch::Contains("span 0.0"));
 }

@@ -91,6 +91,16 @@ TEST_CASE("a decimation kept in the cache folder reads back exactly, and a damag
   for (size_t i = 40; i < 60 && i < bad.size(); ++i) bad[i] = '\xff';
   test::write_text(entry, bad);
   CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));
+  // One flipped bit in a weight passes every range check: the entry's hash catches it.
+  bad = whole;
+  bad[bad.size() - 100] = static_cast<char>(bad[bad.size() - 100] ^ 4);
+  test::write_text(entry, bad);
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));
+  CHECK(read_file(entry) == whole);
+  // A file far bigger than any entry of this mesh is not read, and is replaced.
+  test::write_text(entry, whole + std::string(20 * whole.size(), 'x'));
+  CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, folder), fresh));
+  CHECK(read_file(entry) == whole);
   // A folder that cannot be made (a file stands there) is no error; nothing is kept.
   test::write_text(dir / "file", "x");
   CHECK(same_decimation(mesh::cached_decimate(fine.positions, fine.triangles, 200, dir / "file" / "cache"), fresh));
