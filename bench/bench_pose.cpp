@@ -3,17 +3,16 @@
 // a test's), each posed (joints up to --pose degrees) and at rest; for each: the estimate's
 // time, the unposing's time, and how much of the stance unposing takes out (the unposed
 // posed body against the unposed rest body of the same person, mean over vertices, against
-// the posed body's own distance from its rest body). --dump FILE writes each posed body's
-// joint rotations and unposed vertices (doubles) for comparing two builds. The same figures
-// for the articulated solver's estimate (match/body_solver.h on the same samples, converged
-// tightly, what import did before the closed form), and how far the two estimates lie apart.
-// usage: bench_pose [--bodies N (40)] [--pose DEG (15)] [--seed S (6100)] [--dump FILE]
+// the posed body's own distance from its rest body). The same figures for the two-stage
+// solve the estimator replaced (the shape and placement alone, then everything, on the same
+// samples and objective), and how far the two estimates lie apart: they should reach the
+// same minimum.
+// usage: bench_pose [--bodies N (40)] [--pose DEG (15)] [--seed S (6100)]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -34,7 +33,7 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0 : v[v.size() / 2];
 }
-// The articulated solver's estimate: the reference (with the rig's shape basis and a scale)
+// The two-stage estimate (what PoseEstimator did before it solved in one stage): the reference (with the rig's shape basis and a scale)
 // posed onto the body's samples by Levenberg-Marquardt, a Cauchy loss and a prior on the joints.
 body::BodyPose solver_pose(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles,
                            const mesh::Points& body) {
@@ -95,15 +94,13 @@ int main(int argc, char** argv) {
   int bodies = 40;
   double pose_deg = 15;
   std::uint64_t seed = 6100;
-  std::string dump;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--bodies" && i + 1 < argc) bodies = std::atoi(argv[++i]);
     else if (a == "--pose" && i + 1 < argc) pose_deg = std::atof(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (a == "--dump" && i + 1 < argc) dump = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_pose [--bodies N (40)] [--pose DEG (15)] [--seed S (6100)] [--dump FILE]\n");
+      std::fprintf(stderr, "usage: bench_pose [--bodies N (40)] [--pose DEG (15)] [--seed S (6100)]\n");
       return 2;
     }
   }
@@ -116,8 +113,6 @@ int main(int argc, char** argv) {
   body::PopulationOptions po;
   po.seed = seed;
   po.pose_deg = pose_deg;
-  std::ofstream out;
-  if (!dump.empty()) out.open(dump, std::ios::binary);
   std::vector<double> estimate_ms, unpose_ms, stance_mm, left_mm, rest_angle;
   std::vector<double> solver_ms, solver_left_mm, solver_rest_angle, apart_deg, apart_mm;
   for (int i = 0; i < bodies; ++i) {
@@ -145,11 +140,6 @@ int main(int argc, char** argv) {
     apart_deg.push_back(segment_disagreement_deg(rig, pose, by_solver));
     apart_mm.push_back(1000 * (unposed - solver_unposed).rowwise().norm().mean());
     left_mm.push_back(1000 * (unposed - unposed_rest).rowwise().norm().mean());
-    if (out) {
-      for (const Eigen::Vector3d& j : pose.joints) out.write(reinterpret_cast<const char*>(j.data()), 3 * sizeof(double));
-      const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> rows = unposed;
-      out.write(reinterpret_cast<const char*>(rows.data()), static_cast<std::streamsize>(rows.size() * sizeof(double)));
-    }
   }
   std::printf("%d bodies posed up to %.0f degrees (seed %llu)\n", bodies, pose_deg, static_cast<unsigned long long>(seed));
   std::printf("  estimate: median %.2f ms, worst %.2f ms; unpose: median %.2f ms\n", median(estimate_ms),
@@ -158,7 +148,7 @@ int main(int argc, char** argv) {
               median(left_mm), *std::max_element(left_mm.begin(), left_mm.end()));
   std::printf("  a body at rest taken for a pose: median largest joint %.1f degrees, worst %.1f\n", median(rest_angle),
               *std::max_element(rest_angle.begin(), rest_angle.end()));
-  std::printf("the articulated solver's estimate:\n");
+  std::printf("the two-stage solve it replaced:\n");
   std::printf("  estimate: median %.2f ms, worst %.2f ms\n", median(solver_ms), *std::max_element(solver_ms.begin(), solver_ms.end()));
   std::printf("  unposed vs unposed rest: median %.2f mm, worst %.2f mm\n", median(solver_left_mm),
               *std::max_element(solver_left_mm.begin(), solver_left_mm.end()));

@@ -148,6 +148,22 @@ mesh::Points write_drawn_body(const std::filesystem::path& dir, const std::strin
   return m.positions;
 }
 
+ScannedPerson bench_scanned_person(std::uint64_t person_seed, bool male, std::uint64_t scan_seed) {
+  body::PopulationOptions po;
+  po.seed = person_seed;
+  po.sex = male ? body::SexChoice::male : body::SexChoice::female;
+  po.pose_deg = 5;
+  body::Person person = body::draw_person(po, 0);
+  ScannedPerson out;
+  out.truth = body::realise_person(makehuman(), person);
+  scan::ScanOptions so;
+  so.set_seed(scan_seed);
+  so.heads.noise_m = 0.001;
+  so.markers.placement_noise_m = 0.005;
+  out.scan = scan::scan_body(out.truth, makehuman().body_template(), scan::ScanTexture::checkerboard(), so);
+  return out;
+}
+
 CliResult run_cli(const std::string& args) {
   const std::string cmd = std::string(BODYSPACE_CLI_PATH) + " " + args + " 2>&1";
   CliResult r;

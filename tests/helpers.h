@@ -8,6 +8,7 @@
 #include "common/image.h"
 #include "mesh/mesh.h"
 #include "scan/markers.h"
+#include "scan/virtual_scanner.h"
 
 namespace bodyspace::test {
 
@@ -66,6 +67,15 @@ body::MakeHuman& makehuman();
 /// A person drawn from the default population with `seed`, written to DIR/bodies/NAME.ply
 /// in template topology; returns its positions.
 mesh::Points write_drawn_body(const std::filesystem::path& dir, const std::string& name, std::uint64_t seed);
+
+/// A person as the benchmarks draw and scan one (bench_fit, bench_measure): the population's
+/// default person of `person_seed`, female or male, posed within 5 degrees, scanned by the
+/// virtual scanner with `scan_seed`, 1 mm range noise and 5 mm marker noise.
+struct ScannedPerson {
+  mesh::Points truth;
+  scan::Scan scan;
+};
+ScannedPerson bench_scanned_person(std::uint64_t person_seed, bool male, std::uint64_t scan_seed);
 
 /// Runs the bodyspace CLI with `args` (shell words); returns exit code and stdout+stderr.
 struct CliResult {

@@ -158,7 +158,7 @@ match::MarkerTargets marker_targets(const TemplateRecord& t, const std::vector<s
   return out;
 }
 
-// The template's registration, prepared once a process (fit/registration_cache.h).
+// What the template's registration is prepared from (fit/registration_cache.h keeps it).
 fit::RegistrationTemplate registration_template(const TemplateRecord& t, const MarkerNames& names) {
   return {t.rest_positions, t.triangles, landmarks_of(t, names), t.poor_region, landmarks_name(t, names)};
 }
@@ -222,11 +222,12 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
   // The registration the refinement needs is prepared (the first time in a process) on the
   // other core while the search runs.
   const fit::RegistrationTemplate rt = registration_template(t, names);
+  const fit::FitOptions refining = match::refinement_options();
   std::future<fit::RegistrationCache::Lease> registration;
   if (refine)
-    registration = std::async(std::launch::async, [&rt] { return fit::RegistrationCache::process().acquire(rt, match::refinement_options()); });
+    registration = std::async(std::launch::async, [&rt, &refining] { return fit::RegistrationCache::process().acquire(rt, refining); });
   match::MatchOptions o = match_options(marker_sigma_m, cancelled);
-  o.region_factor = fit::template_region_factors(rt, fit::FitOptions{});
+  o.region_factor = fit::template_region_factors(rt, refining);
   ModelFit out = result_of(*mb.body, m, match::match_scan(*mb.body, mb.tmpl.triangles, scan, target, mt, o));
   fit::throw_if_cancelled(out.match.termination);
   out.marker_rms_m = marker_rms(out.match.positions, mt);

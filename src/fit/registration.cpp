@@ -274,7 +274,6 @@ FitSummary Registration::fit(const mesh::Mesh& scan, const std::vector<scan::Mar
 
 FitSummary Registration::fit(const FitRequest& request, const FitControl& control) { return impl_->run(request, control); }
 
-
 FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& control) {
   const auto t_all = now();
   if (!rq.scan) throw_internal("Registration::fit: no scan");

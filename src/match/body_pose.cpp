@@ -43,19 +43,20 @@ constexpr double kPoseSampleSigmaM = 0.01;
 constexpr double kPoseLeastExtentM = 0.01;
 
 struct PoseEstimator::Impl {
+  Impl(const body::BodyRig& r, const mesh::Points& ref, bool space) : rig(r), reference(ref), with_space(space) {}
   const body::BodyRig& rig;
   mesh::Points reference;
+  bool with_space;
   Eigen::VectorXd own_mean;  ///< the reference as a shape space's mean (without a space)
   std::unique_ptr<ArticulatedBody> model;
   std::vector<int> samples;
   Eigen::Matrix3Xd start;  ///< the reference (or the space's mean) at the samples
-  bool with_space = false;
   double pose_sigma_rad = 0.35;
 };
 
 PoseEstimator::PoseEstimator(const body::BodyRig& rig, const mesh::Points& reference, const mesh::Triangles& triangles,
                              const ShapeSpace* space)
-    : impl_(std::make_unique<Impl>(Impl{rig, reference, {}, nullptr, {}, {}, space != nullptr, 0.35})) {
+    : impl_(std::make_unique<Impl>(rig, reference, space != nullptr)) {
   Impl& im = *impl_;
   check_topology(rig, reference, "the reference body");
   // Without a shape space, the reference with the rig's generic shape basis (and a global scale).

@@ -7,15 +7,11 @@
 // reposing the unposed body returns the fit). A model built from unposed fits describes
 // identity rather than stance.
 //
-// A fit is in the template's vertex order, so every vertex's counterpart on the reference is
-// known and the pose needs no search: each rig segment's orientation is the rotation that
-// best carries the reference's vertices on it (weighted by their skin weights) onto the
-// fit's, which is closed form (Procrustes); the reference's shape follows the fit's along a
-// shape space, which is a linear least-squares problem with a fixed matrix. The two are
-// alternated (block coordinate descent on one weighted least-squares cost, a weak prior
-// keeping each joint near rest). This takes about a millisecond, where the articulated
-// solver on the same samples took 60-70 (measured on bench_store's import), and it does not
-// depend on a solver's stopping point.
+// The estimate is the articulated solver's (match/body_solver.h) on area-weighted samples of
+// the fit's own vertices, which are in correspondence with the reference's, from the
+// similarity that best carries the reference's samples onto them. A closed form (Procrustes
+// per segment) was tried and left out: a tenth of the time, five times the stance left in
+// an unposed body (docs/performance.md).
 #pragma once
 #include <memory>
 #include <vector>
@@ -29,9 +25,9 @@
 
 namespace bodyspace::match {
 
-/// What pose estimation prepares once per reference (the samples, their skin weights and
-/// the shape space's normal matrix), for estimating the poses of many bodies against it.
-/// It keeps references to `rig` and `space`'s arrays, which must outlive it.
+/// What pose estimation prepares once per reference (the articulated model of it and its
+/// samples), for estimating the poses of many bodies against it. It keeps references to
+/// `rig` and `space`'s arrays, which must outlive it.
 class PoseEstimator {
  public:
   /// `reference`: a rest-pose body in the rig's topology (the template, or a model's mean).
@@ -46,7 +42,8 @@ class PoseEstimator {
 
   /// The pose of `body` (the rig's topology): the placement returned is the one that reposes
   /// unpose(body) onto the body. Safe to call from several threads at once.
-  /// \throw Error(usage) when the body is not in the rig's topology.
+  /// \throw Error(usage) when the body is not in the rig's topology, Error(input) when it has
+  ///        no extent or coordinates that are not finite (it has no pose).
   body::BodyPose estimate(const mesh::Points& body) const;
 
  private:

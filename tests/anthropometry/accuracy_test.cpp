@@ -12,11 +12,9 @@
 #include <cmath>
 
 #include "anthropometry/measurer.h"
-#include "body/population.h"
 #include "fit/poor_regions.h"
 #include "fit/registration_cache.h"
 #include "helpers.h"
-#include "scan/virtual_scanner.h"
 
 using namespace bodyspace;
 
@@ -29,19 +27,11 @@ TEST_CASE("accuracy: bench_measure's first two near-rest fits measure within the
   double sum = 0;
   int within = 0, count = 0;
   for (int i = 0; i < 2; ++i) {
-    body::PopulationOptions po;
-    po.seed = 7300 + static_cast<std::uint64_t>(i);
-    po.sex = i % 2 ? body::SexChoice::male : body::SexChoice::female;
-    po.pose_deg = 5;
-    body::Person person = body::draw_person(po, 0);
-    const mesh::Points truth = body::realise_person(model, person);
-    scan::ScanOptions so;
-    so.set_seed(7300 + 100 + static_cast<std::uint64_t>(i));
-    so.heads.noise_m = 0.001;
-    so.markers.placement_noise_m = 0.005;
-    const scan::Scan s = scan::scan_body(truth, t, scan::ScanTexture::checkerboard(), so);
-    const std::vector<double> fitted = measurer.measure_all(registration->fit(s.mesh, s.markers).positions);
-    const std::vector<double> true_values = measurer.measure_all(truth);
+    // bench_measure's near-rest case i: a person of seed 7300 + i, scanned with seed 7400 + i.
+    const test::ScannedPerson c =
+        test::bench_scanned_person(7300 + static_cast<std::uint64_t>(i), i % 2 != 0, 7300 + 100 + static_cast<std::uint64_t>(i));
+    const std::vector<double> fitted = measurer.measure_all(registration->fit(c.scan.mesh, c.scan.markers).positions);
+    const std::vector<double> true_values = measurer.measure_all(c.truth);
     for (std::size_t k = 0; k < fitted.size(); ++k) {
       REQUIRE(std::isfinite(fitted[k]));
       const double d = 1000 * std::abs(fitted[k] - true_values[k]);

@@ -6,39 +6,14 @@
 // scans, to scan 0.88 mm).
 #include <catch2/catch.hpp>
 
-#include "body/population.h"
 #include "fit/poor_regions.h"
 #include "fit/registration_cache.h"
 #include "helpers.h"
 #include "scan/score.h"
-#include "scan/virtual_scanner.h"
 #include "spatial/triangle_bvh.h"
 
 using namespace bodyspace;
 
-namespace {
-// bench_fit's normal case `index`: a person of seed 500 + index posed within 5 degrees,
-// 1 mm range noise, 5 mm marker noise.
-struct BenchCase {
-  mesh::Points truth;
-  scan::Scan scan;
-};
-BenchCase bench_fit_case(body::MakeHuman& model, int index) {
-  body::PopulationOptions po;
-  po.seed = 500 + static_cast<std::uint64_t>(index);
-  po.sex = index % 2 ? body::SexChoice::male : body::SexChoice::female;
-  po.pose_deg = 5;
-  BenchCase c;
-  body::Person person = body::draw_person(po, 0);
-  c.truth = body::realise_person(model, person);
-  scan::ScanOptions so;
-  so.set_seed(static_cast<std::uint64_t>(index) + 1);
-  so.heads.noise_m = 0.001;
-  so.markers.placement_noise_m = 0.005;
-  c.scan = scan::scan_body(c.truth, model.body_template(), scan::ScanTexture::checkerboard(), so);
-  return c;
-}
-}  // namespace
 
 TEST_CASE("accuracy: the registration fits bench_fit's first two normal scans to their documented error", "[fit][accuracy][data]") {
   auto& model = test::makehuman();
@@ -49,7 +24,8 @@ TEST_CASE("accuracy: the registration fits bench_fit's first two normal scans to
   // the seen vertices to the scan.
   const double expected_mean[2] = {6.80, 6.78}, expected_to_scan[2] = {0.92, 0.98};
   for (int i = 0; i < 2; ++i) {
-    const BenchCase c = bench_fit_case(model, i);
+    // bench_fit's normal case i: a person of seed 500 + i, scanned with seed i + 1.
+    const test::ScannedPerson c = test::bench_scanned_person(500 + static_cast<std::uint64_t>(i), i % 2 != 0, static_cast<std::uint64_t>(i) + 1);
     const fit::FitSummary r = registration->fit(c.scan.mesh, c.scan.markers);
     const spatial::TriangleBvh scan_bvh(c.scan.mesh.positions, c.scan.mesh.triangles);
     const scan::FitScore score = scan::score_fit(r.positions, c.truth, c.scan.observed, scan_bvh);
