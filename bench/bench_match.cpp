@@ -246,10 +246,10 @@ int main(int argc, char** argv) {
   };
   auto template_fit = [&](const scan::Scan& s, int threads) { return registration(threads)->fit(s.mesh, s.markers); };
   // The refinement's registration, as the program's (match::refinement_options).
-  auto refinement = [&](bool use_markers) {
+  auto refinement = [&](bool use_markers, bool scan_markers) {
     fit::FitOptions fo;
     fo.use_markers = use_markers;
-    return fit::RegistrationCache::process().acquire(registration_template, match::refinement_options(fo));
+    return fit::RegistrationCache::process().acquire(registration_template, match::refinement_options(fo, scan_markers));
   };
 
   // Models per sex: from the generator's rest-pose bodies (truth), or from the registration's
@@ -325,7 +325,7 @@ int main(int argc, char** argv) {
       // One scan target for the search and the registration after it, as the program has.
       t1 = now();
       const fit::ScanTarget target(s.mesh);
-      fit::RegistrationCache::Lease refining = refinement(soft_markers);
+      fit::RegistrationCache::Lease refining = refinement(soft_markers, false);
       match::MatchOptions mo;
       mo.region_factor = refining->poor_region_factors();
       const match::BodyMatch found = match::match_scan(body, tri, s.mesh, target, {}, mo);
@@ -372,7 +372,7 @@ int main(int argc, char** argv) {
       r.markers_only = errors(mk_only.positions, person.truth, area);
       t1 = now();
       const fit::ScanTarget prior_target(s.mesh);
-      fit::RegistrationCache::Lease prior_registration = registration(0);
+      fit::RegistrationCache::Lease prior_registration = refinement(true, true);  // as model fit-scan --markers refines
       const match::BodyMatch with = match::match_scan(body, tri, s.mesh, prior_target, mt, mo);
       const fit::FitSummary prior = match::refine(*prior_registration, with.positions, s.mesh, prior_target, s.markers);
       r.prior_s = seconds_since(t1);

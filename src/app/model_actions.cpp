@@ -222,7 +222,7 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
   // The registration the refinement needs is prepared (the first time in a process) on the
   // other core while the search runs.
   const fit::RegistrationTemplate rt = registration_template(t, names);
-  const fit::FitOptions refining = match::refinement_options();
+  const fit::FitOptions refining = match::refinement_options({}, !markers.empty());
   std::future<fit::RegistrationCache::Lease> registration;
   if (refine)
     registration = std::async(std::launch::async, [&rt, &refining] { return fit::RegistrationCache::process().acquire(rt, refining); });

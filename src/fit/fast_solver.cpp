@@ -16,7 +16,6 @@ struct QuadraticSolver::Impl {
   std::vector<std::vector<int>> blocks;  // per block column j: sorted block rows (j and its neighbours)
   Eigen::SparseMatrix<double> A;         // full symmetric pattern, dense 4x4 blocks
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor;
-  bool analysed = false;
   bool factored = false;  // `factor` holds the factor of A for these term weights
   double factored_terms[3] = {0, 0, 0};
 
@@ -65,6 +64,11 @@ QuadraticSolver::QuadraticSolver(int vertex_count, const std::vector<std::pair<i
   std::copy(outer.begin(), outer.end(), s.A.outerIndexPtr());
   std::copy(inner.begin(), inner.end(), s.A.innerIndexPtr());
   std::fill(s.A.valuePtr(), s.A.valuePtr() + inner.size(), 0.0);
+  // The symbolic analysis (AMD ordering, elimination tree: 0.2 s on the 13380-vertex
+  // template) reads the pattern alone, so it is done here, with the registration's
+  // preparation (which a markerless fit runs on the other core during the search), rather
+  // than at the first solve.
+  s.factor.analyzePattern(s.A);
 }
 
 QuadraticSolver::~QuadraticSolver() = default;
@@ -119,10 +123,6 @@ Transforms QuadraticSolver::solve(const std::vector<PointTerm>& data, const std:
   if (times) times->assembly_s += seconds_since(t0);
   if (refactor) {
     t0 = now();
-    if (!s.analysed) {
-      s.factor.analyzePattern(s.A);
-      s.analysed = true;
-    }
     s.factor.factorize(s.A);
     if (s.factor.info() != Eigen::Success)
       throw_internal("registration: the normal equations are not positive definite");

@@ -6,10 +6,19 @@
 
 namespace bodyspace::match {
 
-fit::FitOptions refinement_options(fit::FitOptions base) {
+fit::FitOptions refinement_options(fit::FitOptions base, bool scan_markers) {
   std::vector<fit::Stage>& stages = base.schedule.stages;
-  stages.erase(std::remove_if(stages.begin(), stages.end(), [](const fit::Stage& s) { return s.resolution == fit::Resolution::low; }),
-               stages.end());
+  if (stages.empty()) return base;
+  if (scan_markers) {
+    const auto low = [](const fit::Stage& s) { return s.resolution == fit::Resolution::low; };
+    const bool all_low = std::all_of(stages.begin(), stages.end(), low);
+    if (!all_low) {
+      stages.erase(std::remove_if(stages.begin(), stages.end(), low), stages.end());
+      return base;
+    }
+  }
+  stages.erase(stages.begin(), stages.end() - 1);
+  stages.front().resolution = fit::Resolution::high;
   return base;
 }
 

@@ -16,13 +16,17 @@
 
 namespace bodyspace::match {
 
-/// The registration options a refinement runs with: `base` with its schedule's low-resolution
-/// stages left out. The coarse-to-fine start exists to bring the template from far away; the
-/// refinement starts from the model body, already on the scan (1-2 mm off), so the coarse
-/// stages moved the result by 0.002 mm (markerless, the posed-men test's newcomer) while costing
-/// the template's decimation (0.33 s a process), the scan's smoothing and a coarse fit
-/// (0.3 s a fit), measured.
-fit::FitOptions refinement_options(fit::FitOptions base = {});
+/// The registration options a refinement runs with: `base` with the stages that bring a
+/// template from far away left out, since the refinement starts from the model body, already
+/// on the scan (1-2 mm off). Those are the coarse stages; without the scan's own markers
+/// (`scan_markers` false) also the marker-led ones, whose markers are then the model body's
+/// own landmarks, where it already is: the schedule's last stage alone runs, at full
+/// resolution. Measured on bench_match (16 scans each way): leaving out the coarse stages moved
+/// no result by more than 0.002 mm and saved the template's decimation (0.33 s a process), the
+/// scan's smoothing and a coarse fit (0.3 s); leaving out the marker-led stage moved the
+/// markerless medians by under 0.1 mm (one case by 0.2) and saved a factorisation and two
+/// solves (0.5 s of 2.6), but with the scan's markers it cost 0.0-0.3 mm a case, so it stays.
+fit::FitOptions refinement_options(fit::FitOptions base = {}, bool scan_markers = false);
 
 /// The start body's landmark vertices as markers.
 std::vector<scan::Marker> soft_markers(const mesh::Points& body, const std::vector<body::Landmark>& landmarks);
