@@ -35,6 +35,7 @@
 #include <string>
 
 #include "body/data_dir.h"
+#include "body/other_generator.h"
 #include "body/population.h"
 #include "common/byte_order.h"
 #include "common/file_util.h"
@@ -104,54 +105,19 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : s / static_cast<double>(v.size());
 }
 
-// The other generator (see the header).
+// The other generator (body/other_generator.h), turned and shifted.
 struct TestPerson {
   char sex = 'F';
   mesh::Points truth;  // placed: turned and shifted
   double yaw_deg = 0, pose_max_deg = 0;
 };
 TestPerson other_person(body::MakeHuman& mh, std::uint64_t seed, int index, double pose_lo, double pose_hi) {
-  body::PopulationOptions po;
-  po.seed = seed;
-  body::Person person = body::draw_person(po, index);
-  Random rng = Random::stream(seed * 7919 + 13, static_cast<std::uint64_t>(index));
-  static const std::vector<std::string> groups = {"torso", "hip", "stomach", "buttocks", "armslegs", "neck", "pelvis"};
-  const auto& own = body::population_modifiers();
-  std::vector<const body::Modifier*> pool;
-  for (const body::Modifier& m : mh.modifiers())
-    if (std::find(groups.begin(), groups.end(), m.group) != groups.end() && std::find(own.begin(), own.end(), m.name) == own.end() &&
-        m.name.find("hand") == std::string::npos && m.name.find("trans") == std::string::npos)
-      pool.push_back(&m);
-  std::vector<body::LocalTarget> locals;
-  const int count = 8 + static_cast<int>(rng.uniform() * 8);
-  for (int k = 0; k < count && !pool.empty(); ++k) {
-    const size_t pick = static_cast<size_t>(rng.uniform() * static_cast<double>(pool.size()));
-    const body::Modifier* m = pool[pick];
-    pool.erase(pool.begin() + static_cast<std::ptrdiff_t>(pick));
-    const double value = m->min_end.empty() ? rng.uniform(0, 0.6) : rng.uniform(-0.6, 0.6);
-    for (const body::LocalTarget& t : m->targets_for(value)) locals.push_back(t);
-  }
-  const body::ComposedBody composed = mh.compose(person.macro, locals);
-  static const std::vector<std::string> posed = {"spine04", "spine02", "neck02", "head", "upperarm01.L", "upperarm01.R",
-                                                 "lowerarm01.L", "lowerarm01.R", "upperleg01.L", "upperleg01.R", "lowerleg01.L",
-                                                 "lowerleg01.R", "foot.L", "foot.R", "neck03", "shoulder01.L", "shoulder01.R"};
-  const body::Skeleton& sk = mh.skeleton();
-  std::vector<Eigen::Matrix3d> rot(sk.bones.size(), Eigen::Matrix3d::Identity());
-  TestPerson out;
-  for (const std::string& bone : posed) {
-    Eigen::Vector3d axis(rng.normal(), rng.normal(), rng.normal());
-    const double deg = rng.uniform(pose_lo, pose_hi) * (rng.uniform() < 0.5 ? -1 : 1);
-    out.pose_max_deg = std::max(out.pose_max_deg, std::abs(deg));
-    rot[static_cast<size_t>(sk.bone_index(bone))] = Eigen::AngleAxisd(deg * M_PI / 180, axis.normalized()).toRotationMatrix();
-  }
-  const mesh::Points body = mh.body_positions(body::skin(sk, mh.skin_weights(), composed.bones, rot, composed.full));
-  out.yaw_deg = rng.uniform(-180, 180);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(out.yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const double shift_angle = rng.uniform(0, 2 * M_PI), shift = rng.uniform(0, 0.3);
-  const Eigen::RowVector3d t(shift * std::cos(shift_angle), 0, shift * std::sin(shift_angle));
-  out.truth = (body * R.transpose()).rowwise() + t;
-  out.sex = person.sex;
-  return out;
+  body::OtherPersonOptions o;
+  o.seed = seed;
+  o.pose_min_deg = pose_lo;
+  o.pose_max_deg = pose_hi;
+  body::OtherPerson p = body::draw_other_person(mh, o, index);
+  return {p.sex, std::move(p.truth), p.yaw_deg, p.pose_max_deg};
 }
 
 // Mean distance of a fitted body's vertices to the scan, over those within 2 cm of it and not

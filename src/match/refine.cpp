@@ -9,6 +9,9 @@ namespace bodyspace::match {
 fit::FitOptions refinement_options(fit::FitOptions base, bool scan_markers) {
   std::vector<fit::Stage>& stages = base.schedule.stages;
   if (stages.empty()) return base;
+  // The start is the model body fitted to the scan's markers already: warping it through
+  // them again only drags it by their placement noise (bench_match's prior: 4.0 -> 3.2 mm).
+  if (scan_markers) base.marker_warp = false;
   if (scan_markers) {
     const auto low = [](const fit::Stage& s) { return s.resolution == fit::Resolution::low; };
     const bool all_low = std::all_of(stages.begin(), stages.end(), low);

@@ -26,6 +26,9 @@ namespace bodyspace::match {
 /// scan's smoothing and a coarse fit (0.3 s); leaving out the marker-led stage moved the
 /// markerless medians by under 0.1 mm (one case by 0.2) and saved a factorisation and two
 /// solves (0.5 s of 2.6), but with the scan's markers it cost 0.0-0.3 mm a case, so it stays.
+/// With the scan's markers the start is not warped through them (FitOptions::marker_warp):
+/// the model body was fitted to them already, and the warp moved it by their placement noise
+/// (bench_match's prior, ground-truth models, 16 scans: 4.0 / 4.1 -> 3.2 / 3.2 mm).
 fit::FitOptions refinement_options(fit::FitOptions base = {}, bool scan_markers = false);
 
 /// The start body's landmark vertices as markers.

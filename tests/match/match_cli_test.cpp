@@ -123,14 +123,14 @@ TEST_CASE("scans imported with a model: markerless to 3 mm, a row with markers n
   CHECK(test::scalar_text(shard, "SELECT count(*) FROM models") == "0");
 }
 
-TEST_CASE("model fit-scan with the scan's markers: the model as the registration's prior, to 4.5 mm", "[match][cli][data]") {
+TEST_CASE("model fit-scan with the scan's markers: the model as the registration's prior, to 2.7 mm", "[match][cli][data]") {
   const PosedMen f;
   const auto prior = test::run_cli("model fit-scan " + f.db + " unposed --scan " + f.newcomer + "/scan/scan.ply --markers " + f.newcomer +
                                    "/scan/markers.csv -o " + (f.dir / "prior.ply").string());
   REQUIRE(prior.code == 0);
   const double error = f.error_to_truth_m(mesh::read_mesh(f.dir / "prior.ply").positions);
-  INFO("the prior's fit: mean vertex error " << error * 1000 << " mm");  // 3.6 mm, measured
-  CHECK(error < 0.0045);
+  INFO("the prior's fit: mean vertex error " << error * 1000 << " mm");  // 2.17 mm, measured (3.56 with the marker warp)
+  CHECK(error < 0.0027);
 }
 
 TEST_CASE("model fit-markers: the markers alone place the model to its documented error", "[match][cli][data]") {
