@@ -2,17 +2,22 @@
 // every body of a sex shares and each body's own, on people of the other generator
 // (body/other_generator.h: local modifiers outside MakeHuman's shape directions, and with
 // --bumps smooth skin bumps no target makes), scanned by the virtual scanner with markers.
-// Each person fitted two ways:
-//   template:   the registration from the template (bodyspace fit);
-//   parametric: MakeHuman's shape space first (the rig's shape directions, pose and placement
-//               fitted to the scan and markers with Ceres), then the registration from that
-//               body with the scan's markers (match::refine).
+// Each person fitted two ways, printed as three rows:
+//   template:               the registration from the template (bodyspace fit);
+//   parametric stage alone: MakeHuman's shape space (a PCA of --space-bodies bodies a sex of
+//                           the project's own population at rest, --components components),
+//                           its pose and placement fitted to the scan and markers with Ceres
+//                           (match::match_scan); its time is counted in the next row's;
+//   parametric:             then the registration from that body with the scan's markers
+//                           (match::refine, as model fit-scan --markers refines).
+// The split needs at least 2 people a sex (with one, the "shared" field is that body's error).
+// Stature bias: the fit's minus the truth's (negative: the fit is shorter).
 // Per way and sex: the vertex error (mean, area-weighted), the shared field (the mean over the
 // sex's bodies of each vertex's error, once each body's own mean shift is out; split into
 // tangential and normal to the true surface), each body's own residual (what is left), the
 // stature bias, the error on the vertices the scan did not see, and the time a fit.
 // Usage: bench_bias [--people N (8 a sex)] [--seed S (9100)] [--bumps MIN,MAX mm (0,0)]
-//                   [--pose LO,HI deg (0,5)]
+//                   [--pose LO,HI deg (0,5)] [--space-bodies N (150)] [--components K (30)]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -91,33 +96,65 @@ Split split(const std::vector<const Person*>& people, const std::string& way, co
   return s;
 }
 
-std::pair<double, double> pair_of(const char* text) {
+constexpr const char* kUsage =
+    "usage: bench_bias [--people N (8 a sex)] [--seed S (9100)] [--bumps MIN,MAX mm (0,0)] [--pose LO,HI deg (0,5)]\n"
+    "                  [--space-bodies N (150)] [--components K (30)]\n";
+[[noreturn]] void usage_error(const std::string& what) {
+  std::fprintf(stderr, "bench_bias: %s\n%s", what.c_str(), kUsage);
+  std::exit(2);
+}
+// "LO,HI" with lo <= hi, both within [least, most].
+std::pair<double, double> pair_of(const char* flag, const char* text, double least, double most) {
   double a = 0, b = 0;
-  if (std::sscanf(text, "%lf,%lf", &a, &b) != 2) {
-    std::fprintf(stderr, "bench_bias: '%s' is not LO,HI\n", text);
-    std::exit(2);
-  }
+  char rest = 0;
+  if (std::sscanf(text, "%lf,%lf%c", &a, &b, &rest) != 2 || !(a >= least && b <= most && a <= b))
+    usage_error(std::string(flag) + " '" + text + "': give LO,HI with " + std::to_string(least) + " <= LO <= HI <= " + std::to_string(most));
   return {a, b};
 }
+int count_of(const char* flag, const char* text, int least) {
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (end == text || *end != 0 || v < least || v > 100000) usage_error(std::string(flag) + " '" + text + "': give a whole number >= " + std::to_string(least));
+  return static_cast<int>(v);
+}
 }  // namespace
+
+static int run_bench(int people, int space_bodies, int space_components, const body::OtherPersonOptions& po);
 
 int main(int argc, char** argv) {
   int people = 8, space_bodies = 150, space_components = 30;
   body::OtherPersonOptions po;
   po.seed = 9100;
   po.turn = false;  // one frame for the shared field (the markers place every fit)
-  for (int a = 1; a + 1 < argc; a += 2) {
-    if (!std::strcmp(argv[a], "--people")) people = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--seed")) po.seed = std::strtoull(argv[a + 1], nullptr, 10);
-    else if (!std::strcmp(argv[a], "--bumps")) std::tie(po.bump_min_mm, po.bump_max_mm) = pair_of(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--space-bodies")) space_bodies = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--components")) space_components = std::atoi(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--pose")) std::tie(po.pose_min_deg, po.pose_max_deg) = pair_of(argv[a + 1]);
-    else {
-      std::fprintf(stderr, "usage: bench_bias [--people N] [--seed S] [--bumps MIN,MAX] [--pose LO,HI]\n");
-      return 2;
+  for (int a = 1; a < argc; a += 2) {
+    const char* flag = argv[a];
+    if (!std::strcmp(flag, "--help")) {
+      std::printf("%s", kUsage);
+      return 0;
     }
+    if (a + 1 >= argc) usage_error(std::string(flag) + " needs a value");
+    const char* value = argv[a + 1];
+    if (!std::strcmp(flag, "--people")) people = count_of(flag, value, 1);
+    else if (!std::strcmp(flag, "--seed")) {
+      char* end = nullptr;
+      po.seed = std::strtoull(value, &end, 10);
+      if (end == value || *end != 0 || value[0] == '-') usage_error(std::string("--seed '") + value + "': give a whole number >= 0");
+    }
+    else if (!std::strcmp(flag, "--bumps")) std::tie(po.bump_min_mm, po.bump_max_mm) = pair_of(flag, value, 0, 20);
+    else if (!std::strcmp(flag, "--space-bodies")) space_bodies = count_of(flag, value, 2);
+    else if (!std::strcmp(flag, "--components")) space_components = count_of(flag, value, 1);
+    else if (!std::strcmp(flag, "--pose")) std::tie(po.pose_min_deg, po.pose_max_deg) = pair_of(flag, value, 0, 30);
+    else usage_error(std::string("unknown option '") + flag + "'");
   }
+  try {
+    return run_bench(people, space_bodies, space_components, po);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_bias: %s\n", e.what());
+    return 1;
+  }
+}
+
+static int run_bench(int people, int space_bodies, int space_components, const body::OtherPersonOptions& po) {
   body::MakeHuman mh(body::find_makehuman_data());
   const auto& tmpl = mh.body_template();
   const mesh::Triangles& tri = tmpl.mesh.triangles;

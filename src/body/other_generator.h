@@ -1,7 +1,8 @@
 // People from "another generator": test bodies that no model, basis or tuning of the project
 // was made from. The project's population (body/population.h) draws MakeHuman's macros and
-// its own set of measure modifiers, and MakeHuman's shape directions that pose estimation and
-// the registration's parametric stage use are made of the same. An other person carries
+// its own set of measure modifiers, and what is made of it (the rig's shape directions that
+// pose estimation uses, a PCA of that population as bench_bias's MakeHuman space) holds
+// nothing else. An other person carries
 // 8-15 random local modifiers outside that set (torso, hips, stomach, buttocks, arms and
 // legs, neck, pelvis), is posed on 17 bones of the full skeleton (among them neck02, neck03
 // and both shoulder01, which the rig's 21 major joints lack), and may carry smooth bumps of
