@@ -1,11 +1,14 @@
 // bodyspace fit --scan S.ply --markers M.csv [--template T] [--landmarks L] [--solver fast|lbfgsb]
 //               [--schedule FILE] [--regions FILE] [--no-markers] [--fold-radius-mm R] [--no-flip-guard]
-//               --out FITTED.ply [--report R.json]
+//               [--prior none|makehuman [--sex F|M]] --out FITTED.ply [--report R.json]
 #include <iostream>
+#include <optional>
+
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "app/parametric_fit.h"
 #include "common/errors.h"
 #include "common/file_util.h"
 #include "common/table.h"
@@ -28,6 +31,7 @@ struct FitArgs {
   double taper_mm = 5;
   double fold_mm = 5;
   bool no_flip_guard = false;
+  std::string prior = "none", sex;
 };
 
 // What is fitted to what: the scan, its markers and the template.
@@ -36,6 +40,12 @@ void add_fit_inputs(CLI::App& sub, FitArgs& a) {
   sub.add_option("--markers", a.markers_path, "Markers, name,x,y,z in metres");
   sub.add_option("--template", a.template_path, "Template mesh (default: the MakeHuman body); with --no-markers, a body already close to the scan");
   sub.add_option("--landmarks", a.landmarks_path, "The markers' template vertices, name,vertex[,description] (default: the project's set)");
+  sub.add_option("--prior", a.prior,
+                 "makehuman: first fit the person in MakeHuman's shape space of their sex (shape, pose, placement), then register "
+                 "from that body (built once into the cache folder; needs --markers and the MakeHuman template); none: from the template")
+      ->check(CLI::IsMember({"none", "makehuman"}))
+      ->capture_default_str();
+  sub.add_option("--sex", a.sex, "With --prior makehuman: F or M (default: both tried, the nearer kept)")->check(CLI::IsMember({"F", "M"}));
 }
 
 // How the fit runs: the solver, its schedule and the treatment of poor regions, flips and markers.
@@ -117,6 +127,8 @@ void print_fit_summary(const fit::FitSummary& r, const std::string& out) {
 
 void run_fit(const FitArgs& a, Context& ctx) {
   if (!a.no_markers && a.markers_path.empty()) throw_usage("--markers is required unless --no-markers is given");
+  if (a.prior == "makehuman" && !a.template_path.empty()) throw_usage("--prior makehuman fits the MakeHuman template: leave out --template");
+  if (a.prior != "makehuman" && !a.sex.empty()) throw_usage("--sex is the space of --prior makehuman; give --prior makehuman too");
   const fit::FitOptions o = fit_options_of(a);
   const mesh::Mesh scan = mesh::read_mesh(a.scan_path);
   const std::vector<scan::Marker> markers =
@@ -127,9 +139,15 @@ void run_fit(const FitArgs& a, Context& ctx) {
   control.on_progress = [&](const std::string& what) {
     if (show) std::cerr << "\rfit: " << what << "\033[K" << std::flush;
   };
-  fit::Registration registration(tmpl, o);
-  const fit::FitSummary r = registration.fit(scan, markers, control);
+  std::optional<app::ParametricFit> parametric;
+  if (a.prior == "makehuman")
+    parametric = app::fit_with_makehuman_space(ctx.model(), tmpl, o, scan, markers, a.sex.empty() ? 0 : a.sex[0], control);
+  const fit::FitSummary r = parametric ? parametric->registration : fit::Registration(tmpl, o).fit(scan, markers, control);
   if (show) std::cerr << "\r\033[K";
+  if (parametric && !ctx.quiet)
+    std::cout << "fitted in MakeHuman's shape space (" << (parametric->sex == 'F' ? "women" : "men") << "): "
+              << fixed(1000 * parametric->start_scan_distance_m, 2) << " mm from the scan; registered from that body ("
+              << fixed(parametric->seconds, 2) << " s in all)\n";
   mesh::Mesh fitted;
   fitted.positions = r.positions;
   fitted.triangles = tmpl.triangles;

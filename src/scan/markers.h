@@ -33,7 +33,7 @@ struct ResolvedMarker {
 
 /// The one place markers are named by landmarks (the registration, the articulated body's
 /// fits, every command): each marker's vertex, in the markers' order.
-/// 	hrow Error(input) "markers <whose> does not know: A, B" listing every unknown name, where
+/// \throw Error(input) "markers <whose> does not know: A, B" listing every unknown name, where
 ///        `whose` names the landmark set (e.g. "the template 'makehuman'").
 std::vector<ResolvedMarker> resolve_markers(const std::vector<body::Landmark>& landmarks, const std::vector<Marker>& markers,
                                             const std::string& whose);
