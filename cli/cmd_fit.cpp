@@ -129,6 +129,7 @@ void run_fit(const FitArgs& a, Context& ctx) {
   if (!a.no_markers && a.markers_path.empty()) throw_usage("--markers is required unless --no-markers is given");
   if (a.prior == "makehuman" && !a.template_path.empty()) throw_usage("--prior makehuman fits the MakeHuman template: leave out --template");
   if (a.prior != "makehuman" && !a.sex.empty()) throw_usage("--sex is the space of --prior makehuman; give --prior makehuman too");
+  if (a.prior == "makehuman" && a.no_markers) throw_usage("--prior makehuman places the person by the scan's markers: leave out --no-markers");
   const fit::FitOptions o = fit_options_of(a);
   const mesh::Mesh scan = mesh::read_mesh(a.scan_path);
   const std::vector<scan::Marker> markers =
@@ -141,19 +142,25 @@ void run_fit(const FitArgs& a, Context& ctx) {
   };
   std::optional<app::ParametricFit> parametric;
   if (a.prior == "makehuman")
-    parametric = app::fit_with_makehuman_space(ctx.model(), tmpl, o, scan, markers, a.sex.empty() ? 0 : a.sex[0], control);
+    parametric = app::fit_with_makehuman_space(ctx.model(), tmpl, o, scan, markers, a.sex.empty() ? '\0' : a.sex[0], control);
   const fit::FitSummary r = parametric ? parametric->registration : fit::Registration(tmpl, o).fit(scan, markers, control);
   if (show) std::cerr << "\r\033[K";
   if (parametric && !ctx.quiet)
-    std::cout << "fitted in MakeHuman's shape space (" << (parametric->sex == 'F' ? "women" : "men") << "): "
-              << fixed(1000 * parametric->start_scan_distance_m, 2) << " mm from the scan; registered from that body ("
+    std::cout << "fitted in MakeHuman's shape space (" << (parametric->sex == 'F' ? "women" : "men") << "): that body "
+              << fixed(1000 * parametric->start_scan_distance_m, 2) << " mm from the scan; the template registered from it ("
               << fixed(parametric->seconds, 2) << " s in all)\n";
   mesh::Mesh fitted;
   fitted.positions = r.positions;
   fitted.triangles = tmpl.triangles;
   fitted.confidence = r.data_weights.cast<float>();
   mesh::write_ply(fitted, a.out, {mesh::PlyFormat::binary_little_endian, false, "bodyspace fit"});
-  if (!a.report_path.empty()) write_file_atomic(a.report_path, r.to_json().dump(2) + "\n");
+  if (!a.report_path.empty()) {
+    nlohmann::json report = r.to_json();
+    report["prior"] = a.prior;
+    if (parametric)
+      report["first_stage"] = {{"space", std::string("makehuman ") + parametric->sex}, {"scan_distance_m", parametric->start_scan_distance_m}};
+    write_file_atomic(a.report_path, report.dump(2) + "\n");
+  }
   if (!ctx.quiet) print_fit_summary(r, a.out);
 }
 

@@ -22,7 +22,10 @@ ParametricFit fit_with_makehuman_space(body::MakeHuman& model, const fit::Regist
     throw_usage("MakeHuman's shape space is in the MakeHuman template's topology (" + std::to_string(n) + " vertices); this template has " +
                 std::to_string(tmpl.positions.rows()));
   if (sex != 0 && sex != 'F' && sex != 'M') throw_usage(std::string("the sex is F or M, not '") + sex + "'");
-  if (!options.use_markers) throw_usage("the fit in MakeHuman's shape space places the person by the scan's markers: give them");
+  if (!options.use_markers) throw_usage("the fit in MakeHuman's shape space places the person by the scan's markers: fit with markers");
+  // The scan's checks before the space is built (seconds on a first run).
+  fit::ScanTarget::require_fittable(scan);
+  fit::ScanTarget::require_in_metres(scan);
   match::MarkerTargets targets;
   for (const scan::ResolvedMarker& m : scan::resolve_markers(tmpl.landmarks, markers, tmpl.name.empty() ? "the template" : tmpl.name))
     targets.vertices.push_back(m.vertex), targets.positions.push_back(m.position);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 #include "common/errors.h"
 #include "common/parallel.h"
@@ -12,6 +13,12 @@ namespace bodyspace::fit {
 void ScanTarget::require_fittable(const mesh::Mesh& scan) {
   if (scan.triangle_count() == 0) throw_input("the scan has no triangles (a point cloud cannot be fitted; mesh it first)");
   scan.validate("the scan");
+}
+
+void ScanTarget::require_in_metres(const mesh::Mesh& scan) {
+  const double scan_height = mesh::bounding_box(scan.positions).extent()(1);
+  if (scan_height > 3.0)
+    throw_input("the scan is " + std::to_string(scan_height) + " units tall: it looks like millimetres, but bodyspace works in metres");
 }
 
 ScanTarget::ScanTarget(const mesh::Mesh& scan)

@@ -51,6 +51,9 @@ class ScanTarget {
   /// The one check of every fit's scan: it has triangles, and they are valid.
   /// \throw Error(input) "the scan has no triangles (a point cloud cannot be fitted; ...)".
   static void require_fittable(const mesh::Mesh& scan);
+  /// A scan over 3 units tall is in millimetres, not metres.
+  /// \throw Error(input) "the scan is H units tall: it looks like millimetres, ...".
+  static void require_in_metres(const mesh::Mesh& scan);
   /// The same scan's triangles over other positions (the smoothed scan of the low
   /// resolution): its boundary edges are taken from `same_topology`, not found again.
   ScanTarget(const mesh::Mesh& moved, const ScanTarget& same_topology);

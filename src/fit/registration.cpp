@@ -79,14 +79,6 @@ void finish_topology(LevelTopology& level, const mesh::Points& positions, double
 // Each marker's template vertex and position (working units).
 using MarkerPairs = std::vector<std::pair<int, Eigen::RowVector3d>>;
 
-// A scan over 3 units tall is in millimetres, not metres.
-void require_scan_in_metres(const mesh::Mesh& scan) {
-  const double scan_height = mesh::bounding_box(scan.positions).extent()(1);
-  if (scan_height > 3.0)
-    throw_input("the scan is " + std::to_string(scan_height) +
-                " units tall: it looks like millimetres, but bodyspace works in metres");
-}
-
 // The start warped by a thin-plate spline through the markers into `source`; false (and
 // `source` untouched) when the markers span no spline.
 bool warp_through_markers(const mesh::Points& start_source, const MarkerPairs& pairs, double smoothing,
@@ -285,7 +277,7 @@ FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& contr
                 std::to_string(tmpl.positions.rows()));
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   ScanTarget::require_fittable(*rq.scan);
-  require_scan_in_metres(*rq.scan);
+  ScanTarget::require_in_metres(*rq.scan);
 
   FitPlan plan;
   plan.scan = rq.scan;

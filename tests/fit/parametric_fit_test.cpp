@@ -52,9 +52,17 @@ TEST_CASE("fit --prior makehuman: what it cannot do is said", "[fit][cli][data]"
   CHECK(no_prior.output.find("--sex is the space of --prior makehuman") != std::string::npos);
   const auto no_markers = test::run_cli("fit --scan " + (dir / "scan.ply").string() + " --no-markers --prior makehuman -o " + (dir / "x.ply").string());
   CHECK(no_markers.code != 0);
-  CHECK(no_markers.output.find("places the person by the scan's markers") != std::string::npos);
+  CHECK(no_markers.output.find("leave out --no-markers") != std::string::npos);
   const auto other = test::run_cli("fit " + in + " --prior makehuman --template " + (dir / "scan.ply").string() + " -o " + (dir / "x.ply").string());
   CHECK(other.code != 0);
   CHECK(other.output.find("leave out --template") != std::string::npos);
+  // A scan in millimetres is told as the registration tells it, before any space is built.
+  mesh::Mesh in_mm = mesh::read_mesh(dir / "scan.ply");
+  in_mm.positions *= 1000;
+  mesh::write_mesh(in_mm, dir / "scan_mm.ply");
+  const auto mm = test::run_cli("fit --scan " + (dir / "scan_mm.ply").string() + " --markers " + (dir / "markers.csv").string() +
+                                " --prior makehuman -o " + (dir / "x.ply").string());
+  CHECK(mm.code != 0);
+  CHECK(mm.output.find("looks like millimetres") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir / "x.ply"));
 }
