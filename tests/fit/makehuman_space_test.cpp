@@ -11,6 +11,9 @@ using namespace bodyspace;
 
 namespace {
 bool same_space(const body::ShapeModel& a, const body::ShapeModel& b) {
+  // Eigen's == asserts equal sizes (in a build with assertions: the sanitizer build's).
+  if (a.mean.size() != b.mean.size() || a.components.cols() != b.components.cols() || a.components.rows() != b.components.rows())
+    return false;
   return a.mean == b.mean && a.components == b.components && a.variances == b.variances && a.total_variance == b.total_variance &&
          a.training_count == b.training_count;
 }
@@ -27,12 +30,12 @@ TEST_CASE("MakeHuman's shape space: a PCA of the population of one sex, kept and
   auto& model = test::makehuman();
   const test::TempDir dir;
   const std::filesystem::path folder = dir / "cache";
-  const app::MakeHumanSpaceOptions small{8, 4};
+  const app::MakeHumanSpaceOptions small{4, 2};  // small: the sanitizer build makes it six times
   const body::ShapeModel made = app::makehuman_space(model, 'F', small, folder);
-  CHECK(made.component_count() == 4);
-  CHECK(made.training_count == 8);
+  CHECK(made.component_count() == 2);
+  CHECK(made.training_count == 4);
   CHECK(made.vertex_count() == model.body_template().vertex_count());
-  CHECK(made.variances(0) >= made.variances(3));
+  CHECK(made.variances(0) >= made.variances(1));
   // Women's and men's spaces differ, and building without a cache gives the same space.
   CHECK_FALSE(same_space(app::makehuman_space(model, 'M', small, {}), made));
   CHECK(same_space(app::makehuman_space(model, 'F', small, {}), made));
@@ -52,10 +55,10 @@ TEST_CASE("MakeHuman's shape space: a PCA of the population of one sex, kept and
   test::write_text(entry, whole.substr(0, 100));
   CHECK(same_space(app::makehuman_space(model, 'F', small, folder), made));
   // Other settings, another entry.
-  CHECK_FALSE(same_space(app::makehuman_space(model, 'F', {8, 3}, folder), made));
+  CHECK_FALSE(same_space(app::makehuman_space(model, 'F', {4, 1}, folder), made));
   CHECK(std::distance(std::filesystem::directory_iterator(folder), std::filesystem::directory_iterator()) == 2);
   // What cannot be built is said.
   CHECK_THROWS_WITH(app::makehuman_space(model, 'X', small, folder), Catch::Contains("sex F or M"));
-  CHECK_THROWS_WITH(app::makehuman_space(model, 'F', {8, 8}, folder), Catch::Contains("1 to bodies - 1 components"));
+  CHECK_THROWS_WITH(app::makehuman_space(model, 'F', {4, 4}, folder), Catch::Contains("1 to bodies - 1 components"));
   CHECK_THROWS_WITH(app::makehuman_space(model, 'F', {1, 1}, folder), Catch::Contains("at least 2 bodies"));
 }
