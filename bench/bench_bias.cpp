@@ -9,7 +9,8 @@
 //                           its pose and placement fitted to the scan and markers with Ceres
 //                           (match::match_scan); its time is counted in the next row's;
 //   parametric:             then the registration from that body with the scan's markers
-//                           (match::refine, as model fit-scan --markers refines).
+//                           (match::refine); both stages app::fit_with_makehuman_space, as
+//                           bodyspace fit --prior makehuman runs them.
 // The split needs at least 2 people a sex (with one, the "shared" field is that body's error).
 // Stature bias: the fit's minus the truth's (negative: the fit is shorter).
 // Per way and sex: the vertex error (mean, area-weighted), the shared field (the mean over the
@@ -26,22 +27,17 @@
 #include <string>
 #include <vector>
 
+#include "app/makehuman_space.h"
+#include "app/parametric_fit.h"
 #include "body/data_dir.h"
 #include "body/other_generator.h"
-#include "body/population.h"
-#include "common/parallel.h"
 #include "common/stopwatch.h"
 #include "fit/poor_regions.h"
 #include "fit/registration.h"
 #include "fit/registration_cache.h"
-#include "match/body_rig.h"
-#include "match/refine.h"
 #include "match/sampling.h"
-#include "match/scan_search.h"
 #include "mesh/geometry.h"
-#include "model/shape_model.h"
 #include "scan/virtual_scanner.h"
-#include "transfer/joint_regressor.h"
 
 using namespace bodyspace;
 
@@ -158,31 +154,15 @@ static int run_bench(int people, int space_bodies, int space_components, const b
   body::MakeHuman mh(body::find_makehuman_data());
   const auto& tmpl = mh.body_template();
   const mesh::Triangles& tri = tmpl.mesh.triangles;
-  const body::BodyRig rig = match::make_rig(mh.skeleton(), mh.skin_weights(), transfer::default_joint_regressor(), tmpl.vertex_count());
-  // MakeHuman's shape space a sex: the PCA of the project's own population at rest (its macros
-  // and measure modifiers, none of the other generator's).
-  std::map<char, body::ShapeModel> spaces;
+  // MakeHuman's shape space a sex, as `fit --prior makehuman` has it (app/makehuman_space.h):
+  // built once here, read back by every fit below.
+  const app::MakeHumanSpaceOptions space{space_bodies, space_components};
   SteadyTime tm = now();
-  for (char sex : {'F', 'M'}) {
-    body::PopulationOptions pp;
-    pp.seed = 1;
-    pp.sex = sex == 'F' ? body::SexChoice::female : body::SexChoice::male;
-    body::BodyMatrix X(space_bodies, 3 * tmpl.vertex_count());
-    parallel_for(space_bodies, 0, [&](std::int64_t i, int) {
-      body::Person p = body::draw_person(pp, static_cast<int>(i));
-      X.row(i) = body::as_row(body::realise_person(mh, p));
-    });
-    model::PcaOptions pca;
-    pca.components = space_components;
-    spaces[sex] = model::build_model(X, pca);
-  }
-  std::map<char, match::ArticulatedBody> parametric;
-  for (auto& [sex, m] : spaces) parametric.emplace(sex, match::ArticulatedBody(match::ShapeSpace{&m.mean, &m.components, &m.variances}, rig));
+  for (char sex : {'F', 'M'}) app::makehuman_space(mh, sex, space);
   std::printf("MakeHuman's shape space: %d bodies a sex of the project's population, %d components, %.1f s\n", space_bodies, space_components,
               seconds_since(tm));
   const fit::RegistrationTemplate rt{tmpl.mesh.positions, tri, tmpl.landmarks, fit::default_poor_regions(mh)};
   fit::RegistrationCache::Lease full = fit::RegistrationCache::process().acquire(rt, fit::FitOptions{});
-  fit::RegistrationCache::Lease refining = fit::RegistrationCache::process().acquire(rt, match::refinement_options({}, true));
   std::printf("people of the other generator (seed %llu), %d a sex, pose %.0f-%.0f degrees, bumps %.0f-%.0f mm\n",
               static_cast<unsigned long long>(po.seed), people, po.pose_min_deg, po.pose_max_deg, po.bump_min_mm, po.bump_max_mm);
 
@@ -198,18 +178,9 @@ static int run_bench(int people, int space_bodies, int space_components, const b
     p.scan = scan::scan_body(p.who.truth, tmpl, scan::ScanTexture::checkerboard(), so);
     SteadyTime t0 = now();
     p.fits["template"] = {full->fit(p.scan.mesh, p.scan.markers).positions, seconds_since(t0)};
-    t0 = now();
-    const fit::ScanTarget target(p.scan.mesh);
-    match::MarkerTargets mt;
-    for (const scan::Marker& mk : p.scan.markers) {
-      mt.vertices.push_back(tmpl.landmarks[static_cast<size_t>(tmpl.landmark_index(mk.name))].vertex);
-      mt.positions.push_back(mk.position);
-    }
-    match::MatchOptions mo;
-    mo.region_factor = refining->poor_region_factors();
-    const match::BodyMatch start = match::match_scan(parametric.at(p.who.sex), tri, p.scan.mesh, target, mt, mo);
-    p.fits["parametric"] = {match::refine(*refining, start.positions, p.scan.mesh, target, p.scan.markers).positions, seconds_since(t0)};
-    p.fits["parametric stage alone"] = {start.positions, 0};
+    const app::ParametricFit para = app::fit_with_makehuman_space(mh, rt, fit::FitOptions{}, p.scan.mesh, p.scan.markers, p.who.sex, {}, space);
+    p.fits["parametric"] = {para.registration.positions, para.seconds};
+    p.fits["parametric stage alone"] = {para.start, 0};
     const auto err = [&](const std::string& w) { return 1000 * (p.fits[w].positions - p.who.truth).rowwise().norm().mean(); };
     std::printf("  %c %2d (pose %4.1f, bumps %.1f mm): template %.2f mm %.1f s | parametric stage %.2f | parametric %.2f mm %.1f s\n", p.who.sex, i,
                 p.who.pose_max_deg, p.who.bump_mm, err("template"), p.fits["template"].seconds, err("parametric stage alone"),
