@@ -72,6 +72,8 @@ find_path(EDIT_INCLUDE_DIR editline/readline.h REQUIRED)
 find_package(TinyGLTF REQUIRED)
 # Ceres Solver (Debian's libceres-dev): the articulated body's nonlinear least squares.
 find_package(Ceres 2 REQUIRED)
+# Boost.Math (header-only): Student's t quantiles for ISO 20685-1's intervals.
+find_package(Boost 1.74 REQUIRED)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(BODYSPACE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -128,7 +130,7 @@ set(BODYSPACE_LINK_scan PUBLIC bodyspace_body bodyspace_spatial PRIVATE nlohmann
 set(BODYSPACE_LINK_fit PUBLIC bodyspace_scan PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_model PUBLIC bodyspace_body PRIVATE Spectra::Spectra ${BLAS_LIBRARIES})
 set(BODYSPACE_LINK_transfer PUBLIC bodyspace_scan PRIVATE TinyGLTF::TinyGLTF)
-set(BODYSPACE_LINK_anthropometry PUBLIC bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json)
+set(BODYSPACE_LINK_anthropometry PUBLIC bodyspace_transfer PRIVATE nlohmann_json::nlohmann_json Boost::headers)
 set(BODYSPACE_LINK_match PUBLIC bodyspace_fit bodyspace_model bodyspace_transfer PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 set(BODYSPACE_LINK_store PUBLIC bodyspace_body PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3 draco::draco ZLIB::ZLIB)
 set(BODYSPACE_LINK_app PUBLIC bodyspace_store bodyspace_match bodyspace_anthropometry PRIVATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // bodyspace sizes DB [--bands 18,30,45,60,80] [--percentiles 5,50,95] [--only NAME,...]
-//   [--model M --count N --seed S] [--csv|--json] [--chart PNG]
+//   [--calibrated] [--model M --count N --seed S] [--csv|--json] [--chart PNG]
 #include <cmath>
 #include <iostream>
 
@@ -23,6 +23,7 @@ void attach_sizes(CLI::App& sub, Context& /*ctx*/) {
   sub.add_option("--bands", o.age_bands, "Age bands' edges, years")->delimiter(',')->capture_default_str();
   sub.add_option("--percentiles", o.percentiles, "Percentiles to give")->delimiter(',')->capture_default_str();
   sub.add_option("--only", o.measurements, "These measurements only (names or aliases; default: the whole set)")->delimiter(',');
+  sub.add_flag("--calibrated", o.calibrated, "The stored measurements as calibrated (bodyspace calibrate; calibrated_bodies)");
   sub.add_option("--model", o.model, "A population synthesized from this model instead of the database's bodies");
   sub.add_option("--count", o.count, "How many people to synthesize (with --model)")->capture_default_str();
   sub.add_option("--seed", o.seed, "Their seed (with --model)")->capture_default_str();

@@ -47,6 +47,7 @@ void attach_scan_sim(CLI::App& sub, Context& ctx);
 void attach_score(CLI::App& sub, Context& ctx);
 void attach_measure(CLI::App& sub, Context& ctx);
 void attach_sizes(CLI::App& sub, Context& ctx);
+void attach_calibrate(CLI::App& sub, Context& ctx);
 void attach_fit(CLI::App& sub, Context& ctx);
 void attach_db(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);

@@ -33,6 +33,7 @@ const Command kCommands[] = {
     {"fit", "Fit the template to a scan (Allen et al. 2003): per-vertex affine registration with markers", attach_fit},
     {"measure", "Standard body measurements (ISO 8559-1, ISO 7250-1) of bodies in the template's topology", attach_measure},
     {"sizes", "Sizing tables: percentiles of every measurement by sex and age band, of a database or a synthesized population", attach_sizes},
+    {"calibrate", "Calibrate the stored measurements against a reference (tape, reference bodies), judged as ISO 20685-1 judges a scanner", attach_calibrate},
     {"score", "Per-vertex error of a fitted body against its ground truth, split by what the scan saw", attach_score},
     {"render", "Shaded PNG pictures of bodies (front, side, back views)", attach_render},
     {"db", "The shape database: init, info, check, migrate, measure, merge, copy, landmarks, schema", attach_db},

@@ -35,6 +35,8 @@ double percentile_of(std::vector<double>& values, double p) {
 SizingTable sizing_table(const store::Connection& db, const SizingOptions& o) {
   for (std::size_t i = 1; i < o.age_bands.size(); ++i)
     if (!(o.age_bands[i] > o.age_bands[i - 1])) throw_usage("the age bands' edges must increase (" + fixed(o.age_bands[i - 1], 0) + ", " + fixed(o.age_bands[i], 0) + ")");
+  if (o.calibrated && !o.model.empty())
+    throw_usage("--calibrated calibrates the stored measurements; a synthesized population's are taken on its bodies (give one of --calibrated and --model)");
   if (o.model.empty() && o.age_bands.size() < 2) throw_usage("give at least two age band edges");
   for (double p : o.percentiles)
     if (!(p >= 0 && p <= 100)) throw_usage("percentile " + fixed(p, 1) + " is outside 0..100");
@@ -54,7 +56,8 @@ SizingTable sizing_table(const store::Connection& db, const SizingOptions& o) {
     // The stored columns (the program's names), read; no mesh is decoded.
     std::string sql = "SELECT sex, age_years";
     for (const auto& m : t.measurements) sql += ", " + m + "_m";
-    store::Statement st = db.prepare(sql + " FROM bodies WHERE sex IN ('F', 'M') AND age_years IS NOT NULL");
+    store::Statement st = db.prepare(sql + (o.calibrated ? " FROM calibrated_bodies" : " FROM bodies") +
+                                     " WHERE sex IN ('F', 'M') AND age_years IS NOT NULL");
     while (st.step()) {
       const double age = st.real(1);
       const auto band = std::upper_bound(o.age_bands.begin(), o.age_bands.end(), age) - o.age_bands.begin();

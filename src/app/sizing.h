@@ -14,6 +14,7 @@ struct SizingOptions {
   std::vector<double> age_bands = {18, 30, 45, 60, 80};  ///< band edges, years: [18, 30), [30, 45), ...
   std::vector<double> percentiles = {5, 50, 95};
   std::vector<std::string> measurements;  ///< names or aliases; empty: the whole set
+  bool calibrated = false;  ///< the stored measurements less the calibration's biases (calibrated_bodies)
   // Synthesized instead (model non-empty): count bodies of the model, seeded.
   std::string model;
   std::int64_t count = 1000;
