@@ -29,8 +29,12 @@
 #include <string>
 #include <vector>
 
+#include "anthropometry/iso_20685.h"
 #include "anthropometry/measurer.h"
 #include "app/measured_features.h"
+#include "app/standard_posture.h"
+#include "app/template_record.h"
+#include "match/body_pose.h"
 #include "body/data_dir.h"
 #include "body/population.h"
 #include "fit/poor_regions.h"
@@ -75,8 +79,12 @@ void add(std::vector<Column>& cols, const std::vector<double>& a, const std::vec
     if (std::isfinite(a[i]) && std::isfinite(b[i])) cols[i].diffs.push_back(1000 * (a[i] - b[i]));
 }
 
+// A table of differences in mm, with ISO 20685-1's verdict: the 95 % interval of the mean
+// difference within the allowance of the measurement's class (anthropometry/iso_20685.h).
 void report(const char* title, const anthropometry::Measurer& m, const std::vector<Column>& cols, const std::vector<double>& mean_truth) {
-  std::printf("\n%s\n%-18s %8s %8s %8s %8s %6s %9s\n", title, "measurement", "mean|d|", "bias", "p90|d|", "max|d|", "n", "truth");
+  std::printf("\n%s\n%-18s %8s %8s %8s %8s %6s %9s %7s %6s %4s\n", title, "measurement", "mean|d|", "bias", "p90|d|", "max|d|", "n", "truth",
+              "ci95", "allow", "ISO");
+  int passing = 0, judged = 0;
   for (std::size_t i = 0; i < cols.size(); ++i) {
     std::vector<double> a;
     double bias = 0;
@@ -85,9 +93,22 @@ void report(const char* title, const anthropometry::Measurer& m, const std::vect
     double mean = 0;
     for (double d : a) mean += d;
     const double n = static_cast<double>(a.size());
-    std::printf("%-18s %8.2f %8.2f %8.2f %8.2f %6zu %9.1f\n", m.definitions()[i].name.c_str(), n ? mean / n : NAN, n ? bias / n : NAN,
-                n ? a[static_cast<std::size_t>(0.9 * (n - 1))] : NAN, n ? a.back() : NAN, a.size(), 1000 * mean_truth[i]);
+    const double allowance = anthropometry::iso_allowance_m(anthropometry::iso_class(m.definitions()[i]));
+    double half = NAN;
+    const char* verdict = "-";
+    if (a.size() >= 2) {
+      std::vector<double> metres;
+      for (double d : cols[i].diffs) metres.push_back(d / 1000);
+      const anthropometry::Agreement g = anthropometry::agreement(metres);
+      half = 1000 * g.ci95_half_m;
+      verdict = g.within(allowance) ? "yes" : "no";
+      ++judged, passing += g.within(allowance);
+    }
+    std::printf("%-18s %8.2f %8.2f %8.2f %8.2f %6zu %9.1f %7.2f %6.0f %4s\n", m.definitions()[i].name.c_str(), n ? mean / n : NAN, n ? bias / n : NAN,
+                n ? a[static_cast<std::size_t>(0.9 * (n - 1))] : NAN, n ? a.back() : NAN, a.size(), 1000 * mean_truth[i], half, 1000 * allowance,
+                verdict);
   }
+  std::printf("ISO 20685-1: %d of %d within (the 95 %% interval of the bias within the allowance)\n", passing, judged);
 }
 
 mesh::Points drawn_person(body::MakeHuman& model, std::uint64_t seed, bool male) {
@@ -232,8 +253,13 @@ int main(int argc, char** argv) {
     ++measured;
     return v;
   };
+  // measure --standard-posture's way with a posed fit (app/standard_posture.h): its pose
+  // estimated as the import estimates it, then unposed to the template's stance; the truth it is
+  // judged against is the same person standing in the rest pose.
+  const store::TemplateRecord record = app::makehuman_template_record(model);
+  const match::PoseEstimator poses(*record.rig, record.rest_positions, record.triangles);
   auto run = [&](const char* set, int count, std::uint64_t seed0, double pose_deg, bool twice) {
-    std::vector<Column> accuracy(k), repeatability(k);
+    std::vector<Column> accuracy(k), repeatability(k), standard(k), as_posed_vs_rest(k), truth_unposed(k);
     std::vector<double> mean_truth(k, 0);
     for (int i = 0; i < count; ++i) {
       body::PopulationOptions po;
@@ -243,8 +269,21 @@ int main(int argc, char** argv) {
       body::Person person = body::draw_person(po, 0);
       const mesh::Points truth = body::realise_person(model, person);
       const auto tv = timed(truth);
-      const auto fv = timed(fit_scan(model, registration, truth, seed0 + 100 + static_cast<std::uint64_t>(i)));
+      const mesh::Points fit = fit_scan(model, registration, truth, seed0 + 100 + static_cast<std::uint64_t>(i));
+      const auto fv = timed(fit);
       add(accuracy, fv, tv);
+      {
+        body::Person at_rest = person;
+        at_rest.pose.clear();
+        const auto rv = measurer.measure_all(body::realise_person(model, at_rest));
+        std::string posture;
+        const mesh::Points standing = app::in_standard_posture(*record.rig, fit, poses.estimate(fit), record.rest_positions, posture);
+        add(standard, measurer.measure_all(standing), rv);
+        add(as_posed_vs_rest, fv, rv);
+        // The unposing's own share: the posed truth unposed the same way.
+        std::string truth_posture;
+        add(truth_unposed, measurer.measure_all(app::in_standard_posture(*record.rig, truth, poses.estimate(truth), record.rest_positions, truth_posture)), rv);
+      }
       for (std::size_t j = 0; j < k; ++j) mean_truth[j] += tv[j] / count;
       row(set, person.id, "truth", tv);
       row(set, person.id, "fit", fv);
@@ -258,6 +297,12 @@ int main(int argc, char** argv) {
     char title[200];
     std::snprintf(title, sizeof title, "%s: fit against truth, %d bodies (poses up to %.0f deg), mm", set, count, pose_deg);
     report(title, measurer, accuracy, mean_truth);
+    std::snprintf(title, sizeof title, "%s: the fit as posed against the truth standing at rest, mm", set);
+    report(title, measurer, as_posed_vs_rest, mean_truth);
+    std::snprintf(title, sizeof title, "%s: the fit unposed to the template's stance (measure --standard-posture) against the truth at rest, mm", set);
+    report(title, measurer, standard, mean_truth);
+    std::snprintf(title, sizeof title, "%s: the truth as posed, in the standard posture the same way, against it at rest (the unposing's own error), mm", set);
+    report(title, measurer, truth_unposed, mean_truth);
     if (twice) {
       std::snprintf(title, sizeof title, "%s: the same body scanned twice (scanner seeds differ), fit against fit, mm", set);
       report(title, measurer, repeatability, mean_truth);

@@ -1,4 +1,4 @@
-// bodyspace measure BODY... [--only NAME,...] [--csv|--json] [--pictures DIR] [--sheet PNG] [--list]
+// bodyspace measure BODY... [--only NAME,...] [--standard-posture] [--csv|--json] [--pictures DIR] [--sheet PNG] [--list]
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,6 +8,7 @@
 
 #include "anthropometry/measurer.h"
 #include "app/measure_files.h"
+#include "app/template_record.h"
 #include "common/errors.h"
 #include "common/table.h"
 #include "context.h"
@@ -17,13 +18,15 @@ namespace bodyspace::cli {
 
 void attach_measure(CLI::App& sub, Context& ctx) {
   static std::vector<std::string> files, only;
-  static bool csv = false, json = false, list = false;
+  static bool csv = false, json = false, list = false, standard_posture = false;
   static std::string pictures, sheet;
   sub.add_option("BODY", files, "Bodies in the template's topology (.ply/.obj/.drc: fits, synthesized bodies)");
   sub.add_option("--only", only, "Take only these measurements (names or aliases)")->delimiter(',');
   sub.add_flag("--csv", csv, "One CSV row a body, metres");
   sub.add_flag("--json", json, "JSON: one object a body, metres");
   sub.add_flag("--list", list, "List the measurement set: names, kinds, standards, definitions");
+  sub.add_flag("--standard-posture", standard_posture,
+               "Measure each body unposed to the template's stance (its pose estimated): for posed bodies (docs/measurements.md)");
   sub.add_option("--pictures", pictures, "Also draw each measurement's path on the first body: DIR/<name>.png");
   sub.add_option("--sheet", sheet, "Also draw every measurement of the set on the first body, numbered, in one PNG");
   sub.callback([&ctx] {
@@ -38,7 +41,13 @@ void attach_measure(CLI::App& sub, Context& ctx) {
       if (files.empty()) return;
     }
     if (files.empty()) throw_usage("no bodies to measure (give BODY files, or --list for the set)");
-    const app::MeasuredFiles m = app::measure_files(files, measurer, only);
+    std::optional<store::TemplateRecord> record;
+    app::StandardPosture posture;
+    if (standard_posture) {
+      record = app::makehuman_template_record(ctx.model());
+      posture = {&record->require_rig(), &record->rest_positions, &record->triangles};
+    }
+    const app::MeasuredFiles m = app::measure_files(files, measurer, only, posture);
     // The pictures' body (the first), read once for both.
     const mesh::Points body = pictures.empty() && sheet.empty() ? mesh::Points() : app::read_template_body(files.front(), measurer);
     if (!pictures.empty()) {
@@ -63,7 +72,12 @@ void attach_measure(CLI::App& sub, Context& ctx) {
         nlohmann::json values = nlohmann::json::object();
         for (std::size_t i = 0; i < m.names.size(); ++i)
           values[m.names[i]] = std::isfinite(m.values[b][i]) ? nlohmann::json(m.values[b][i]) : nlohmann::json(nullptr);
-        out.push_back({{"body", m.files[b]}, {"unit", "m"}, {"measurements", values}});
+        nlohmann::json body_out = {{"body", m.files[b]}, {"unit", "m"}, {"posture", m.postures[b]}, {"measurements", values}};
+        nlohmann::json why = nlohmann::json::object();
+        for (std::size_t i = 0; i < m.names.size(); ++i)
+          if (!m.why_not[b][i].empty()) why[m.names[i]] = m.why_not[b][i];
+        if (!why.empty()) body_out["not_taken"] = why;
+        out.push_back(body_out);
       }
       std::cout << out.dump(2) << "\n";
     } else if (csv) {
@@ -75,6 +89,10 @@ void attach_measure(CLI::App& sub, Context& ctx) {
         for (double v : m.values[b]) std::cout << "," << (std::isfinite(v) ? fixed(v, 4) : "");
         std::cout << "\n";
       }
+      // An empty cell's reason, beside the table rather than in it.
+      for (std::size_t b = 0; b < m.files.size(); ++b)
+        for (std::size_t i = 0; i < m.names.size(); ++i)
+          if (!m.why_not[b][i].empty()) std::cerr << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
     } else {
       std::vector<std::string> header = {"measurement (cm)"};
       // Each body by its file name, or by its path where two share a name (a fit and its truth).
@@ -90,6 +108,11 @@ void attach_measure(CLI::App& sub, Context& ctx) {
         table.add_row(row);
       }
       std::cout << table.render();
+      for (std::size_t b = 0; b < m.files.size(); ++b) {
+        if (standard_posture) std::cout << m.files[b] << ": posture: " << m.postures[b] << "\n";
+        for (std::size_t i = 0; i < m.names.size(); ++i)
+          if (!m.why_not[b][i].empty()) std::cout << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
+      }
     }
   });
 }

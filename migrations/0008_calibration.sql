@@ -52,3 +52,4 @@ SELECT b.subject_id, b.subject, b.sex, b.age_years, b.height_m, b.weight_kg, b.b
        b.back_length_m - coalesce((SELECT bias_m FROM measurement_calibrations WHERE measurement = 'back_length_m'), 0) AS back_length_m,
        b.crotch_length_m - coalesce((SELECT bias_m FROM measurement_calibrations WHERE measurement = 'crotch_length_m'), 0) AS crotch_length_m
 FROM bodies b;
+

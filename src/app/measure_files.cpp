@@ -1,8 +1,12 @@
 #include "app/measure_files.h"
 
+#include <cmath>
+#include <optional>
 #include <set>
 
+#include "app/standard_posture.h"
 #include "common/errors.h"
+#include "match/body_pose.h"
 #include "mesh/mesh_file.h"
 
 namespace bodyspace::app {
@@ -19,7 +23,9 @@ mesh::Points read_template_body(const std::string& file, const anthropometry::Me
 }
 
 MeasuredFiles measure_files(const std::vector<std::string>& files, const anthropometry::Measurer& measurer,
-                            const std::vector<std::string>& only) {
+                            const std::vector<std::string>& only, const StandardPosture& standard) {
+  std::optional<match::PoseEstimator> poses;
+  if (standard.rig) poses.emplace(*standard.rig, *standard.reference, *standard.triangles);
   const auto& defs = measurer.definitions();
   std::set<std::string> wanted;
   for (const auto& n : only) wanted.insert(anthropometry::find_definition(defs, n).name);
@@ -28,13 +34,35 @@ MeasuredFiles measure_files(const std::vector<std::string>& files, const anthrop
   for (std::size_t i = 0; i < defs.size(); ++i)
     if (wanted.empty() || wanted.count(defs[i].name)) out.names.push_back(defs[i].name), columns.push_back(i);
   for (const auto& f : files) {
-    const mesh::Points body = read_template_body(f, measurer);
+    mesh::Points body = read_template_body(f, measurer);
+    std::string posture = "as given";
+    if (poses) {
+      try {
+        body = in_standard_posture(*standard.rig, body, poses->estimate(body), *standard.reference, posture);
+      } catch (const Error& e) {
+        throw Error(e.kind(), f + ": " + e.what());
+      }
+    }
     const std::vector<double> all = measurer.measure_all(body);
     std::vector<double> row;
+    std::vector<std::string> why;
     row.reserve(columns.size());
-    for (std::size_t c : columns) row.push_back(all[c]);
+    for (std::size_t c : columns) {
+      row.push_back(all[c]);
+      why.emplace_back();
+      if (std::isfinite(all[c])) continue;
+      // A measurement not taken says why: measure() names what it lacks.
+      try {
+        measurer.measure(body, defs[c].name);
+        why.back() = "not taken";
+      } catch (const Error& e) {
+        why.back() = e.what();
+      }
+    }
     out.files.push_back(f);
     out.values.push_back(std::move(row));
+    out.why_not.push_back(std::move(why));
+    out.postures.push_back(posture);
   }
   return out;
 }

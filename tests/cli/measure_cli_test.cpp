@@ -3,6 +3,7 @@
 // files that do not read).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -78,4 +79,34 @@ TEST_CASE("bodyspace measure refuses unknown measurements, other topologies and 
   const auto none = test::run_cli("measure");
   CHECK(none.code == 2);
   CHECK_THAT(none.output, Contains("no bodies to measure"));
+}
+
+TEST_CASE("bodyspace measure --standard-posture: a posed person's leg heights as the same person's standing at rest, and says so",
+          "[cli][data][anthropometry]") {
+  test::TempDir dir;
+  // The same three people (one seed), standing at rest and posed up to 15 degrees a joint.
+  REQUIRE(test::run_cli("-q makehuman -n 3 --seed 12 --no-table -o " + (dir / "rest").string()).code == 0);
+  REQUIRE(test::run_cli("-q makehuman -n 3 --seed 12 --pose-deg 15 --no-table -o " + (dir / "posed").string()).code == 0);
+  auto measured = [&](const std::string& which, const std::string& extra) {
+    std::string files;
+    for (int i = 1; i <= 3; ++i) files += " " + (dir / which / "bodies" / ("mh12_000" + std::to_string(i) + ".ply")).string();
+    const auto r = test::run_cli("measure" + files + " --json --only crotch_height,knee_height" + extra);
+    INFO(r.output);
+    REQUIRE(r.code == 0);
+    return nlohmann::json::parse(r.output);
+  };
+  const auto rest = measured("rest", ""), posed = measured("posed", ""), standard = measured("posed", " --standard-posture");
+  double off_posed = 0, off_standard = 0;
+  for (int i = 0; i < 3; ++i) {
+    CHECK_THAT(standard[i]["posture"].get<std::string>(), Contains("standard posture: unposed from") && Contains("to the template's stance"));
+    CHECK(posed[i]["posture"] == "as given");
+    for (const char* m : {"crotch_height", "knee_height"}) {
+      const double truth = rest[i]["measurements"][m];
+      off_posed += std::abs(posed[i]["measurements"][m].get<double>() - truth) / 6;
+      off_standard += std::abs(standard[i]["measurements"][m].get<double>() - truth) / 6;
+    }
+  }
+  INFO("mean difference from the people at rest: as posed " << 1000 * off_posed << " mm, in the standard posture " << 1000 * off_standard << " mm");
+  CHECK(off_standard < 0.003);
+  CHECK(off_posed > 2 * off_standard);
 }
