@@ -32,7 +32,7 @@ std::string interval(const anthropometry::Agreement& a) {
 // "+1.2 ± 0.8 yes": a mean difference with its 95 % interval and ISO 20685-1's verdict.
 std::string verdict(const std::optional<anthropometry::Agreement>& a, double allowance) {
   if (!a) return "-";
-  return interval(*a) + (a->within(allowance) ? " yes" : " NO");
+  return interval(*a) + (a->within(allowance) ? " pass" : " FAIL");
 }
 
 void print_report(const app::CalibrationReport& r) {
