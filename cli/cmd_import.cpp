@@ -1,4 +1,4 @@
-// bodyspace import DB --manifest FILE.csv [--jobs N] [--model NAME [--sigma-mm S]] [--shard I/N]
+// bodyspace import DB --manifest FILE.csv [--jobs N] [--model NAME [--sigma-mm S] | --prior none|makehuman] [--shard I/N]
 #include <iostream>
 #include <optional>
 
@@ -28,9 +28,17 @@ void attach_import(CLI::App& sub, Context& ctx) {
                  "Fit the scans with this stored model: the registration's prior with markers, the markerless search without");
   sub.add_option("--models-from", models_from, "Read --model (and the manifest's models) from this database, read-only (a shard on a cluster node)")
       ->check(CLI::ExistingFile);
+  static std::string prior = "none";
+  sub.add_option("--prior", prior,
+                 "makehuman: scan rows with markers are first fitted in MakeHuman's shape space of the row's sex, then registered from "
+                 "that body (as fit --prior makehuman); none: from the template")
+      ->check(CLI::IsMember({"none", "makehuman"}))
+      ->capture_default_str();
   CLI::Option* sigma = sub.add_option("--sigma-mm", sigma_mm, "The markers' noise, for fits with a model")->capture_default_str();
   sub.callback([&ctx, sigma] {
     if (model.empty() && sigma->count() > 0) throw_usage("--sigma-mm is for fits with a model; give --model too");
+    if (prior == "makehuman" && !model.empty())
+      throw_usage("--prior makehuman is for scans fitted from the template; --model fits them with a stored model: choose one");
     if (create && !store::is_bodyspace_database(path)) store::create_database(path);
     store::Connection db = store::open_database(path, true);
     std::optional<store::Connection> model_db;
@@ -39,6 +47,8 @@ void attach_import(CLI::App& sub, Context& ctx) {
     o.jobs = jobs;
     o.progress = !ctx.quiet;
     o.model = model;
+    o.makehuman_prior = prior == "makehuman";
+    o.makehuman = &ctx.model();
     o.marker_sigma_m = sigma_mm / 1000;
     if (!shard.empty()) o.shard = store::parse_shard(shard);
     const app::ImportSummary s = app::import_manifest(db, manifest, app::makehuman_template_record(ctx.model()), o);

@@ -14,6 +14,7 @@
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
 #include "app/model_actions.h"
+#include "app/parametric_fit.h"
 #include "match/body_pose.h"
 #include "store/manifest.h"
 #include "store/measurements.h"
@@ -59,7 +60,8 @@ void finish(const Storing& storing, Prepared& out) {
 using Models = std::map<std::string, StoredModel>;
 
 Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const Storing& storing, const fit::FitOptions& fit_options,
-                     const ImportOptions& o, const Models& models, std::optional<fit::Registration>& registration) {
+                     const ImportOptions& o, const Models& models, const MakeHumanPrior* prior,
+                     std::optional<fit::Registration>& registration) {
   Prepared out;
   try {
     if (row.fitted) {
@@ -98,19 +100,34 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
       out.metrics = metrics.dump();
     } else {
       if (markers.empty()) throw_input(row.scan->string() + ": a scan without markers needs a model (import --model NAME, or a 'model' column)");
-      if (!registration)
-        registration.emplace(
-            fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
-            fit_options);
-      fit::FitSummary r;
-      try {
-        r = registration->fit(scan, markers);
-      } catch (const Error& e) {
-        throw Error(e.kind(), row.scan->string() + ": " + e.what());
+      if (prior) {
+        ParametricFit r;
+        try {
+          r = prior->fit(fit_options, scan, markers, row.record.sex);
+        } catch (const Error& e) {
+          throw Error(e.kind(), row.scan->string() + ": " + e.what());
+        }
+        out.positions = std::move(r.registration.positions);
+        out.method = "fit:makehuman-prior";
+        nlohmann::json metrics = r.registration.to_json();
+        metrics["prior"] = "makehuman";
+        metrics["first_stage"] = {{"space", std::string("makehuman ") + r.sex}, {"scan_distance_m", r.start_scan_distance_m}};
+        out.metrics = metrics.dump();
+      } else {
+        if (!registration)
+          registration.emplace(
+              fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region},
+              fit_options);
+        fit::FitSummary r;
+        try {
+          r = registration->fit(scan, markers);
+        } catch (const Error& e) {
+          throw Error(e.kind(), row.scan->string() + ": " + e.what());
+        }
+        out.positions = r.positions;
+        out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
+        out.metrics = r.to_json().dump();
       }
-      out.positions = r.positions;
-      out.method = fit_options.solver == fit::SolverKind::lbfgsb ? "fit:lbfgsb" : "fit:fast";
-      out.metrics = r.to_json().dump();
     }
     finish(storing, out);
     ScanRecord s;
@@ -262,6 +279,14 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   const Models models = models_of_rows(db, tmpl, o, manifest, todo, first, last);
   const fit::FitOptions fit_options = worker_fit_options(o);
   const int jobs = std::max(1, o.jobs);
+  // MakeHuman's spaces, loaded (or built) once for every worker.
+  std::optional<MakeHumanPrior> prior;
+  if (o.makehuman_prior) {
+    if (!o.makehuman) throw_internal("import_manifest: makehuman_prior without a MakeHuman model");
+    prior.emplace(*o.makehuman,
+                  fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region}, "FM",
+                  o.makehuman_space);
+  }
 
   // Rows are prepared (read and fitted) by `jobs` workers, each with its own registration
   // kept across rows; this thread commits each row, in manifest order, one transaction a row,
@@ -275,7 +300,8 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   auto produce = [&](std::int64_t k, int worker) {
     const size_t i = first + static_cast<size_t>(k);
     prepared[i % window] =
-        todo[i] ? prepare_row(manifest.rows[i], tmpl, storing, fit_options, o, models, registrations[static_cast<size_t>(worker)])
+        todo[i] ? prepare_row(manifest.rows[i], tmpl, storing, fit_options, o, models, prior ? &*prior : nullptr,
+                              registrations[static_cast<size_t>(worker)])
                 : Prepared{};
   };
   auto commit = [&](std::int64_t k) {

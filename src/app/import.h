@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/makehuman_space.h"
 #include "fit/registration.h"
 #include "store/catalogue.h"
 #include "store/manifest.h"
@@ -28,6 +29,12 @@ struct ImportOptions {
   /// reads the survey's models, read-only); null: the database imported into.
   const store::Connection* models_from = nullptr;
   double marker_sigma_m = scan::kMarkerSigmaMetres;  ///< the markers' noise, for fits with a model
+  /// Scan rows with markers and no model are fitted in MakeHuman's shape space of the row's sex
+  /// first, then registered from that body (app/parametric_fit.h, `fit --prior makehuman`);
+  /// `makehuman` is the model whose spaces they are fitted in. Otherwise from the template.
+  bool makehuman_prior = false;
+  body::MakeHuman* makehuman = nullptr;
+  MakeHumanSpaceOptions makehuman_space;  ///< the spaces' size (smaller ones for tests)
   store::CodecOptions codec;
   bool progress = true;  ///< on a terminal
   /// Only this shard's rows (store::shard_rows); the others are not read, fitted or reported.

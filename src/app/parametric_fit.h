@@ -4,6 +4,8 @@
 // that body with the scan's markers (match::refine: as the prior of a stored model runs).
 // What the scan does not say is then the space's person, not the template stretched.
 #pragma once
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "app/makehuman_space.h"
@@ -20,6 +22,24 @@ struct ParametricFit {
   char sex = 'F';                 ///< the space it was fitted in
   double start_scan_distance_m = 0;  ///< the first stage's mean distance to the scan
   double seconds = 0;             ///< both stages, the space's loading included
+};
+
+/// What the first stage prepares once, for fitting many scans (an import's rows, from several
+/// threads at once): the rig, and the spaces of the sexes asked for, loaded from the cache.
+class MakeHumanPrior {
+ public:
+  /// `sexes`: "F", "M" or "FM". `tmpl` is copied. \throw Error(usage) for another topology or sex.
+  MakeHumanPrior(body::MakeHuman& model, const fit::RegistrationTemplate& tmpl, const std::string& sexes,
+                 const MakeHumanSpaceOptions& space = {});
+  ~MakeHumanPrior();
+  /// The fit of one scan: `sex` one of those prepared, or 0 (each prepared tried, the nearer
+  /// kept). Safe to call from several threads at once. \throw as fit_with_makehuman_space.
+  ParametricFit fit(const fit::FitOptions& options, const mesh::Mesh& scan, const std::vector<scan::Marker>& markers, char sex,
+                    const fit::FitControl& control = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// `tmpl` must be in the MakeHuman template's topology (its rig is MakeHuman's); `sex` 'F',

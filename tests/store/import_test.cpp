@@ -386,3 +386,40 @@ TEST_CASE("an import stops at a full disk, keeping what it committed, instead of
   CHECK(s.skipped == kept);
   CHECK(count(db, "subjects") == 40);
 }
+
+TEST_CASE("import --prior makehuman: a scan row is fitted in MakeHuman's space of the row's sex first, nearer the truth than from the template",
+          "[store][import][fit][data]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli("-q makehuman -n 1 --seed 61 --no-table -o " + (dir / "pop").string()).code == 0);
+  REQUIRE(test::run_cli("-q scan-sim " + (dir / "pop").string() + " --seed 62 --out " + (dir / "scans").string()).code == 0);
+  const store::Manifest pop = store::read_manifest(dir / "pop" / "manifest.csv");
+  REQUIRE(pop.rows.size() == 1);
+  const std::string subject = pop.rows[0].subject;
+  const char sex = pop.rows[0].record.sex;
+  test::write_text(dir / "m.csv", "subject,sex,age_years,height_m,weight_kg,scan,markers\n" + subject + "," + std::string(1, sex) +
+                                      ",40,1.70,70,scans/" + subject + "/scan.ply,scans/" + subject + "/markers.csv\n");
+  const mesh::Points truth = mesh::read_mesh(dir / "pop" / "bodies" / (subject + ".ply")).positions;
+  auto imported_error = [&](const std::string& db_name, bool prior) {
+    store::Connection db = store::create_database(dir / db_name);
+    app::ImportOptions o = quiet();
+    o.makehuman_prior = prior;
+    o.makehuman = &test::makehuman();
+    o.makehuman_space = {24, 10};  // small spaces: seconds to build under the sanitizers
+    const app::ImportSummary s = app::import_manifest(db, dir / "m.csv", app::makehuman_template_record(test::makehuman()), o);
+    REQUIRE(s.imported == 1);
+    if (prior) {
+      CHECK(db.scalar("SELECT count(*) FROM fits WHERE method = 'fit:makehuman-prior' AND scan_id IS NOT NULL AND "
+                      "json_extract(metrics, '$.first_stage.space') = 'makehuman " + std::string(1, sex) + "'") == 1);
+    }
+    store::CodecCache codecs(db);
+    return (app::subject_body(db, codecs, subject).positions - truth).rowwise().norm().mean();
+  };
+  const double from_template = imported_error("t.bodydb", false), with_prior = imported_error("p.bodydb", true);
+  INFO("mean vertex error against the truth: from the template " << 1000 * from_template << " mm, with MakeHuman's space first "
+                                                                  << 1000 * with_prior << " mm");
+  CHECK(with_prior < 0.6 * from_template);
+  CHECK(with_prior < 0.004);
+  CHECK_THAT(test::run_cli("-q import " + (dir / "c.bodydb").string() + " --create --manifest " + (dir / "m.csv").string() +
+                           " --prior makehuman --model men").output,
+             Contains("--prior makehuman is for scans fitted from the template; --model fits them with a stored model: choose one"));
+}
