@@ -15,6 +15,10 @@
 //   --model truth: built from the generator's rest-pose bodies (what no user has);
 //           fits: from the registration's fits of virtual scans of posed people (5 degrees), the
 //           fits unposed (the pose-normalised model a user builds from their own database)
+//           other-fits: from the registration's fits of scans of people of the other generator
+//           (a survey drawn with seed S + 77777, poses up to 5 degrees), the fits unposed;
+//           other-prior-fits: the same fitted with MakeHuman's shape space first (fit --prior
+//           makehuman, import --prior makehuman), the model a user builds from such an import
 //   --cases: scans per group, near rest (<= 5 degrees) and posed (10-15 degrees) (default 8)
 //   --markerless-only 1: the markerless path alone (no template fit, no markers)
 //   --parts 1: for each markerless fit, the error and the distance off the scan by body part
@@ -32,8 +36,10 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 
+#include "app/parametric_fit.h"
 #include "body/data_dir.h"
 #include "body/other_generator.h"
 #include "body/population.h"
@@ -224,7 +230,51 @@ int main(int argc, char** argv) {
   std::map<char, body::ShapeModel> models;
   body::BodyRig estimation_rig = rig;
   body::set_shape_basis(estimation_rig, body::shape_directions(mh));
+  // The other generator's training people (--model other-fits, other-prior-fits): a survey of
+  // people no MakeHuman space holds, drawn once (about half of each sex), not turned.
+  const bool other = kind == "other-fits" || kind == "other-prior-fits";
+  std::vector<body::OtherPerson> survey;
+  if (other) {
+    survey.resize(static_cast<size_t>(2 * train + 40));
+    body::OtherPersonOptions oo;
+    oo.seed = seed + 77777;
+    oo.turn = false;
+    parallel_for(static_cast<std::int64_t>(survey.size()), 0,
+                 [&](std::int64_t i, int) { survey[static_cast<size_t>(i)] = body::draw_other_person(mh, oo, static_cast<int>(i)); });
+  }
+  std::optional<app::MakeHumanPrior> makehuman_prior;
+  if (kind == "other-prior-fits") makehuman_prior.emplace(mh, registration_template, "FM");
   for (char sex : {'F', 'M'}) {
+    if (other) {
+      std::vector<const body::OtherPerson*> people;
+      for (const auto& p : survey)
+        if (p.sex == sex && static_cast<int>(people.size()) < train) people.push_back(&p);
+      if (static_cast<int>(people.size()) < train) {
+        std::fprintf(stderr, "bench_match: the survey drew %zu people of sex %c, %d asked\n", people.size(), sex, train);
+        return 2;
+      }
+      body::BodyMatrix X(train, 3 * tmpl.vertex_count());
+      std::vector<double> errors(static_cast<size_t>(train), 0);
+      parallel_for(train, 0, [&](std::int64_t i, int) {
+        const body::OtherPerson& p = *people[static_cast<size_t>(i)];
+        scan::ScanOptions so;
+        so.set_seed(static_cast<std::uint64_t>(i) + 900);
+        so.threads = 1;
+        const scan::Scan s = scan::scan_body(p.truth, tmpl, scan::ScanTexture::checkerboard(), so);
+        fit::FitOptions fo;
+        fo.threads = 1;
+        const mesh::Points fitted = makehuman_prior ? makehuman_prior->fit(fo, s.mesh, s.markers, sex).registration.positions : template_fit(s, 1).positions;
+        errors[static_cast<size_t>(i)] = 1000 * (fitted - p.truth).rowwise().norm().mean();
+        body::BodyPose pose = match::estimate_pose(estimation_rig, tmpl.mesh.positions, tri, fitted);
+        X.row(i) = body::as_row(match::unpose(estimation_rig, fitted, pose, tmpl.mesh.positions));
+      });
+      model::PcaOptions pca;
+      pca.components = components;
+      models[sex] = model::build_model(X, pca);
+      std::printf("  %c: %d fits of the other generator's people (%s), their mean vertex error %.2f mm (median over fits)\n", sex, train,
+                  makehuman_prior ? "MakeHuman's space first" : "from the template", median(errors));
+      continue;
+    }
     body::PopulationOptions po;
     po.seed = 1;
     po.sex = sex == 'F' ? body::SexChoice::female : body::SexChoice::male;
@@ -262,7 +312,11 @@ int main(int argc, char** argv) {
     models[sex] = model::build_model(X, pca);
     if (kind == "fits") std::printf("  %c: %d fits, their mean vertex error %.2f mm (median over fits)\n", sex, train, median(fit_errors));
   }
-  std::printf("%s models: %d bodies a sex, %d components, %.1f s\n", kind == "fits" ? "fits-built (unposed)" : "ground-truth", train,
+  std::printf("%s models: %d bodies a sex, %d components, %.1f s\n",
+              kind == "fits"       ? "fits-built (unposed)"
+              : other              ? "fits-built of the other generator's people (unposed)"
+                                   : "ground-truth",
+              train,
               components, seconds_since(t0));
 
   for (int group = 0; group < 2; ++group) {

@@ -51,6 +51,8 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
   std::vector<std::string> headers;
   std::map<std::string, int, std::less<>> subject_line;
   bool header_seen = false;
+  // A spreadsheet's CSV often starts with a UTF-8 byte order mark.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   for_each_line(text, [&](std::string_view raw, int line) {
     if (trimmed(raw).empty()) return;
     const std::string where = file + ":" + std::to_string(line);

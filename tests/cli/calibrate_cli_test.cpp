@@ -111,6 +111,8 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   refused("subject,waist_m\n" + a + ",0.8,0.9\n", "bad.csv:2: 3 fields, the header has 2");
   refused("subject,waist_m\n" + a + ",0.8\n" + b + ",0.8\n", "waist_girth is known both ways for 1 of the people");
   refused("", "bad.csv: empty");
+  // A spreadsheet's byte order mark and CRLF lines are read past (the subjects are still unknown here).
+  refused("\xEF\xBB\xBFsubject,waist_m\r\nnobody-7,0.8\r\n", "bad.csv:2: 1 of the reference's subjects are not in");
   CHECK(test::scalar_text(db, "SELECT count(*) FROM calibrations") == "1");
   CHECK(test::scalar_text(db, "SELECT count(*) FROM measurement_calibrations") == "3");
 
