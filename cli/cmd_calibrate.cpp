@@ -40,7 +40,7 @@ void print_report(const app::CalibrationReport& r) {
   int before = 0, after = 0, judged = 0;
   for (const auto& m : r.measurements) {
     t.add_row({m.name, std::string(anthropometry::to_string(m.iso)), "±" + mm(m.allowance_m, 0), std::to_string(m.calibration.people),
-               interval(m.calibration), verdict(m.held_out_before, m.allowance_m), verdict(m.held_out_after, m.allowance_m)});
+               interval(m.calibration) + (m.applied ? "" : " (not applied)"), verdict(m.held_out_before, m.allowance_m), verdict(m.held_out_after, m.allowance_m)});
     if (m.held_out_after) {
       ++judged;
       before += m.held_out_before->within(m.allowance_m);
@@ -50,7 +50,7 @@ void print_report(const app::CalibrationReport& r) {
   std::cout << t.render();
   std::cout << r.people << " people measured both ways: biases from " << r.calibration_people << ", judged on " << r.held_out_people
             << " held out (mean difference ± its 95 % interval, stored minus reference, and whether that interval lies within "
-               "ISO 20685-1's allowance)\n";
+               "ISO 20685-1's allowance); a bias whose interval includes zero is not applied\n";
   if (judged)
     std::cout << "ISO 20685-1 on the held-out people: " << before << " of " << judged << " within before calibration, " << after << " of "
               << judged << " after\n";
@@ -75,6 +75,7 @@ void attach_calibrate(CLI::App& sub, Context& /*ctx*/) {
   sub.callback([] {
     if ((show ? 1 : 0) + (clear ? 1 : 0) + (reference.empty() ? 0 : 1) != 1)
       throw_usage("give one of --reference FILE, --show and --clear");
+    if (clear && o.dry_run) throw_usage("--clear changes the database; --dry-run changes nothing: choose one");
     if (show) {
       const store::Connection db = store::open_database(path, false);
       const auto c = store::load_calibration(db);
@@ -99,7 +100,8 @@ void attach_calibrate(CLI::App& sub, Context& /*ctx*/) {
     }
     store::Connection db = store::open_database(path, clear || !o.dry_run);
     if (clear) {
-      std::cout << "cleared the calibration of " << store::clear_calibration(db) << " measurements\n";
+      const int cleared = store::clear_calibration(db);
+      std::cout << "cleared the calibration of " << cleared << " measurements\n";
       return;
     }
     const app::ReferenceTable ref = app::read_reference(reference);

@@ -16,6 +16,65 @@
 
 namespace bodyspace::cli {
 
+namespace {
+
+void print_json(const app::MeasuredFiles& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t b = 0; b < m.files.size(); ++b) {
+    nlohmann::json values = nlohmann::json::object();
+    for (std::size_t i = 0; i < m.names.size(); ++i)
+      values[m.names[i]] = std::isfinite(m.values[b][i]) ? nlohmann::json(m.values[b][i]) : nlohmann::json(nullptr);
+    nlohmann::json body_out = {{"body", m.files[b]}, {"unit", "m"}, {"posture", m.postures[b]}, {"measurements", values}};
+    nlohmann::json why = nlohmann::json::object();
+    for (std::size_t i = 0; i < m.names.size(); ++i)
+      if (!m.why_not[b][i].empty()) why[m.names[i]] = m.why_not[b][i];
+    if (!why.empty()) body_out["not_taken"] = why;
+    out.push_back(body_out);
+  }
+  std::cout << out.dump(2) << "\n";
+}
+
+void print_csv(const app::MeasuredFiles& m, bool standard_posture) {
+  std::cout << "body";
+  for (const auto& n : m.names) std::cout << "," << n << "_m";
+  std::cout << "\n";
+  for (std::size_t b = 0; b < m.files.size(); ++b) {
+    std::cout << m.files[b];  // a path with a comma would need quoting
+    for (double v : m.values[b]) std::cout << "," << (std::isfinite(v) ? fixed(v, 4) : "");
+    std::cout << "\n";
+  }
+  // An empty cell's reason and the posture, beside the table rather than in it.
+  for (std::size_t b = 0; b < m.files.size(); ++b) {
+    if (standard_posture) std::cerr << m.files[b] << ": posture: " << m.postures[b] << "\n";
+    for (std::size_t i = 0; i < m.names.size(); ++i)
+      if (!m.why_not[b][i].empty()) std::cerr << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
+  }
+}
+
+void print_table(const app::MeasuredFiles& m, bool standard_posture) {
+  std::vector<std::string> header = {"measurement (cm)"};
+  // Each body by its file name, or by its path where two share a name (a fit and its truth).
+  for (const auto& f : m.files) {
+    const auto name = std::filesystem::path(f).filename();
+    const auto same = std::count_if(m.files.begin(), m.files.end(), [&](const std::string& g) { return std::filesystem::path(g).filename() == name; });
+    header.push_back(same > 1 ? f : name.string());
+  }
+  TextTable table(header);
+  for (std::size_t i = 0; i < m.names.size(); ++i) {
+    std::vector<std::string> row = {m.names[i]};
+    for (const auto& v : m.values) row.push_back(std::isfinite(v[i]) ? fixed(100 * v[i], 1) : "-");
+    table.add_row(row);
+  }
+  std::cout << table.render();
+  for (std::size_t b = 0; b < m.files.size(); ++b) {
+    if (standard_posture) std::cout << m.files[b] << ": posture: " << m.postures[b] << "\n";
+    for (std::size_t i = 0; i < m.names.size(); ++i)
+      if (!m.why_not[b][i].empty()) std::cout << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
+  }
+}
+
+}  // namespace
+
 void attach_measure(CLI::App& sub, Context& ctx) {
   static std::vector<std::string> files, only;
   static bool csv = false, json = false, list = false, standard_posture = false;
@@ -66,54 +125,12 @@ void attach_measure(CLI::App& sub, Context& ctx) {
       write_png(render::measurement_sheet(body, t.mesh.triangles, measurer.definitions(), traced), sheet);
       if (!json && !csv) std::cout << "wrote " << sheet << "\n";
     }
-    if (json) {
-      nlohmann::json out = nlohmann::json::array();
-      for (std::size_t b = 0; b < m.files.size(); ++b) {
-        nlohmann::json values = nlohmann::json::object();
-        for (std::size_t i = 0; i < m.names.size(); ++i)
-          values[m.names[i]] = std::isfinite(m.values[b][i]) ? nlohmann::json(m.values[b][i]) : nlohmann::json(nullptr);
-        nlohmann::json body_out = {{"body", m.files[b]}, {"unit", "m"}, {"posture", m.postures[b]}, {"measurements", values}};
-        nlohmann::json why = nlohmann::json::object();
-        for (std::size_t i = 0; i < m.names.size(); ++i)
-          if (!m.why_not[b][i].empty()) why[m.names[i]] = m.why_not[b][i];
-        if (!why.empty()) body_out["not_taken"] = why;
-        out.push_back(body_out);
-      }
-      std::cout << out.dump(2) << "\n";
-    } else if (csv) {
-      std::cout << "body";
-      for (const auto& n : m.names) std::cout << "," << n << "_m";
-      std::cout << "\n";
-      for (std::size_t b = 0; b < m.files.size(); ++b) {
-        std::cout << m.files[b];  // a path with a comma would need quoting
-        for (double v : m.values[b]) std::cout << "," << (std::isfinite(v) ? fixed(v, 4) : "");
-        std::cout << "\n";
-      }
-      // An empty cell's reason, beside the table rather than in it.
-      for (std::size_t b = 0; b < m.files.size(); ++b)
-        for (std::size_t i = 0; i < m.names.size(); ++i)
-          if (!m.why_not[b][i].empty()) std::cerr << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
-    } else {
-      std::vector<std::string> header = {"measurement (cm)"};
-      // Each body by its file name, or by its path where two share a name (a fit and its truth).
-      for (const auto& f : m.files) {
-        const auto name = std::filesystem::path(f).filename();
-        const auto same = std::count_if(m.files.begin(), m.files.end(), [&](const std::string& g) { return std::filesystem::path(g).filename() == name; });
-        header.push_back(same > 1 ? f : name.string());
-      }
-      TextTable table(header);
-      for (std::size_t i = 0; i < m.names.size(); ++i) {
-        std::vector<std::string> row = {m.names[i]};
-        for (const auto& v : m.values) row.push_back(std::isfinite(v[i]) ? fixed(100 * v[i], 1) : "-");
-        table.add_row(row);
-      }
-      std::cout << table.render();
-      for (std::size_t b = 0; b < m.files.size(); ++b) {
-        if (standard_posture) std::cout << m.files[b] << ": posture: " << m.postures[b] << "\n";
-        for (std::size_t i = 0; i < m.names.size(); ++i)
-          if (!m.why_not[b][i].empty()) std::cout << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
-      }
-    }
+    if (json)
+      print_json(m);
+    else if (csv)
+      print_csv(m, standard_posture);
+    else
+      print_table(m, standard_posture);
   });
 }
 

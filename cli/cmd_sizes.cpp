@@ -11,6 +11,7 @@
 #include "common/table.h"
 #include "context.h"
 #include "render/sizing_chart.h"
+#include "store/calibrations.h"
 #include "store/database.h"
 
 namespace bodyspace::cli {
@@ -35,6 +36,8 @@ void attach_sizes(CLI::App& sub, Context& /*ctx*/) {
     if (o.count < 1 || o.count > 1000000) throw_usage("--count must be 1 to 1000000");
     const store::Connection db = store::open_database(path, false);
     const app::SizingTable t = app::sizing_table(db, o);
+    if (o.calibrated && !store::load_calibration(db))
+      std::cerr << "bodyspace sizes: no calibration in force in " << path << ": these are the stored measurements\n";
     if (!chart.empty()) write_png(render::sizing_chart(t), chart);
     auto pct = [](double p) { return "p" + fixed(p, std::floor(p) == p ? 0 : 1); };
     if (json) {

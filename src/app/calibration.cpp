@@ -37,7 +37,7 @@ constexpr Unit kUnits[] = {{"_mm", "millimetres", 0.001}, {"_cm", "centimetres",
 
 // No measurement of the set is under 5 cm (a wrist's girth is 15) or over 3 m on any adult:
 // a value outside is in another unit than its column says.
-constexpr double kSmallest_m = 0.05, kLargest_m = 3.0;
+constexpr double kSmallestMetres = 0.05, kLargestMetres = 3.0;
 
 }  // namespace
 
@@ -48,7 +48,7 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
   const std::string file = path.string();
   const auto& set = anthropometry::default_definitions();
   std::vector<double> scale;  // metres a unit of each measurement column
-  std::vector<std::string> headers;
+  std::vector<std::string>& headers = t.headers;
   std::map<std::string, int, std::less<>> subject_line;
   bool header_seen = false;
   // A spreadsheet's CSV often starts with a UTF-8 byte order mark.
@@ -83,7 +83,7 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
         if (std::find(t.measurements.begin(), t.measurements.end(), name) != t.measurements.end())
           throw_input(where + ": column " + std::to_string(c + 1) + " ('" + h + "') gives " + name + " a second time");
         t.measurements.push_back(name);
-        headers.push_back(h);
+        t.headers.push_back(h);
         scale.push_back(unit->metres);
       }
       if (t.measurements.empty()) throw_input(where + ": the header names no measurement (subject,waist_girth_mm,...)");
@@ -108,7 +108,7 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
       if (ec != std::errc() || end != f.data() + f.size() || !std::isfinite(v))
         throw_input(where + ": " + headers[c] + " is not a number");
       const double m = v * scale[c];
-      if (m < kSmallest_m || m > kLargest_m)
+      if (m < kSmallestMetres || m > kLargestMetres)
         throw_input(where + ": " + headers[c] + " is not a body's " + t.measurements[c] + " in " +
                     std::string(kUnits[scale[c] == 0.001 ? 0 : scale[c] == 0.01 ? 1 : 2].name) +
                     " (it would be under 5 cm or over 3 m): is the column's unit right?");
@@ -166,6 +166,25 @@ std::vector<std::vector<double>> stored_values(const store::Connection& db, cons
   return out;
 }
 
+// A person's place in the held-out order: FNV-1a of the seed and the id, then SplitMix64's
+// finaliser, so that ids that differ in their last characters (mh31_0001, mh31_0002) land
+// far apart (FNV-1a alone keeps them in one run of the order).
+std::uint64_t spread_key(std::uint64_t seed, const std::string& subject) {
+  std::uint64_t z = std::stoull(fnv1a64_hex(std::to_string(seed) + ":" + subject), nullptr, 16);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// A reference value that is not the stored one's order: less than half or more than twice it.
+void require_same_order(const ReferenceTable& ref, const ReferencePerson& p, size_t column, double stored) {
+  const double r = p.values_m[column];
+  if (!std::isfinite(r) || !std::isfinite(stored) || (r >= 0.5 * stored && r <= 2 * stored)) return;
+  throw_input(ref.path.string() + ":" + std::to_string(p.line) + ": column " + std::to_string(column + 2) + " (" + ref.headers[column] +
+              ") is " + (r < stored ? "less than half" : "more than twice") + " the stored " + ref.measurements[column] +
+              " of subject '" + p.subject + "': is the column's unit right?");
+}
+
 nlohmann::json agreement_json(const anthropometry::Agreement& a, double allowance) {
   return {{"people", a.people}, {"mean_m", a.mean_m}, {"sd_m", a.sd_m}, {"ci95_half_m", a.ci95_half_m},
           {"mean_abs_m", a.mean_abs_m}, {"within", a.within(allowance)}};
@@ -178,7 +197,7 @@ std::string CalibrationReport::json() const {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& m : measurements) {
     nlohmann::json r = {{"measurement", m.name}, {"iso_class", std::string(anthropometry::to_string(m.iso))},
-                        {"allowance_m", m.allowance_m}, {"bias_m", m.calibration.mean_m},
+                        {"allowance_m", m.allowance_m}, {"bias_m", m.calibration.mean_m}, {"applied", m.applied},
                         {"calibration", agreement_json(m.calibration, m.allowance_m)}};
     if (m.held_out_before) r["held_out_before"] = agreement_json(*m.held_out_before, m.allowance_m);
     if (m.held_out_after) r["held_out_after"] = agreement_json(*m.held_out_after, m.allowance_m);
@@ -196,8 +215,8 @@ CalibrationReport calibrate(store::Connection& db, const ReferenceTable& ref, co
   // depends on who they are, not on the file's order, and another seed chooses others.
   std::vector<size_t> order(n);
   for (size_t i = 0; i < n; ++i) order[i] = i;
-  std::vector<std::string> keys(n);
-  for (size_t i = 0; i < n; ++i) keys[i] = fnv1a64_hex(std::to_string(o.seed) + ":" + ref.people[i].subject);
+  std::vector<std::uint64_t> keys(n);
+  for (size_t i = 0; i < n; ++i) keys[i] = spread_key(o.seed, ref.people[i].subject);
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return keys[a] < keys[b]; });
   const auto held = static_cast<size_t>(std::lround(o.hold_out * static_cast<double>(n)));
   std::vector<bool> is_held(n, false);
@@ -215,6 +234,7 @@ CalibrationReport calibrate(store::Connection& db, const ReferenceTable& ref, co
     std::vector<double> fit_part, held_part;
     for (size_t i = 0; i < n; ++i) {
       const double s = stored[i][c], r = ref.people[i].values_m[c];
+      require_same_order(ref, ref.people[i], c, s);
       if (!std::isfinite(s) || !std::isfinite(r)) continue;
       (is_held[i] ? held_part : fit_part).push_back(s - r);
     }
@@ -228,9 +248,10 @@ CalibrationReport calibrate(store::Connection& db, const ReferenceTable& ref, co
     m.iso = anthropometry::iso_class(d);
     m.allowance_m = anthropometry::iso_allowance_m(m.iso);
     m.calibration = anthropometry::agreement(fit_part);
+    m.applied = std::abs(m.calibration.mean_m) > m.calibration.ci95_half_m;
     if (held_part.size() >= 2) {
       m.held_out_before = anthropometry::agreement(held_part);
-      for (double& x : held_part) x -= m.calibration.mean_m;
+      for (double& x : held_part) x -= m.applied_bias_m();
       m.held_out_after = anthropometry::agreement(held_part);
     }
     report.measurements.push_back(std::move(m));
@@ -243,7 +264,8 @@ CalibrationReport calibrate(store::Connection& db, const ReferenceTable& ref, co
   record.held_out = report.held_out_people;
   record.report = report.json();
   for (const auto& m : report.measurements)
-    record.biases.push_back({m.column, m.calibration.mean_m, m.calibration.ci95_half_m, m.calibration.sd_m, m.calibration.people});
+    if (m.applied)
+      record.biases.push_back({m.column, m.calibration.mean_m, m.calibration.ci95_half_m, m.calibration.sd_m, m.calibration.people});
   report.id = store::save_calibration(db, record);
   return report;
 }

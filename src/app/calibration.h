@@ -32,6 +32,7 @@ struct ReferenceTable {
   std::filesystem::path path;
   std::string hash;                       ///< FNV-1a 64 of the file's bytes (hex)
   std::vector<std::string> measurements;  ///< the set's names, one a column
+  std::vector<std::string> headers;       ///< the columns as the file names them
   std::vector<ReferencePerson> people;
 };
 
@@ -55,6 +56,10 @@ struct CalibratedMeasurement {
   anthropometry::IsoClass iso = anthropometry::IsoClass::height;
   double allowance_m = 0;
   anthropometry::Agreement calibration;  ///< stored minus reference on the calibration people: the bias is its mean
+  /// Whether the bias is applied: only where its 95 % interval excludes zero (an insignificant
+  /// bias taken off adds its own error, and can turn a pass into a failure).
+  bool applied = false;
+  double applied_bias_m() const { return applied ? calibration.mean_m : 0.0; }
   std::optional<anthropometry::Agreement> held_out_before, held_out_after;  ///< on the held-out people (>= 2 measured)
 };
 
@@ -70,7 +75,8 @@ struct CalibrationReport {
 /// measurements), takes the biases, judges the held-out people, and stores the calibration
 /// (unless a dry run), replacing the one in force.
 /// \throw Error(input) naming the reference's line for a subject the database does not hold
-/// or whose fit has no stored measurements, Error(data) naming a measurement that fewer than
+/// or whose fit has no stored measurements, or a value less than half or more than twice the
+/// stored one (a column in another unit than its name says), Error(data) naming a measurement that fewer than
 /// kMinCalibrationPeople people have both ways; nothing is stored then.
 CalibrationReport calibrate(store::Connection& db, const ReferenceTable& reference, const CalibrationOptions& options);
 

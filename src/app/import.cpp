@@ -53,6 +53,23 @@ void finish(const Storing& storing, Prepared& out) {
   out.measurements = storing.measuring.take(stored);
 }
 
+// A scan row fitted in MakeHuman's space of the row's sex first (import --prior makehuman).
+void fit_with_prior(const MakeHumanPrior& prior, const fit::FitOptions& fit_options, const ManifestRow& row, const mesh::Mesh& scan,
+                    const std::vector<scan::Marker>& markers, Prepared& out) {
+  ParametricFit r;
+  try {
+    r = prior.fit(fit_options, scan, markers, row.record.sex);
+  } catch (const Error& e) {
+    throw Error(e.kind(), row.scan->string() + ": " + e.what());
+  }
+  out.positions = std::move(r.registration.positions);
+  out.method = "fit:makehuman-prior";
+  nlohmann::json metrics = r.registration.to_json();
+  metrics["prior"] = "makehuman";
+  metrics["first_stage"] = {{"space", std::string("makehuman ") + r.sex}, {"scan_distance_m", r.start_scan_distance_m}};
+  out.metrics = metrics.dump();
+}
+
 // `registration`: the worker's own, built at its first scan (the template's edges, coarse
 // mesh and solver analysis are then reused for every row it fits).
 // The models the rows are fitted with, loaded once before the workers start (a worker cannot
@@ -79,6 +96,8 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
     const mesh::Mesh scan = mesh::read_mesh(*row.scan);
     const std::vector<scan::Marker> markers =
         row.markers ? scan::parse_markers(read_file(*row.markers), row.markers->string()) : std::vector<scan::Marker>{};
+    if (prior && !row.model.empty())
+      throw_input("the row names model '" + row.model + "' and the import fits with --prior makehuman: give one (a manifest of its own)");
     const std::string& model_name = row.model.empty() ? o.model : row.model;
     if (!model_name.empty()) {
       // With a model: the prior (markers) or the markerless search, then the non-rigid fit.
@@ -101,18 +120,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
     } else {
       if (markers.empty()) throw_input(row.scan->string() + ": a scan without markers needs a model (import --model NAME, or a 'model' column)");
       if (prior) {
-        ParametricFit r;
-        try {
-          r = prior->fit(fit_options, scan, markers, row.record.sex);
-        } catch (const Error& e) {
-          throw Error(e.kind(), row.scan->string() + ": " + e.what());
-        }
-        out.positions = std::move(r.registration.positions);
-        out.method = "fit:makehuman-prior";
-        nlohmann::json metrics = r.registration.to_json();
-        metrics["prior"] = "makehuman";
-        metrics["first_stage"] = {{"space", std::string("makehuman ") + r.sex}, {"scan_distance_m", r.start_scan_distance_m}};
-        out.metrics = metrics.dump();
+        fit_with_prior(*prior, fit_options, row, scan, markers, out);
       } else {
         if (!registration)
           registration.emplace(

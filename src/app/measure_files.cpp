@@ -6,6 +6,7 @@
 
 #include "app/standard_posture.h"
 #include "common/errors.h"
+#include "common/table.h"
 #include "match/body_pose.h"
 #include "mesh/mesh_file.h"
 
@@ -38,7 +39,15 @@ MeasuredFiles measure_files(const std::vector<std::string>& files, const anthrop
     std::string posture = "as given";
     if (poses) {
       try {
-        body = in_standard_posture(*standard.rig, body, poses->estimate(body), *standard.reference, posture);
+        const body::BodyPose pose = poses->estimate(body);
+        // Past this no joint of a person standing turns: the body is mirrored, flattened or of
+        // other units, and unposing it would measure a wreck.
+        constexpr double kHumanStanceDeg = 60;
+        if (pose.max_angle_deg() > kHumanStanceDeg)
+          throw_input("its estimated pose turns a joint " + fixed(pose.max_angle_deg(), 0) +
+                      " degrees: not a person in a human stance (mirrored, flattened, or in other units?); measure it as given, "
+                      "without --standard-posture");
+        body = in_standard_posture(*standard.rig, body, pose, *standard.reference, posture);
       } catch (const Error& e) {
         throw Error(e.kind(), f + ": " + e.what());
       }

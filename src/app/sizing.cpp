@@ -46,7 +46,11 @@ SizingTable sizing_table(const store::Connection& db, const SizingOptions& o) {
   if (o.measurements.empty())
     for (const auto& d : defs) t.measurements.push_back(d.name);
   else
-    for (const auto& n : o.measurements) t.measurements.push_back(anthropometry::find_definition(defs, n).name);
+    for (const auto& n : o.measurements) {
+      // A name given twice (or by an alias and its name) is one measurement, counted once.
+      const std::string& name = anthropometry::find_definition(defs, n).name;
+      if (std::find(t.measurements.begin(), t.measurements.end(), name) == t.measurements.end()) t.measurements.push_back(name);
+    }
   // Values a measurement a group, in metres.
   std::map<std::string, std::map<std::string, std::vector<double>>> values;  // group -> measurement -> values
   std::map<std::string, std::int64_t> people;

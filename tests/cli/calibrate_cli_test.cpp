@@ -19,13 +19,13 @@ using Catch::Matchers::Contains;
 namespace {
 struct Stored {
   std::string subject;
-  double stature, waist, arm;
+  double stature, waist, arm, hip;
 };
 std::vector<Stored> stored_people(const std::string& db_path) {
   const store::Connection db = store::open_database(db_path, false);
-  store::Statement st = db.prepare("SELECT subject, stature_m, waist_girth_m, upper_arm_girth_m FROM bodies ORDER BY subject");
+  store::Statement st = db.prepare("SELECT subject, stature_m, waist_girth_m, upper_arm_girth_m, hip_girth_m FROM bodies ORDER BY subject");
   std::vector<Stored> out;
-  while (st.step()) out.push_back({st.text(0), st.real(1), st.real(2), st.real(3)});
+  while (st.step()) out.push_back({st.text(0), st.real(1), st.real(2), st.real(3), st.real(4)});
   return out;
 }
 }  // namespace
@@ -42,10 +42,11 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   std::mt19937 rng(4);
   std::normal_distribution<double> noise(0, 1);
   std::ostringstream ref;
-  ref << "subject,stature_mm,waist_cm,upper_arm_girth_m\n";
+  // The hip's reference agrees with the stored girths but for its noise: no bias to apply.
+  ref << "subject,stature_mm,waist_cm,upper_arm_girth_m,hip_mm\n";
   for (const Stored& p : people)
     ref << p.subject << "," << 1000 * (p.stature - 0.001) + 1.5 * noise(rng) << "," << 100 * (p.waist - 0.012) + 0.2 * noise(rng) << ","
-        << p.arm + 0.005 + 0.001 * noise(rng) << "\n";
+        << p.arm + 0.005 + 0.001 * noise(rng) << "," << 1000 * p.hip + 1.0 * noise(rng) << "\n";
   test::write_text(dir / "ref.csv", ref.str());
   const std::string reference = (dir / "ref.csv").string();
 
@@ -58,7 +59,10 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   CHECK(report["calibration_people"] == 25);
   std::map<std::string, nlohmann::json> by_name;
   for (const auto& m : report["measurements"]) by_name[m["measurement"]] = m;
-  REQUIRE(by_name.size() == 3);
+  REQUIRE(by_name.size() == 4);
+  // A bias whose interval includes zero is reported, not applied (taking it off adds its error).
+  CHECK(by_name["hip_girth"]["applied"] == false);
+  CHECK(std::abs(by_name["hip_girth"]["bias_m"].get<double>()) <= by_name["hip_girth"]["calibration"]["ci95_half_m"].get<double>());
   // Each bias within its 95 % interval of the truth, the interval near t sd / sqrt(25).
   const std::map<std::string, double> truth = {{"stature", 0.001}, {"waist_girth", 0.012}, {"upper_arm_girth", -0.005}};
   for (const auto& [name, bias] : truth) {
@@ -67,6 +71,7 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
     CHECK(std::abs(m["bias_m"].get<double>() - bias) <= m["calibration"]["ci95_half_m"].get<double>() * 1.5);
     CHECK(m["calibration"]["people"] == 25);
     CHECK(m["held_out_after"]["within"] == true);
+    CHECK(m["applied"] == true);
   }
   // ISO 20685-1: the waist's 12 mm fails its 9 mm allowance before calibration and passes after;
   // the upper arm's 5 mm fails its 4 mm.
@@ -87,7 +92,7 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   const auto show = test::run_cli("calibrate " + db + " --show");
   CHECK_THAT(show.output, Contains("from 25 people of") && Contains("waist_girth_m") && Contains("11 more held out"));
   const auto table = test::run_cli("calibrate " + db + " --reference " + reference + " --dry-run");
-  CHECK_THAT(table.output, Contains("ISO 20685-1 on the held-out people: 1 of 3 within before calibration, 3 of 3 after") &&
+  CHECK_THAT(table.output, Contains("ISO 20685-1 on the held-out people: 2 of 4 within before calibration, 4 of 4 after") &&
                                Contains("a dry run: nothing stored"));
   CHECK(test::scalar_text(db, "SELECT count(*) FROM calibrations") == "1");
 
@@ -111,6 +116,14 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   refused("subject,waist_m\n" + a + ",0.8,0.9\n", "bad.csv:2: 3 fields, the header has 2");
   refused("subject,waist_m\n" + a + ",0.8\n" + b + ",0.8\n", "waist_girth is known both ways for 1 of the people");
   refused("", "bad.csv: empty");
+  // A column in another unit than its name says, told by the stored values (cm labelled mm).
+  {
+    std::ostringstream cm;
+    cm << "subject,stature_mm\n";
+    for (const Stored& p : people) cm << p.subject << "," << 100 * p.stature << "\n";
+    refused(cm.str(), "bad.csv:2: column 2 (stature_mm) is less than half the stored stature of subject '" + a + "'");
+  }
+  CHECK_THAT(test::run_cli("calibrate " + db + " --clear --dry-run").output, Contains("choose one"));
   // A spreadsheet's byte order mark and CRLF lines are read past (the subjects are still unknown here).
   refused("\xEF\xBB\xBFsubject,waist_m\r\nnobody-7,0.8\r\n", "bad.csv:2: 1 of the reference's subjects are not in");
   CHECK(test::scalar_text(db, "SELECT count(*) FROM calibrations") == "1");
