@@ -51,7 +51,10 @@ void print_report(const app::CalibrationReport& r) {
   std::cout << r.people << " people measured both ways: biases from " << r.calibration_people << ", judged on " << r.held_out_people
             << " held out (mean difference ± its 95 % interval, stored minus reference, and whether that interval lies within "
                "ISO 20685-1's allowance); a bias whose interval includes zero is not applied\n";
-  if (judged)
+  if (!judged)
+    std::cout << "ISO 20685-1: no measurement has 2 held-out people to judge (--hold-out " << fixed(100.0 * r.held_out_people / std::max(1, r.people), 0)
+              << " % of " << r.people << ")\n";
+  else
     std::cout << "ISO 20685-1 on the held-out people: " << before << " of " << judged << " within before calibration, " << after << " of "
               << judged << " after\n";
 }
@@ -80,7 +83,7 @@ void attach_calibrate(CLI::App& sub, Context& /*ctx*/) {
       const store::Connection db = store::open_database(path, false);
       const auto c = store::load_calibration(db);
       if (!c) {
-        std::cout << "no calibration in force in " << path << "\n";
+        std::cout << (json ? std::string("null") : "no calibration in force in " + path) << "\n";
         return;
       }
       if (json) {

@@ -158,10 +158,11 @@ std::vector<std::vector<double>> stored_values(const store::Connection& db, cons
   };
   const std::string where = ref.path.string() + ":" + std::to_string(first_bad_line);
   if (!unknown.empty())
-    throw_input(where + ": " + std::to_string(unknown.size()) + " of the reference's subjects are not in " + db.path().string() +
-                ": " + listed(unknown));
+    throw_input(where + ": " + std::to_string(unknown.size()) + " of the reference's subjects " + (unknown.size() == 1 ? "is" : "are") +
+                " not in " + db.path().string() + (unknown.size() == 1 ? " (or has no fit): " : " (or have no fit): ") + listed(unknown));
   if (!unmeasured.empty())
-    throw_input(where + ": " + std::to_string(unmeasured.size()) + " of the reference's subjects have no stored measurements: " +
+    throw_input(where + ": " + std::to_string(unmeasured.size()) + " of the reference's subjects " +
+                (unmeasured.size() == 1 ? "has" : "have") + " no stored measurements: " +
                 listed(unmeasured) + "; run `bodyspace db measure " + db.path().string() + "` first");
   return out;
 }

@@ -109,7 +109,7 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   refused("subject,waist\n" + a + ",0.8\n", "bad.csv:1: column 2 ('waist') gives no unit");
   refused("name,waist_m\n" + a + ",0.8\n", "bad.csv:1: the header's first column must be 'subject'");
   refused("subject,waist_m,waist_girth_cm\n", "gives waist_girth a second time");
-  refused("subject,waist_m\n" + a + ",0.8\nnobody-7,0.8\n", "bad.csv:3: 1 of the reference's subjects are not in");
+  refused("subject,waist_m\n" + a + ",0.8\nnobody-7,0.8\n", "bad.csv:3: 1 of the reference's subjects is not in");
   refused("subject,waist_m\n" + a + ",0.8\n" + a + ",0.81\n", "bad.csv:3: subject '" + a + "' is given a second time (first on line 2)");
   refused("subject,waist_m\n" + a + ",eighty\n", "bad.csv:2: waist_m is not a number");
   refused("subject,waist_m\n" + a + ",812\n", "bad.csv:2: waist_m is not a body's waist_girth in metres");
@@ -124,8 +124,10 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
     refused(cm.str(), "bad.csv:2: column 2 (stature_mm) is less than half the stored stature of subject '" + a + "'");
   }
   CHECK_THAT(test::run_cli("calibrate " + db + " --clear --dry-run").output, Contains("choose one"));
+  CHECK_THAT(test::run_cli("calibrate " + db + " --reference " + reference + " --dry-run --hold-out 0.02").output,
+             Contains("ISO 20685-1: no measurement has 2 held-out people to judge"));
   // A spreadsheet's byte order mark and CRLF lines are read past (the subjects are still unknown here).
-  refused("\xEF\xBB\xBFsubject,waist_m\r\nnobody-7,0.8\r\n", "bad.csv:2: 1 of the reference's subjects are not in");
+  refused("\xEF\xBB\xBFsubject,waist_m\r\nnobody-7,0.8\r\n", "bad.csv:2: 1 of the reference's subjects is not in");
   CHECK(test::scalar_text(db, "SELECT count(*) FROM calibrations") == "1");
   CHECK(test::scalar_text(db, "SELECT count(*) FROM measurement_calibrations") == "3");
 
@@ -144,4 +146,5 @@ TEST_CASE("bodyspace calibrate: known biases recovered, judged on held-out peopl
   CHECK_THAT(test::run_cli("calibrate " + db + " --clear").output, Contains("cleared the calibration of 3 measurements"));
   CHECK(test::scalar_text(db, "SELECT count(*) FROM bodies b JOIN calibrated_bodies c USING (subject_id) WHERE b.waist_girth_m = c.waist_girth_m") == "38");
   CHECK_THAT(test::run_cli("calibrate " + db).output, Contains("give one of --reference FILE, --show and --clear"));
+  CHECK(test::run_cli("calibrate " + db + " --show --json").output == "null\n");
 }
