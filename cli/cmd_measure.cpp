@@ -34,6 +34,15 @@ void print_json(const app::MeasuredFiles& m) {
   std::cout << out.dump(2) << "\n";
 }
 
+// Each body's posture (with --standard-posture) and the reason for each measurement not taken.
+void print_notes(const app::MeasuredFiles& m, bool standard_posture, std::ostream& out) {
+  for (std::size_t b = 0; b < m.files.size(); ++b) {
+    if (standard_posture) out << m.files[b] << ": posture: " << m.postures[b] << "\n";
+    for (std::size_t i = 0; i < m.names.size(); ++i)
+      if (!m.why_not[b][i].empty()) out << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
+  }
+}
+
 void print_csv(const app::MeasuredFiles& m, bool standard_posture) {
   std::cout << "body";
   for (const auto& n : m.names) std::cout << "," << n << "_m";
@@ -43,12 +52,7 @@ void print_csv(const app::MeasuredFiles& m, bool standard_posture) {
     for (double v : m.values[b]) std::cout << "," << (std::isfinite(v) ? fixed(v, 4) : "");
     std::cout << "\n";
   }
-  // An empty cell's reason and the posture, beside the table rather than in it.
-  for (std::size_t b = 0; b < m.files.size(); ++b) {
-    if (standard_posture) std::cerr << m.files[b] << ": posture: " << m.postures[b] << "\n";
-    for (std::size_t i = 0; i < m.names.size(); ++i)
-      if (!m.why_not[b][i].empty()) std::cerr << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
-  }
+  print_notes(m, standard_posture, std::cerr);  // beside the table rather than in it
 }
 
 void print_table(const app::MeasuredFiles& m, bool standard_posture) {
@@ -66,11 +70,7 @@ void print_table(const app::MeasuredFiles& m, bool standard_posture) {
     table.add_row(row);
   }
   std::cout << table.render();
-  for (std::size_t b = 0; b < m.files.size(); ++b) {
-    if (standard_posture) std::cout << m.files[b] << ": posture: " << m.postures[b] << "\n";
-    for (std::size_t i = 0; i < m.names.size(); ++i)
-      if (!m.why_not[b][i].empty()) std::cout << m.files[b] << ": " << m.names[i] << " not taken: " << m.why_not[b][i] << "\n";
-  }
+  print_notes(m, standard_posture, std::cout);
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
   t.hash = fnv1a64_hex(text);
   const std::string file = path.string();
   const auto& set = anthropometry::default_definitions();
-  std::vector<double> scale;  // metres a unit of each measurement column
+  std::vector<const Unit*> units;  // each measurement column's
   std::vector<std::string>& headers = t.headers;
   std::map<std::string, int, std::less<>> subject_line;
   bool header_seen = false;
@@ -84,7 +84,7 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
           throw_input(where + ": column " + std::to_string(c + 1) + " ('" + h + "') gives " + name + " a second time");
         t.measurements.push_back(name);
         t.headers.push_back(h);
-        scale.push_back(unit->metres);
+        units.push_back(unit);
       }
       if (t.measurements.empty()) throw_input(where + ": the header names no measurement (subject,waist_girth_mm,...)");
       return;
@@ -107,10 +107,10 @@ ReferenceTable parse_reference(std::string_view text, const std::filesystem::pat
       const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), v);
       if (ec != std::errc() || end != f.data() + f.size() || !std::isfinite(v))
         throw_input(where + ": " + headers[c] + " is not a number");
-      const double m = v * scale[c];
+      const double m = v * units[c]->metres;
       if (m < kSmallestMetres || m > kLargestMetres)
         throw_input(where + ": " + headers[c] + " is not a body's " + t.measurements[c] + " in " +
-                    std::string(kUnits[scale[c] == 0.001 ? 0 : scale[c] == 0.01 ? 1 : 2].name) +
+                    std::string(units[c]->name) +
                     " (it would be under 5 cm or over 3 m): is the column's unit right?");
       p.values_m[c] = m;
     }

@@ -287,13 +287,22 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
   const Models models = models_of_rows(db, tmpl, o, manifest, todo, first, last);
   const fit::FitOptions fit_options = worker_fit_options(o);
   const int jobs = std::max(1, o.jobs);
-  // MakeHuman's spaces, loaded (or built) once for every worker.
+  // MakeHuman's spaces, loaded (or built) once for every worker: those of the sexes of the
+  // scan rows this import fits, so that a survey of men neither builds nor reads the women's.
   std::optional<MakeHumanPrior> prior;
   if (o.makehuman_prior) {
     if (!o.makehuman) throw_internal("import_manifest: makehuman_prior without a MakeHuman model");
-    prior.emplace(*o.makehuman,
-                  fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region}, "FM",
-                  o.makehuman_space);
+    std::string sexes;
+    for (const char sex : {'F', 'M'})
+      for (size_t i = first; i < last; ++i)
+        if (todo[i] && manifest.rows[i].scan && manifest.rows[i].record.sex == sex) {
+          sexes += sex;
+          break;
+        }
+    if (!sexes.empty())
+      prior.emplace(*o.makehuman,
+                    fit::RegistrationTemplate{tmpl.rest_positions, tmpl.triangles, tmpl.landmarks, tmpl.poor_region}, sexes,
+                    o.makehuman_space);
   }
 
   // Rows are prepared (read and fitted) by `jobs` workers, each with its own registration
