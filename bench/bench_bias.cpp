@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app/makehuman_space.h"
+#include "fit_error_split.h"
 #include "app/parametric_fit.h"
 #include "body/data_dir.h"
 #include "body/other_generator.h"
@@ -52,43 +53,18 @@ struct Person {
   std::map<std::string, Fitted> fits;
 };
 
-double stature(const mesh::Points& p) { return p.col(1).maxCoeff() - p.col(1).minCoeff(); }
-
-// The decomposition of one way's errors over one sex's people (mm).
-struct Split {
-  double error = 0, area = 0, field = 0, field_tangential = 0, field_normal = 0, own = 0, stature_bias = 0, unseen = 0, seconds = 0;
+// One way's errors over one sex's people (mm), and the time a fit.
+struct Split : bench::Split {
+  double seconds = 0;
 };
 Split split(const std::vector<const Person*>& people, const std::string& way, const mesh::Triangles& tri) {
+  std::vector<bench::FitAgainstTruth> fits;
   Split s;
-  const auto n = people.front()->who.truth.rows();
-  const auto count = static_cast<double>(people.size());
-  std::vector<mesh::Points> e;  // each body's error, its own mean shift out
-  mesh::Points field = mesh::Points::Zero(n, 3), normals = mesh::Points::Zero(n, 3);
   for (const Person* p : people) {
-    const mesh::Points& f = p->fits.at(way).positions;
-    const mesh::Points d = f - p->who.truth;
-    const Eigen::VectorXd len = d.rowwise().norm(), area = match::vertex_areas(p->who.truth, tri);
-    s.error += 1000 * len.mean() / count;
-    s.area += 1000 * len.dot(area) / area.sum() / count;
-    s.stature_bias += 1000 * (stature(f) - stature(p->who.truth)) / count;
-    double unseen = 0;
-    int unseen_n = 0;
-    for (Eigen::Index v = 0; v < n; ++v)
-      if (!p->scan.observed[static_cast<size_t>(v)]) unseen += len(v), ++unseen_n;
-    s.unseen += 1000 * (unseen_n ? unseen / unseen_n : 0) / count;
-    s.seconds += p->fits.at(way).seconds / count;
-    e.push_back(d.rowwise() - d.colwise().mean());
-    field += e.back() / count;
-    normals += mesh::vertex_normals(p->who.truth, tri) / count;
+    fits.push_back({&p->fits.at(way).positions, &p->who.truth, &p->scan.observed});
+    s.seconds += p->fits.at(way).seconds / static_cast<double>(people.size());
   }
-  for (Eigen::Index v = 0; v < n; ++v) {
-    const Eigen::Vector3d nv = normals.row(v).transpose().normalized(), fv = field.row(v).transpose();
-    const double along = fv.dot(nv);
-    s.field += 1000 * fv.norm() / static_cast<double>(n);
-    s.field_normal += 1000 * std::abs(along) / static_cast<double>(n);
-    s.field_tangential += 1000 * (fv - along * nv).norm() / static_cast<double>(n);
-  }
-  for (const mesh::Points& d : e) s.own += 1000 * (d - field).rowwise().norm().mean() / count;
+  static_cast<bench::Split&>(s) = bench::split(fits, tri);
   return s;
 }
 

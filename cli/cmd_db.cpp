@@ -1,4 +1,4 @@
-// bodyspace db init|info|check|migrate|measure|merge|copy|landmarks|schema
+// bodyspace db init|info|check|migrate|measure|merge|copy|landmarks|register|schema
 #include <algorithm>
 #include <iostream>
 
@@ -174,6 +174,8 @@ const Command kDbCommands[] = {
     {"merge", "Merge shard databases into a new one, atomically (ids renumbered)", attach_merge},
     {"copy", "A consistent copy of a database, complete or not there at all (e.g. scratch to a shared folder)", attach_copy},
     {"landmarks", "Landmark sets stored in the database (a lab's own marker names)", attach_landmarks},
+    {"register", "Coregistration: rounds of a model of each sex built from the fits, every scan refitted with it, until they stop moving",
+     attach_register},
     {"schema", "Print the schema the migrations produce (what schema/schema.sql holds)", attach_schema},
 };
 }  // namespace

@@ -50,6 +50,7 @@ void attach_sizes(CLI::App& sub, Context& ctx);
 void attach_calibrate(CLI::App& sub, Context& ctx);
 void attach_fit(CLI::App& sub, Context& ctx);
 void attach_db(CLI::App& sub, Context& ctx);
+void attach_register(CLI::App& sub, Context& ctx);
 void attach_import(CLI::App& sub, Context& ctx);
 void attach_populate(CLI::App& sub, Context& ctx);
 void attach_slurm(CLI::App& sub, Context& ctx);

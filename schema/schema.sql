@@ -103,6 +103,32 @@ CREATE TABLE models (
   created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
 , features TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(features)), component_count INTEGER NOT NULL DEFAULT 0 CHECK (component_count >= 0), member_count INTEGER NOT NULL DEFAULT 0 CHECK (member_count >= 0));
 
+CREATE TABLE registration_round_fits (
+  fit_id          INTEGER PRIMARY KEY REFERENCES fits (id) ON DELETE CASCADE,
+  round           INTEGER NOT NULL REFERENCES registration_rounds (round),
+  subject_id      INTEGER NOT NULL REFERENCES subjects (id) ON DELETE CASCADE,
+  previous_fit_id INTEGER REFERENCES fits (id) ON DELETE SET NULL,  -- the fit the round's model was built from
+  movement_m      REAL NOT NULL CHECK (movement_m >= 0),            -- mean vertex distance from it
+  -- Triangles' areas against the template's, as factors >= 1 (either way) with the body's whole
+  -- area scaled out: what a model's compactness won by piling vertices up shows as. That of the
+  -- 99th-percentile triangle, and of the worst (a crumpled toe or finger: large in any fit).
+  area_distortion                REAL NOT NULL CHECK (area_distortion >= 1),
+  previous_area_distortion       REAL NOT NULL CHECK (previous_area_distortion >= 1),
+  worst_area_distortion          REAL NOT NULL CHECK (worst_area_distortion >= 1),
+  previous_worst_area_distortion REAL NOT NULL CHECK (previous_worst_area_distortion >= 1)
+);
+
+CREATE TABLE registration_rounds (
+  round       INTEGER PRIMARY KEY CHECK (round >= 1),
+  components  INTEGER NOT NULL CHECK (components >= 1),
+  models      TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(models)),  -- {"F": model name, "M": ...}
+  options     TEXT NOT NULL DEFAULT '{}' CHECK (json_valid(options)),
+  subjects    INTEGER NOT NULL CHECK (subjects >= 0),                 -- the subjects it refits
+  report      TEXT CHECK (report IS NULL OR json_valid(report)),      -- NULL until it is finished
+  started_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  finished_at TEXT
+);
+
 CREATE TABLE scans (
   id             INTEGER PRIMARY KEY,
   subject_id     INTEGER NOT NULL REFERENCES subjects (id) ON DELETE CASCADE,
@@ -151,6 +177,8 @@ CREATE INDEX fit_measurements_stature ON fit_measurements (stature_m);
 CREATE INDEX fit_measurements_waist ON fit_measurements (waist_girth_m);
 
 CREATE INDEX fits_subject ON fits (subject_id, id);
+
+CREATE UNIQUE INDEX registration_round_fits_subject ON registration_round_fits (round, subject_id);
 
 CREATE INDEX scans_subject ON scans (subject_id);
 

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "anthropometry/stored_measurements.h"
 #include "common/hash.h"
 #include "common/blas_threads.h"
 #include "common/errors.h"
@@ -14,12 +13,10 @@
 #include "mesh/mesh_file.h"
 #include "scan/markers.h"
 #include "app/model_actions.h"
+#include "app/fit_storing.h"
 #include "app/parametric_fit.h"
-#include "match/body_pose.h"
 #include "store/manifest.h"
-#include "store/measurements.h"
 #include "store/models.h"
-#include "store/poses.h"
 
 namespace bodyspace::app {
 // The records, statements and codecs this use case reads and writes.
@@ -30,28 +27,11 @@ namespace {
 struct Prepared {
   std::string error;
   mesh::Points positions;
-  EncodedBody encoded;                 ///< the positions as stored
-  std::vector<double> measurements;    ///< taken on the stored body (anthropometry::measurement_columns)
+  PreparedFit stored;  ///< the codec's bytes, measurements and pose of `positions`
   std::string method = "imported";
   std::string metrics = "{}";
   std::optional<ScanRecord> scan;
-  std::optional<body::BodyPose> pose;  ///< the fit's estimated pose (with the template's rig)
 };
-
-// What every fit is stored with, made on the worker: the codec's bytes, the measurements of
-// the body as stored, and its pose (what pose-normalised models unpose it by).
-struct Storing {
-  const BodyCodec& codec;
-  const CodecOptions& options;
-  const anthropometry::StoredMeasurements& measuring;
-  const match::PoseEstimator* poses;  ///< the template's (none without a rig), prepared once for every row
-};
-void finish(const Storing& storing, Prepared& out) {
-  if (storing.poses) out.pose = storing.poses->estimate(out.positions);
-  mesh::Points stored;
-  out.encoded = storing.codec.encode(out.positions, storing.options, &stored);
-  out.measurements = storing.measuring.take(stored);
-}
 
 // A scan row fitted in MakeHuman's space of the row's sex first (import --prior makehuman).
 void fit_with_prior(const MakeHumanPrior& prior, const fit::FitOptions& fit_options, const ManifestRow& row, const mesh::Mesh& scan,
@@ -76,7 +56,7 @@ void fit_with_prior(const MakeHumanPrior& prior, const fit::FitOptions& fit_opti
 // read the database).
 using Models = std::map<std::string, StoredModel>;
 
-Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const Storing& storing, const fit::FitOptions& fit_options,
+Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const FitStoring& storing, const fit::FitOptions& fit_options,
                      const ImportOptions& o, const Models& models, const MakeHumanPrior* prior,
                      std::optional<fit::Registration>& registration) {
   Prepared out;
@@ -89,7 +69,7 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
       if (body.triangle_count() > 0 && body.triangles != tmpl.triangles)
         throw_input(row.fitted->string() + ": its triangles differ from the template's (not in template topology)");
       out.positions = body.positions;
-      finish(storing, out);
+      out.stored = storing.prepare(out.positions);
       return out;
     }
     const std::string bytes = read_file(*row.scan);
@@ -137,9 +117,10 @@ Prepared prepare_row(const ManifestRow& row, const TemplateRecord& tmpl, const S
         out.metrics = r.to_json().dump();
       }
     }
-    finish(storing, out);
+    out.stored = storing.prepare(out.positions);
     ScanRecord s;
-    s.source_path = row.scan->string();
+    // Absolute, so that a later refit (db register) finds it from any directory.
+    s.source_path = std::filesystem::absolute(*row.scan).lexically_normal().string();
     s.source_hash = fnv1a64_hex(bytes);
     s.source_bytes = static_cast<std::int64_t>(bytes.size());
     s.vertex_count = scan.vertex_count();
@@ -208,7 +189,7 @@ fit::FitOptions worker_fit_options(const ImportOptions& o) {
 
 // Stores one prepared row in one transaction. \return false when the subject turned out to have
 // a fit already (nothing is written).
-bool store_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& row, Prepared& p) {
+bool store_row(Connection& db, const TemplateRecord& tmpl, const FitStoring& storing, const ManifestRow& row, Prepared& p) {
   Transaction tx(db);
   // Checked again inside the transaction: the same subject twice in one manifest, or another
   // importer on the same file, must not make duplicates.
@@ -224,15 +205,14 @@ bool store_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& ro
     p.scan->subject_id = *subject;
     f.scan_id = insert_scan(db, *p.scan);
   }
-  const std::int64_t fit_id = insert_encoded_fit(db, f, p.encoded);
-  if (p.pose) save_fit_pose(db, fit_id, *tmpl.rig, *p.pose);
-  save_measurements(db, fit_id, anthropometry::measurement_column_names(), p.measurements);
+  storing.store(db, f, p.stored);
   tx.commit();
   return true;
 }
 
 // Commits row i (in manifest order) or counts it as skipped or failed.
-void commit_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& row, bool todo, Prepared& p, ImportSummary& summary) {
+void commit_row(Connection& db, const TemplateRecord& tmpl, const FitStoring& storing, const ManifestRow& row, bool todo, Prepared& p,
+                ImportSummary& summary) {
   auto fail = [&](const std::string& why) {
     ++summary.failed;
     summary.failures.push_back({row.line, row.subject, why});
@@ -244,7 +224,7 @@ void commit_row(Connection& db, const TemplateRecord& tmpl, const ManifestRow& r
   }
   if (!p.error.empty()) return fail(p.error);
   try {
-    if (store_row(db, tmpl, row, p))
+    if (store_row(db, tmpl, storing, row, p))
       ++summary.imported;
     else
       ++summary.skipped;
@@ -271,11 +251,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     ensure_template(db, tmpl);
     tx.commit();
   }
-  const BodyCodec codec(tmpl.rest_positions, tmpl.triangles);
-  const anthropometry::StoredMeasurements measuring(tmpl.triangles, static_cast<int>(tmpl.rest_positions.rows()), tmpl.landmarks);
-  std::optional<match::PoseEstimator> poses;
-  if (tmpl.rig) poses.emplace(*tmpl.rig, tmpl.rest_positions, tmpl.triangles);
-  const Storing storing{codec, o.codec, measuring, poses ? &*poses : nullptr};
+  const FitStoring storing(tmpl, o.codec);
   ImportSummary summary;
   // A shard covers its rows only; the rest of the manifest is another task's.
   const size_t n = manifest.rows.size();
@@ -325,7 +301,7 @@ ImportSummary import_manifest(Connection& db, const std::filesystem::path& manif
     const size_t i = first + static_cast<size_t>(k);
     Prepared p = std::move(prepared[i % window]);
     progress.tick();
-    commit_row(db, tmpl, manifest.rows[i], todo[i] != 0, p, summary);
+    commit_row(db, tmpl, storing, manifest.rows[i], todo[i] != 0, p, summary);
   };
   parallel_in_order(static_cast<std::int64_t>(last - first), jobs, static_cast<std::int64_t>(window), produce, commit);
   progress.finish();

@@ -1,5 +1,9 @@
 #include "mesh/geometry.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Geometry>
 
 #include "mesh/topology.h"
@@ -45,6 +49,35 @@ double surface_area(const Points& positions, const Triangles& triangles) {
     area += 0.5 * (b - a).cross(c - a).norm();
   }
   return area;
+}
+
+Eigen::VectorXd triangle_areas(const Points& positions, const Triangles& triangles) {
+  Eigen::VectorXd areas(triangles.rows());
+  for (Eigen::Index f = 0; f < triangles.rows(); ++f) {
+    const Eigen::Vector3d a = row3(positions, triangles(f, 0)), b = row3(positions, triangles(f, 1)),
+                          c = row3(positions, triangles(f, 2));
+    areas(f) = 0.5 * (b - a).cross(c - a).norm();
+  }
+  return areas;
+}
+
+double area_distortion(const Eigen::VectorXd& reference_areas, const Points& body, const Triangles& triangles, double quantile) {
+  const Eigen::VectorXd areas = triangle_areas(body, triangles);
+  const double reference_total = reference_areas.sum(), total = areas.sum();
+  constexpr double kInfinite = std::numeric_limits<double>::infinity();
+  if (!(total > 0) || !(reference_total > 0)) return kInfinite;
+  const double floor = 1e-6 * reference_total / static_cast<double>(std::max<Eigen::Index>(1, reference_areas.size()));
+  std::vector<double> factors;
+  factors.reserve(static_cast<std::size_t>(areas.size()));
+  for (Eigen::Index f = 0; f < areas.size(); ++f) {
+    if (reference_areas(f) < floor) continue;
+    const double ratio = (areas(f) / total) / (reference_areas(f) / reference_total);
+    factors.push_back(ratio > 0 ? std::max(ratio, 1 / ratio) : kInfinite);
+  }
+  if (factors.empty()) return 1;
+  const auto at = static_cast<std::ptrdiff_t>(std::lround(std::clamp(quantile, 0.0, 1.0) * static_cast<double>(factors.size() - 1)));
+  std::nth_element(factors.begin(), factors.begin() + at, factors.end());
+  return factors[static_cast<std::size_t>(at)];
 }
 
 Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles) {

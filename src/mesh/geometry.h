@@ -17,6 +17,17 @@ Points vertex_normals(const Points& positions, const Triangles& triangles);
 /// Total area of the triangles, in square units of the positions (m^2 for metres).
 double surface_area(const Points& positions, const Triangles& triangles);
 
+/// Each triangle's area (f).
+Eigen::VectorXd triangle_areas(const Points& positions, const Triangles& triangles);
+
+/// How much `body`'s triangles are distorted in area against `reference`'s (same topology): each
+/// triangle's factor, either way, by which its share of the whole surface grew or shrank (so
+/// that a body twice the size is not distorted), and the factor that a share `quantile` of the
+/// triangles stays within (1: the worst triangle; 0.999 leaves out the few that a crumpled toe
+/// or ear collapses). Triangles degenerate in the reference (under 1e-6 of the mean area) are
+/// left out. 1 for a body of the reference's shape; a collapsed triangle's factor is infinite.
+double area_distortion(const Eigen::VectorXd& reference_areas, const Points& body, const Triangles& triangles, double quantile);
+
 /// Per-vertex area: a third of the area of every incident triangle (sums to the total).
 Eigen::VectorXd vertex_areas(const Points& positions, const Triangles& triangles);
 
