@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "helpers.h"
 #include "mesh/geometry.h"
 #include "mesh/topology.h"
@@ -60,4 +62,26 @@ TEST_CASE("closest point on a triangle in each Voronoi region", "[mesh][geometry
   check({0.5, -2, 0}, {0.5, 0, 0});        // edge ab
   check({-2, 0.5, 0}, {0, 0.5, 0});        // edge ac
   check({1, 1, 0}, {0.5, 0.5, 0});         // edge bc
+}
+
+TEST_CASE("area distortion: a body scaled is not distorted, a squashed one is, and a collapsed triangle only at the worst", "[mesh][geometry]") {
+  const mesh::Mesh sphere = test::icosphere(3, 0.3);
+  const Eigen::VectorXd reference = mesh::triangle_areas(sphere.positions, sphere.triangles);
+  CHECK(reference.sum() == Approx(mesh::surface_area(sphere.positions, sphere.triangles)));
+  CHECK(mesh::area_distortion(reference, sphere.positions, sphere.triangles, 1) == Approx(1));
+  // Twice the size everywhere: the shares stay.
+  CHECK(mesh::area_distortion(reference, 2.0 * sphere.positions, sphere.triangles, 1) == Approx(1));
+  // Squashed flat along one axis, the shares of the triangles facing it and those edge-on differ.
+  mesh::Points squashed = sphere.positions;
+  squashed.col(2) *= 0.5;
+  const double worst = mesh::area_distortion(reference, squashed, sphere.triangles, 1);
+  const double median = mesh::area_distortion(reference, squashed, sphere.triangles, 0.5);
+  CHECK(worst > 1.3);
+  CHECK(median < worst);
+  CHECK(median >= 1);
+  // One vertex pulled into its neighbour: its triangles collapse, and only the worst sees it.
+  mesh::Points collapsed = sphere.positions;
+  collapsed.row(sphere.triangles(0, 0)) = collapsed.row(sphere.triangles(0, 1));
+  CHECK(std::isinf(mesh::area_distortion(reference, collapsed, sphere.triangles, 1)));
+  CHECK(mesh::area_distortion(reference, collapsed, sphere.triangles, 0.99) < 1.1);
 }

@@ -77,7 +77,7 @@ app::CoregistrationOptions quiet_round(int components) {
 std::int64_t rows_in(const store::Connection& c, const std::string& table) { return c.scalar("SELECT count(*) FROM " + table); }
 }  // namespace
 
-TEST_CASE("db register: a round refits every scanned subject with a model of the fits, stored with its record; a killed round resumes",
+TEST_CASE("db register: a round refits every scanned subject with a model of the fits, stored with its record, and a killed round resumes",
           "[store][coregistration][fit][data]") {
   const ScannedWomen f;
   const double before = f.error_to_truth_m();

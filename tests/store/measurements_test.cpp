@@ -71,7 +71,8 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   // measures every fit it holds.
   {
     store::Connection c = store::open_database(db, true);
-    c.exec("DROP VIEW calibrated_bodies; DROP TABLE measurement_calibrations; DROP TABLE calibrations;"
+    c.exec("DROP TABLE registration_round_fits; DROP TABLE registration_rounds;"
+           "DROP VIEW calibrated_bodies; DROP TABLE measurement_calibrations; DROP TABLE calibrations;"
            "DROP TRIGGER fit_measurements_stale; DROP TABLE fit_measurements; DROP VIEW bodies;"
            "CREATE VIEW bodies AS SELECT s.id AS subject_id, s.external_id AS subject, s.sex, s.age_years, s.height_m, s.weight_kg, "
            "s.weight_kg / (s.height_m * s.height_m) AS bmi, s.ethnicity, s.attributes, f.id AS fit_id, f.template_id, f.method, "
@@ -83,7 +84,7 @@ TEST_CASE("stored measurements: taken at import, in the bodies view, kept curren
   CHECK_THAT(old.output, Contains("bodyspace db migrate"));
   const auto migrated = test::run_cli("-q db migrate " + db);
   CHECK(migrated.code == 0);
-  CHECK_THAT(migrated.output, Contains("applied 5 migration(s)") && Contains("measured 10 fits"));
+  CHECK_THAT(migrated.output, Contains("applied 6 migration(s)") && Contains("measured 10 fits"));
   CHECK_THAT(run_query(db, "SELECT sum(abs(stature_m - stature(mesh)) < 1e-12) AS same FROM bodies"), Contains("same\n10"));
 }
 
