@@ -1,5 +1,5 @@
 // bodyspace db register DB [--rounds N] [--components K] [--until-mm D] [--jobs J] [--json]
-// bodyspace db register DB --show [--json]
+// bodyspace db register DB --show [--json] | --abandon
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -20,15 +20,15 @@ std::string sex_models(const app::RoundReport& r, double app::RoundModel::*field
 }
 
 void print_rounds(const std::vector<app::RoundReport>& rounds) {
-  TextTable t({"round", "subjects", "refitted now", "movement mean / max (mm)", "kept variance at k (%)", "spread (mm)",
+  TextTable t({"round", "subjects", "refitted (now)", "movement mean / max (mm)", "kept variance at k (%)", "spread (mm)",
                "generalisation (mm)", "area distortion p99 (before)", "state"});
   for (const app::RoundReport& r : rounds) {
     std::string kept;
     for (const auto& [sex, m] : r.models) kept += (kept.empty() ? "" : " ") + std::string(1, sex) + " " + fixed(100 * m.variance_explained, 1);
-    t.add_row({std::to_string(r.round) + " (k " + std::to_string(r.components) + ")", std::to_string(r.subjects), std::to_string(r.refitted_now),
+    t.add_row({std::to_string(r.round) + " (k " + std::to_string(r.components) + ")", std::to_string(r.subjects), std::to_string(r.refitted) + " (" + std::to_string(r.refitted_now) + ")",
                fixed(r.movement_mean_mm, 2) + " / " + fixed(r.movement_max_mm, 2), kept.empty() ? "-" : kept,
                sex_models(r, &app::RoundModel::spread_mm, 2), sex_models(r, &app::RoundModel::generalisation_mm, 2),
-               fixed(r.area_distortion, 2) + "x (" + fixed(r.area_distortion_before, 2) + "x)", r.finished ? "finished" : "unfinished"});
+               fixed(r.area_distortion, 2) + "x (" + fixed(r.area_distortion_before, 2) + "x)", r.finished ? "finished" : r.abandoned ? "abandoned" : "unfinished"});
   }
   std::cout << t.render();
   std::cout << "movement: each fit's mean vertex distance from the one before the round; kept variance, spread (the fits' RMS "
@@ -37,10 +37,15 @@ void print_rounds(const std::vector<app::RoundReport>& rounds) {
                "triangle's share of the surface differs from the template's, in the worst fit\n";
 }
 
-nlohmann::json rounds_json(const std::vector<app::RoundReport>& rounds) {
+// `ran`: the rounds this run ran (with what it did now), or the stored ones (--show).
+nlohmann::json rounds_json(const std::vector<app::RoundReport>& rounds, bool ran) {
   nlohmann::json out = nlohmann::json::array();
   for (const app::RoundReport& r : rounds) {
     nlohmann::json j = nlohmann::json::parse(r.json());
+    if (!ran) {
+      out.push_back(j);
+      continue;
+    }
     j["refitted_now"] = r.refitted_now;
     j["seconds"] = r.seconds;
     nlohmann::json failures = nlohmann::json::array();
@@ -56,7 +61,7 @@ nlohmann::json rounds_json(const std::vector<app::RoundReport>& rounds) {
 void attach_register(CLI::App& sub, Context& ctx) {
   static std::string path;
   static app::CoregistrationOptions o;
-  static bool json = false, show = false;
+  static bool json = false, show = false, abandon = false;
   sub.add_option("DB", path, "The database whose scanned subjects are refitted")->required();
   sub.add_option("--rounds", o.rounds, "Rounds to run now, at most (one left unfinished by a killed run counts)")
       ->check(CLI::Range(1, 100))
@@ -69,13 +74,22 @@ void attach_register(CLI::App& sub, Context& ctx) {
       ->capture_default_str();
   sub.add_option("--jobs,-j", o.jobs, "Scans refitted in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   sub.add_flag("--show", show, "The rounds stored: their reports; runs nothing");
+  sub.add_flag("--abandon", abandon,
+               "Close the unfinished round with the refits it has (when it cannot be finished: its model was dropped); runs nothing");
   sub.add_flag("--json", json, "Print JSON");
   sub.callback([&ctx] {
+    if (show && abandon) throw_usage("--show changes nothing; --abandon closes a round: choose one");
+    if (abandon) {
+      store::Connection db = store::open_database(path, true);
+      const int round = app::abandon_round(db);
+      std::cout << path << ": round " << round << " abandoned with the refits it has; the next db register begins round " << round + 1 << "\n";
+      return;
+    }
     if (show) {
       const store::Connection db = store::open_database(path, false);
       const std::vector<app::RoundReport> rounds = app::stored_rounds(db);
       if (json) {
-        std::cout << rounds_json(rounds).dump(2) << "\n";
+        std::cout << rounds_json(rounds, false).dump(2) << "\n";
       } else if (rounds.empty()) {
         std::cout << "no coregistration round in " << path << "\n";
       } else {
@@ -87,12 +101,16 @@ void attach_register(CLI::App& sub, Context& ctx) {
     o.progress = !ctx.quiet;
     const app::CoregistrationSummary s = app::coregister(db, o);
     if (json) {
-      std::cout << nlohmann::json{{"rounds", rounds_json(s.rounds)}, {"converged", s.converged}, {"stopped_because", s.stopped_because}}.dump(2)
+      std::cout << nlohmann::json{{"rounds", rounds_json(s.rounds, true)},
+                                   {"converged", s.converged},
+                                   {"stopped_because", s.stopped_because},
+                                   {"notes", s.notes}}.dump(2)
                 << "\n";
     } else {
       if (!s.rounds.empty()) print_rounds(s.rounds);
       for (const app::RoundReport& r : s.rounds)
         for (const auto& f : r.failures) std::cerr << path << ": round " << r.round << ": subject '" << f.subject << "': " << f.reason << "\n";
+      for (const std::string& note : s.notes) std::cerr << path << ": " << note << "\n";
       std::cout << (s.converged ? "converged: " : "stopped: ") << s.stopped_because << "\n";
     }
     if (!s.rounds.empty() && !s.rounds.back().finished)

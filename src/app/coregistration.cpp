@@ -65,6 +65,14 @@ std::string sex_people(char sex) { return sex == 'F' ? "women" : "men"; }
 std::string round_model_name(int round, char sex) { return "register-r" + std::to_string(round) + "-" + std::string(1, sex); }
 constexpr const char* kRoundSelection = "coregistration round ";
 
+// A round closed by abandon_round: its movement says nothing of convergence.
+bool abandoned(const store::RoundRecord& r) {
+  if (!r.report) return false;
+  const nlohmann::json j = nlohmann::json::parse(*r.report, nullptr, false);
+  return j.is_object() && j.value("abandoned", false);
+}
+
+
 // Why the scan's file is no longer the one the fit was made from, or empty.
 std::string scan_change(const ScannedSubject& s, const std::string& bytes) {
   if (static_cast<std::int64_t>(bytes.size()) != s.source_bytes)
@@ -79,23 +87,29 @@ void require_scans_unchanged(const std::vector<ScannedSubject>& subjects) {
   std::vector<std::string> problems;
   for (const ScannedSubject& s : subjects) {
     std::string why;
-    if (!std::filesystem::is_regular_file(s.source_path)) {
-      why = "not found";
+    std::error_code ec;
+    const auto status = std::filesystem::status(s.source_path, ec);
+    if (!std::filesystem::exists(status)) {
+      why = s.source_path + ": not found";
+    } else if (!std::filesystem::is_regular_file(status)) {
+      why = s.source_path + ": not a regular file";
     } else {
       try {
-        why = scan_change(s, read_file(s.source_path));
+        if (const std::string change = scan_change(s, read_file(s.source_path)); !change.empty()) why = s.source_path + ": " + change;
       } catch (const Error& e) {
-        why = e.what();
+        why = e.what();  // names the path
       }
     }
-    if (!why.empty()) problems.push_back("subject '" + s.external_id + "': " + s.source_path + ": " + why);
+    if (!why.empty()) problems.push_back("subject '" + s.external_id + "': " + why);
   }
   if (problems.empty()) return;
   std::string list;
   for (std::size_t i = 0; i < problems.size() && i < 8; ++i) list += "\n  " + problems[i];
   if (problems.size() > 8) list += "\n  and " + std::to_string(problems.size() - 8) + " more";
-  throw_input(std::to_string(problems.size()) + " of the " + std::to_string(subjects.size()) +
-              " scans to refit are missing or changed since their fit (nothing stored; restore them, or import those people again):" + list);
+  throw_input(std::to_string(problems.size()) + " of the " + std::to_string(subjects.size()) + " scans to refit " +
+              (problems.size() == 1 ? "is" : "are") +
+              " missing or changed since their fit (nothing stored; the database keeps each scan's path, size and checksum from its "
+              "import: restore them there):" + list);
 }
 
 // Each sex's subjects, after the checks a round's models need.
@@ -193,19 +207,25 @@ store::RoundRecord begin_round(store::Connection& db, int round, const std::vect
   r.options = nlohmann::json{{"marker_sigma_m", o.marker_sigma_m}, {"until_mm", o.until_mm}, {"last_subject_id", last_subject},
                              {"models", stats}}.dump();
   store::Transaction tx(db);
+  if (db.scalar("SELECT count(*) FROM registration_rounds WHERE round = " + std::to_string(round)))
+    throw_usage("round " + std::to_string(round) + " was begun by another db register running at the same time: let it finish, or "
+                "rerun this one after it to help finish the round");
   store::insert_round(db, r);
   tx.commit();
   return r;
 }
 
-std::vector<scan::Marker> markers_of(const std::string& json, const std::string& subject) {
+// The markers stored with the scan at import. \throw Error(input) for any that is not a named
+// point (the failure names the subject).
+std::vector<scan::Marker> markers_of(const std::string& json) {
   const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
-  if (!j.is_array()) throw_input("subject '" + subject + "': the stored markers are not a JSON array");
+  if (j.is_discarded()) throw_input("the stored markers are not JSON that this program reads (a number out of range?): " + json.substr(0, 200));
+  if (!j.is_array()) throw_input("the stored markers are not a JSON array");
   std::vector<scan::Marker> out;
   for (const auto& m : j) {
     if (!m.is_object() || !m.contains("name") || !m["name"].is_string() || !m.value("x", nlohmann::json()).is_number() ||
         !m.value("y", nlohmann::json()).is_number() || !m.value("z", nlohmann::json()).is_number())
-      throw_input("subject '" + subject + "': a stored marker without a name and x, y, z: " + m.dump());
+      throw_input("a stored marker without a name and x, y, z: " + m.dump());
     out.push_back({m["name"].get<std::string>(), Eigen::Vector3d(m["x"].get<double>(), m["y"].get<double>(), m["z"].get<double>())});
   }
   return out;
@@ -214,7 +234,6 @@ std::vector<scan::Marker> markers_of(const std::string& json, const std::string&
 // What a worker makes of one subject: the refit, ready to store.
 struct Refit {
   std::string error;
-  mesh::Points positions;
   PreparedFit stored;
   nlohmann::json metrics;
 };
@@ -226,15 +245,14 @@ Refit refit(const ScannedSubject& s, const store::TemplateRecord& tmpl, const st
     const std::string bytes = read_file(s.source_path);
     if (const std::string why = scan_change(s, bytes); !why.empty()) throw_input(s.source_path + ": " + why);
     const mesh::Mesh scan = mesh::read_mesh(s.source_path);
-    const std::vector<scan::Marker> markers = markers_of(s.markers_json, s.external_id);
+    const std::vector<scan::Marker> markers = markers_of(s.markers_json);
     ModelFit r;
     try {
       r = fit_scan_with_model(tmpl, model, scan, markers, o.marker_sigma_m, {}, true);
     } catch (const Error& e) {
       throw Error(e.kind(), s.source_path + ": " + e.what());
     }
-    out.positions = std::move(r.positions);
-    out.stored = storing.prepare(out.positions);
+    out.stored = storing.prepare(r.positions);
     out.metrics = {{"model", model.name},
                    {"yaw_deg", r.match.yaw_deg},
                    {"pose_max_deg", r.match.pose_max_deg()},
@@ -254,16 +272,23 @@ Refit refit(const ScannedSubject& s, const store::TemplateRecord& tmpl, const st
 constexpr double kDistortionQuantile = 0.99;
 
 // Stores one refit with its round's record, in one transaction, measured against the fit before.
-void commit_refit(store::Connection& db, store::CodecCache& codecs, const FitStoring& storing, const Eigen::VectorXd& template_areas,
+// \return false when the subject was refitted in this round by another run at the same time
+// (nothing is stored). \throw Error(input) when the subject or its fit was deleted meanwhile.
+bool commit_refit(store::Connection& db, store::CodecCache& codecs, const FitStoring& storing, const Eigen::VectorXd& template_areas,
                   const store::TemplateRecord& tmpl, int round, const ScannedSubject& s, Refit& r) {
+  if (!db.scalar("SELECT count(*) FROM fits WHERE id = " + std::to_string(s.fit_id)))
+    throw_input("its fit " + std::to_string(s.fit_id) + " was deleted while the round ran (the subject too?): nothing stored");
   const mesh::Points previous = store::load_fit_positions(db, codecs, s.fit_id);
   store::RoundFit rf;
   rf.subject_id = s.subject_id;
   rf.previous_fit_id = s.fit_id;
-  rf.movement_m = (r.positions - previous).rowwise().norm().mean();
-  rf.area_distortion = mesh::area_distortion(template_areas, r.positions, tmpl.triangles, kDistortionQuantile);
+  // Both as stored (decoded), so that a round's "before" is the round before's "after": the
+  // codec's 0.1 mm grid alone changes a crumpled toe's triangles by orders of magnitude.
+  const mesh::Points& now = r.stored.stored;
+  rf.movement_m = (now - previous).rowwise().norm().mean();
+  rf.area_distortion = mesh::area_distortion(template_areas, now, tmpl.triangles, kDistortionQuantile);
   rf.previous_area_distortion = mesh::area_distortion(template_areas, previous, tmpl.triangles, kDistortionQuantile);
-  rf.worst_area_distortion = mesh::area_distortion(template_areas, r.positions, tmpl.triangles, 1);
+  rf.worst_area_distortion = mesh::area_distortion(template_areas, now, tmpl.triangles, 1);
   rf.previous_worst_area_distortion = mesh::area_distortion(template_areas, previous, tmpl.triangles, 1);
   store::FitRecord f;
   f.subject_id = s.subject_id;
@@ -275,9 +300,16 @@ void commit_refit(store::Connection& db, store::CodecCache& codecs, const FitSto
   r.metrics["movement_m"] = rf.movement_m;
   f.metrics_json = r.metrics.dump();
   store::Transaction tx(db);
+  // Checked inside the transaction: two runs on one round must not store a subject twice.
+  if (db.scalar("SELECT count(*) FROM registration_round_fits WHERE round = " + std::to_string(round) +
+                " AND subject_id = " + std::to_string(s.subject_id)))
+    return false;
+  if (!db.scalar("SELECT count(*) FROM subjects WHERE id = " + std::to_string(s.subject_id)))
+    throw_input("the subject was deleted while the round ran: nothing stored");
   rf.fit_id = storing.store(db, f, r.stored);
   store::insert_round_fit(db, round, rf);
   tx.commit();
+  return true;
 }
 
 // The report of a round from its record and the fits it has made (this run's and earlier ones').
@@ -305,7 +337,29 @@ RoundReport round_report(const store::Connection& db, const store::RoundRecord& 
     out.worst_triangle_before = std::max(out.worst_triangle_before, f.previous_worst_area_distortion);
   }
   out.movement_mean_mm = fits.empty() ? 0 : 1000 * sum / static_cast<double>(fits.size());
-  out.finished = r.report.has_value();
+  out.refitted = static_cast<int>(fits.size());
+  out.abandoned = abandoned(r);
+  out.finished = r.report.has_value() && !out.abandoned;
+  return out;
+}
+
+// The round's models, as it stored them: a model of that name that is not the round's (dropped
+// and built again by a user) would refit the rest of the round with other bodies than it began
+// with.
+std::map<char, store::StoredModel> round_models(const store::Connection& db, const store::RoundRecord& r) {
+  const nlohmann::json options = nlohmann::json::parse(r.options, nullptr, false);
+  std::map<char, store::StoredModel> out;
+  for (const auto& [sex, name] : r.models) {
+    const std::string way_out = ": round " + std::to_string(r.round) + " cannot be finished without it (db register --abandon closes the round "
+                                "with the refits it has, so that the next round can begin)";
+    if (!store::model_exists(db, name)) throw_usage("round " + std::to_string(r.round) + "'s model '" + name + "' is gone" + way_out);
+    store::StoredModel m = store::load_model(db, name);
+    const int members = options.is_object() ? options["models"][std::string(1, sex)].value("members", -1) : -1;
+    if (m.selection.rfind(kRoundSelection + std::to_string(r.round) + ":", 0) != 0 || static_cast<int>(m.members.size()) != members)
+      throw_usage("the model named '" + name + "' is not the one round " + std::to_string(r.round) + " built (" + m.selection + ", " +
+                  std::to_string(m.members.size()) + " members)" + way_out);
+    out.emplace(sex, std::move(m));
+  }
   return out;
 }
 
@@ -321,8 +375,7 @@ RoundReport run_round(store::Connection& db, const store::RoundRecord& r, const 
       if (s.subject_id <= last_subject && !done.count(s.subject_id)) todo.push_back(std::move(s));
   }
   require_scans_unchanged(todo);
-  std::map<char, store::StoredModel> models;
-  for (const auto& [sex, name] : r.models) models.emplace(sex, store::load_model(db, name));
+  const std::map<char, store::StoredModel> models = round_models(db, r);
   for (const ScannedSubject& s : todo)
     if (!models.count(s.sex))
       throw Error(ErrorKind::database, "round " + std::to_string(r.round) + " has no model of the " + sex_people(s.sex) + ", yet subject '" + s.external_id +
@@ -348,10 +401,22 @@ RoundReport run_round(store::Connection& db, const store::RoundRecord& r, const 
     Refit made_k = std::move(made[static_cast<std::size_t>(k) % window]);
     progress.tick();
     if (!made_k.error.empty()) return failures.push_back({s.external_id, made_k.error});
-    commit_refit(db, codecs, *storing, template_areas, tmpl, r.round, s, made_k);
-    ++refitted;
+    try {
+      refitted += commit_refit(db, codecs, *storing, template_areas, tmpl, r.round, s, made_k) ? 1 : 0;
+    } catch (const Error& e) {
+      // A database that cannot be written (a lock held too long, a full disk) would fail every
+      // later refit too: the run stops, keeping what it committed, and says how to go on.
+      if (store::fatal_database_error(e) || (e.kind() != ErrorKind::input && e.kind() != ErrorKind::database)) throw;
+      failures.push_back({s.external_id, e.what()});
+    }
   };
-  parallel_in_order(static_cast<std::int64_t>(todo.size()), jobs, static_cast<std::int64_t>(window), produce, consume);
+  try {
+    parallel_in_order(static_cast<std::int64_t>(todo.size()), jobs, static_cast<std::int64_t>(window), produce, consume);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::database) throw;
+    throw Error(e.kind(), std::string(e.what()) + " (round " + std::to_string(r.round) + " stopped after " + std::to_string(refitted) +
+                              " refits in this run, which are kept; rerun db register to finish it)");
+  }
   progress.finish();
   RoundReport out = round_report(db, r);
   out.refitted_now = refitted;
@@ -376,7 +441,8 @@ void validate(const CoregistrationOptions& o) {
 }  // namespace
 
 std::string RoundReport::json() const {
-  nlohmann::ordered_json j = {{"round", round}, {"components", components}, {"subjects", subjects}, {"finished", finished}};
+  nlohmann::ordered_json j = {{"round", round},       {"components", components}, {"subjects", subjects},
+                              {"refitted", refitted}, {"finished", finished},     {"abandoned", abandoned}};
   nlohmann::json ms = nlohmann::json::object();
   for (const auto& [sex, m] : models) ms[std::string(1, sex)] = model_json(m);
   j["models"] = ms;
@@ -399,8 +465,11 @@ CoregistrationSummary coregister(store::Connection& db, const CoregistrationOpti
     std::optional<store::RoundRecord> current;
     if (!rounds.empty() && !rounds.back().report) {
       current = rounds.back();  // left unfinished by an earlier run
+      if (current->components != o.components)
+        out.notes.push_back("round " + std::to_string(current->round) + " resumes with the " + std::to_string(current->components) +
+                            " components it began with, not --components " + std::to_string(o.components));
     } else {
-      if (!rounds.empty()) {
+      if (!rounds.empty() && !abandoned(rounds.back())) {
         const RoundReport last = round_report(db, rounds.back());
         if (last.movement_mean_mm < o.until_mm) {
           out.converged = true;
@@ -428,6 +497,19 @@ CoregistrationSummary coregister(store::Connection& db, const CoregistrationOpti
   }
   out.stopped_because = std::to_string(o.rounds) + " round" + (o.rounds == 1 ? "" : "s") + " run (--rounds)";
   return out;
+}
+
+int abandon_round(store::Connection& db) {
+  const std::vector<store::RoundRecord> rounds = store::load_rounds(db);
+  if (rounds.empty() || rounds.back().report) throw_usage("no coregistration round is unfinished: nothing to abandon");
+  RoundReport report = round_report(db, rounds.back());
+  nlohmann::json j = nlohmann::json::parse(report.json());
+  j["abandoned"] = true;
+  j["finished"] = false;
+  store::Transaction tx(db);
+  store::finish_round(db, rounds.back().round, j.dump());
+  tx.commit();
+  return rounds.back().round;
 }
 
 std::vector<RoundReport> stored_rounds(const store::Connection& db) {

@@ -46,8 +46,10 @@ struct RoundReport {
   int round = 0;
   int components = 0;
   int subjects = 0;       ///< those the round refits
-  int refitted_now = 0;   ///< in this run (fewer than `subjects` when it resumed a round)
+  int refitted = 0;       ///< so far, by every run (fewer than `subjects` while unfinished, or when subjects were deleted)
+  int refitted_now = 0;   ///< in this run (fewer than `refitted` when it resumed a round)
   bool finished = false;  ///< every subject refitted (false: failures, rerun to finish)
+  bool abandoned = false; ///< closed unfinished by abandon_round
   std::map<char, RoundModel> models;
   double movement_mean_mm = 0, movement_max_mm = 0;  ///< each fit's mean vertex distance from the one before
   std::string movement_max_subject;
@@ -66,6 +68,7 @@ struct CoregistrationSummary {
   std::vector<RoundReport> rounds;  ///< run now
   bool converged = false;           ///< the last finished round moved the fits less than until_mm
   std::string stopped_because;      ///< in words
+  std::vector<std::string> notes;   ///< what the run did otherwise than asked (a resumed round keeps its component count)
 };
 
 /// Runs rounds on the database's scanned subjects (those whose newest fit is of a stored scan).
@@ -74,6 +77,11 @@ struct CoregistrationSummary {
 ///        or changed since their fit (named, nothing stored); Error(database) when writing fails
 ///        (the refits committed stay, and a rerun finishes the round).
 CoregistrationSummary coregister(store::Connection& db, const CoregistrationOptions& options);
+
+/// Closes the unfinished round with the refits it has (when it cannot be finished: its model
+/// was dropped), so that the next run begins a new one. Returns its number.
+/// \throw Error(usage) when no round is unfinished.
+int abandon_round(store::Connection& db);
 
 /// The rounds stored, as their reports (unfinished rounds with what they have so far).
 std::vector<RoundReport> stored_rounds(const store::Connection& db);

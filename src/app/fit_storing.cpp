@@ -18,9 +18,8 @@ FitStoring::~FitStoring() = default;
 PreparedFit FitStoring::prepare(const mesh::Points& positions) const {
   PreparedFit out;
   if (poses_) out.pose = poses_->estimate(positions);
-  mesh::Points stored;
-  out.encoded = codec_.encode(positions, options_, &stored);
-  out.measurements = measuring_.take(stored);
+  out.encoded = codec_.encode(positions, options_, &out.stored);
+  out.measurements = measuring_.take(out.stored);
   return out;
 }
 

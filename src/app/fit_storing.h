@@ -20,6 +20,7 @@ namespace bodyspace::app {
 
 struct PreparedFit {
   store::EncodedBody encoded;
+  mesh::Points stored;                 ///< the body as it decodes (what is measured, and what a reader gets)
   std::vector<double> measurements;    ///< anthropometry::measurement_columns, on the stored body
   std::optional<body::BodyPose> pose;  ///< none for a template without a rig
 };

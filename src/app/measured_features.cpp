@@ -12,9 +12,17 @@ namespace bodyspace::app {
 
 std::vector<MeasuredFeature> measured_features(const body::FeatureMap& f) {
   std::vector<MeasuredFeature> out;
-  for (std::size_t i = 0; i < f.names.size(); ++i)
+  for (std::size_t i = 0; i < f.names.size(); ++i) {
+    // A person's height is their stature (ISO 7250-1, 4.1.2): a body asked for at 1.80 m is
+    // made 1.80 m tall, not given the weights that people reported at 1.80 m have on average
+    // (which left synthesized men of 1.80 m between 1.791 and 1.813, issue 35).
+    if (f.names[i] == "height" || f.names[i] == "height_m") {
+      out.push_back({i, "stature"});
+      continue;
+    }
     for (const auto& d : anthropometry::default_definitions())
       if (f.names[i] == d.name + "_m") out.push_back({i, d.name});
+  }
   return out;
 }
 
@@ -61,11 +69,15 @@ Conformed made_to_measure(const store::Connection& db, const store::StoredModel&
   std::string why;
   for (std::size_t i = 0; i < which.size(); ++i) {
     const std::string& column = f.names[which[i].feature];
-    store::Statement st = db.prepare("SELECT min(" + column + "), max(" + column + ") FROM fit_measurements WHERE fit_id IN (SELECT value FROM json_each(?))");
+    const std::string stored = which[i].measurement + "_m";  // the height's is the stature's
+    store::Statement st = db.prepare("SELECT min(" + stored + "), max(" + stored + ") FROM fit_measurements WHERE fit_id IN (SELECT value FROM json_each(?))");
     st.bind(1, ids);
     const double asked = features(static_cast<Eigen::Index>(which[i].feature));
     std::string part;
-    if (st.step() && !st.is_null(0)) {
+    // The height was asked for past the members' range before it was made to measure (the
+    // map's extrapolation): it still may be, within the reach and the components' sigma.
+    const bool height = column == "height" || column == "height_m";
+    if (!height && st.step() && !st.is_null(0)) {
       // A little beyond the members is still their population; far beyond, a linear model
       // would go on making bodies, but of no one it has seen.
       const double lo = st.real(0), hi = st.real(1), slack = kRangeSlack * (hi - lo);

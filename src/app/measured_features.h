@@ -29,7 +29,8 @@ struct MeasuredFeature {
   std::string measurement;
 };
 /// The features whose name is a stored measurement column (`waist_girth_m`: the measurement
-/// `waist_girth`); the others (age, weight) are predicted and left as they come.
+/// `waist_girth`), and the height (`height` or `height_m`: the stature); the others (age,
+/// weight) are predicted and left as they come.
 std::vector<MeasuredFeature> measured_features(const body::FeatureMap& f);
 
 struct Conformed {

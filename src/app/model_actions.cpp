@@ -214,6 +214,8 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
                              double marker_sigma_m, const MarkerNames& names, bool refine, const std::function<bool()>& cancelled) {
   if (t.id != m.template_id)
     throw_usage("model '" + m.name + "' is of another template (template " + std::to_string(m.template_id) + ", not '" + t.name + "')");
+  fit::ScanTarget::require_fittable(scan);
+  scan::require_markers_on_scan(scan.positions, markers);
   const ModelBody mb(t, m);
   const match::MarkerTargets mt = markers.empty() ? match::MarkerTargets{} : marker_targets(mb.tmpl, markers, names);
   // One target for the scan, which the search and the registration after it both query; the

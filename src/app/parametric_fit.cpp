@@ -4,7 +4,6 @@
 #include <string>
 
 #include "common/errors.h"
-#include "common/table.h"
 #include "common/stopwatch.h"
 #include "fit/registration_cache.h"
 #include "match/body_rig.h"
@@ -39,17 +38,7 @@ match::MarkerTargets checked_targets(const fit::RegistrationTemplate& tmpl, cons
     targets.vertices.push_back(m.vertex), targets.positions.push_back(m.position);
   if (targets.vertices.size() < 3)
     throw_input("at least 3 markers are needed to place the person, got " + std::to_string(targets.vertices.size()));
-  // Markers in other units than the scan, or of another scan, place the person where the scan
-  // is not: the registration then fills the whole body from the space and stores a wreck.
-  const Eigen::RowVector3d lo = scan.positions.colwise().minCoeff(), hi = scan.positions.colwise().maxCoeff();
-  const double reach = 0.5 * (hi - lo).norm();
-  const Eigen::RowVector3d centre = 0.5 * (lo + hi);
-  int far = 0;
-  for (const Eigen::Vector3d& p : targets.positions) far += (p.transpose() - centre).norm() > 1.5 * reach;
-  if (far > 0)
-    throw_input(std::to_string(far) + " of the " + std::to_string(targets.positions.size()) +
-                " markers lie far outside the scan (beyond 1.5 times its half-diagonal of " + fixed(reach, 2) +
-                " m from its centre): are they in other units than the scan, or of another scan?");
+  scan::require_markers_on_scan(scan.positions, markers);
   return targets;
 }
 }  // namespace

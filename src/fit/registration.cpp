@@ -278,6 +278,7 @@ FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& contr
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   ScanTarget::require_fittable(*rq.scan);
   ScanTarget::require_in_metres(*rq.scan);
+  if (options.use_markers) scan::require_markers_on_scan(rq.scan->positions, markers);
 
   FitPlan plan;
   plan.scan = rq.scan;

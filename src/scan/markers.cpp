@@ -101,4 +101,23 @@ std::vector<ResolvedMarker> resolve_markers(const std::vector<body::Landmark>& l
   return out;
 }
 
+void require_markers_on_scan(const mesh::Points& scan_positions, const std::vector<Marker>& markers) {
+  if (markers.empty() || scan_positions.rows() == 0) return;
+  const Eigen::RowVector3d lo = scan_positions.colwise().minCoeff(), hi = scan_positions.colwise().maxCoeff();
+  const double reach = 0.5 * (hi - lo).norm();
+  const Eigen::RowVector3d centre = 0.5 * (lo + hi);
+  int far = 0;
+  for (const Marker& m : markers) {
+    if (!m.position.allFinite()) throw_input("marker '" + m.name + "' has a coordinate that is not a finite number");
+    far += (m.position.transpose() - centre).norm() > 1.5 * reach;
+  }
+  if (far > 0) {
+    char reach_text[32];
+    std::snprintf(reach_text, sizeof reach_text, "%.2f", reach);
+    throw_input(std::to_string(far) + " of the " + std::to_string(markers.size()) +
+                " markers lie far outside the scan (beyond 1.5 times its half-diagonal of " + reach_text +
+                " m from its centre): are they in other units than the scan, or of another scan?");
+  }
+}
+
 }  // namespace bodyspace::scan

@@ -51,6 +51,13 @@ std::vector<Marker> place_markers(const mesh::Points& body, const mesh::Points& 
                                   const std::vector<body::Landmark>& landmarks, const spatial::TriangleBvh& scan,
                                   const MarkerOptions& options);
 
+/// Markers that lie where the scan is: every marker within 1.5 times the scan's half-diagonal
+/// of its bounding box's centre. Markers in other units than the scan (millimetres beside a
+/// scan in metres), or of another scan, place the person where the scan is not, and a fit
+/// then stores a wreck. \throw Error(input) saying how many lie far outside, and their
+/// coordinates' non-finite values.
+void require_markers_on_scan(const mesh::Points& scan_positions, const std::vector<Marker>& markers);
+
 /// `name,x,y,z` with a header line.
 std::string markers_to_csv(const std::vector<Marker>& markers);
 

@@ -128,10 +128,34 @@ TEST_CASE("db register: a round refits every scanned subject with a model of the
     CHECK(c.scalar("SELECT count(*) FROM registration_round_fits WHERE round = 2") == 5);
     CHECK(rows_in(c, "registration_rounds") == 2);
   }
+  // Round 3 with one subject's stored markers in millimetres: that refit refused by name, the
+  // others stored, the round left unfinished.
+  {
+    store::Connection c = store::open_database(f.db, true);
+    c.exec("UPDATE scans SET markers = (SELECT json_group_array(json_object('name', json_extract(value, '$.name'), 'x', "
+           "1000 * json_extract(value, '$.x'), 'y', 1000 * json_extract(value, '$.y'), 'z', 1000 * json_extract(value, '$.z'))) "
+           "FROM json_each(scans.markers)) WHERE subject_id = (SELECT id FROM subjects WHERE external_id = 'mh8100_0003')");
+  }
+  const auto mm = test::run_cli("-q db register " + f.db + " -k 3 --rounds 1");
+  INFO(mm.output);
+  CHECK(mm.code == 1);
+  CHECK_THAT(mm.output, Contains("round 3: subject 'mh8100_0003': ") && Contains("markers lie far outside the scan"));
+  CHECK_THAT(mm.output, Contains("round 3 is unfinished (1 refits failed): rerun to finish it"));
+  CHECK(test::scalar_text(f.db, "SELECT count(*) FROM registration_round_fits WHERE round = 3") == "4");
+  CHECK(test::scalar_text(f.db, "SELECT report IS NULL FROM registration_rounds WHERE round = 3") == "1");
+  // Its model dropped, the round cannot be finished: it says so, and how to go on.
+  REQUIRE(test::run_cli("model drop " + f.db + " register-r3-F").code == 0);
+  const auto gone = test::run_cli("db register " + f.db + " -k 3");
+  CHECK(gone.code == 2);
+  CHECK_THAT(gone.output, Contains("round 3's model 'register-r3-F' is gone") && Contains("db register --abandon"));
+  const auto abandoned = test::run_cli("db register " + f.db + " --abandon");
+  CHECK(abandoned.code == 0);
+  CHECK_THAT(abandoned.output, Contains("round 3 abandoned with the refits it has; the next db register begins round 4"));
+
   const auto shown = test::run_cli("db register " + f.db + " --show");
   INFO(shown.output);
   CHECK(shown.code == 0);
-  CHECK_THAT(shown.output, Contains("2 (k 3)") && Contains("finished"));
+  CHECK_THAT(shown.output, Contains("2 (k 3)") && Contains("finished") && Contains("4 (0)") && Contains("abandoned"));
 }
 
 TEST_CASE("db register refuses too few fits for the component count, and scans missing or changed since their fit, storing nothing",
