@@ -215,9 +215,9 @@ ModelFit fit_scan_with_model(const TemplateRecord& t, const StoredModel& m, cons
   if (t.id != m.template_id)
     throw_usage("model '" + m.name + "' is of another template (template " + std::to_string(m.template_id) + ", not '" + t.name + "')");
   fit::ScanTarget::require_fittable(scan);
-  scan::require_markers_on_scan(scan.positions, markers);
   const ModelBody mb(t, m);
   const match::MarkerTargets mt = markers.empty() ? match::MarkerTargets{} : marker_targets(mb.tmpl, markers, names);
+  scan::require_markers_on_scan(scan.positions, markers);  // after the names: the more telling error
   // One target for the scan, which the search and the registration after it both query; the
   // template's registration, whose region factors the search weighs its data by too.
   const fit::ScanTarget target(scan);

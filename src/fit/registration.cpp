@@ -278,12 +278,12 @@ FitSummary Registration::Impl::run(const FitRequest& rq, const FitControl& contr
   const ScopedBlasThreads one_blas_thread(1);  // see blas_threads.h
   ScanTarget::require_fittable(*rq.scan);
   ScanTarget::require_in_metres(*rq.scan);
-  if (options.use_markers) scan::require_markers_on_scan(rq.scan->positions, markers);
 
   FitPlan plan;
   plan.scan = rq.scan;
   plan.poor_region_floor = rq.poor_region_floor;
-  plan.marker_pairs = marker_pairs_of(markers);
+  plan.marker_pairs = marker_pairs_of(markers);  // unknown names first: the more telling error
+  if (options.use_markers) scan::require_markers_on_scan(rq.scan->positions, markers);
   plan.use_markers = options.use_markers && !plan.marker_pairs.empty();
 
   FitSummary result;
