@@ -1,4 +1,4 @@
-// bodyspace db init|info|check|migrate|measure|merge|copy|landmarks|register|schema
+// bodyspace db init|info|check|migrate|measure|merge|copy|landmarks|relocate-scans|register|schema
 #include <algorithm>
 #include <iostream>
 
@@ -13,6 +13,7 @@
 #include "store/inspect.h"
 #include "store/landmark_sets.h"
 #include "store/merge.h"
+#include "store/scan_paths.h"
 
 namespace bodyspace::cli {
 namespace {
@@ -160,6 +161,19 @@ void attach_landmarks(CLI::App& lms, Context&) {
   });
 }
 
+void attach_relocate_scans(CLI::App& relocate, Context&) {
+  static std::string path, from, to;
+  relocate.add_option("DB", path, "The database")->required();
+  relocate.add_option("FROM", from, "The folder the scans were imported from")->required();
+  relocate.add_option("TO", to, "The folder they are in now")->required();
+  relocate.callback([] {
+    store::Connection c = store::open_database(path, true);
+    const store::ScanRelocation r = store::relocate_scans(c, from, to);
+    std::cout << path << ": " << r.relocated << " scan" << (r.relocated == 1 ? "" : "s") << " now under " << std::filesystem::absolute(to).lexically_normal().string()
+              << " (each checked against the size and checksum of its import)\n";
+  });
+}
+
 void attach_schema(CLI::App& schema, Context&) {
   schema.callback([] { std::cout << store::migrations_schema_text(); });
 }
@@ -174,6 +188,8 @@ const Command kDbCommands[] = {
     {"merge", "Merge shard databases into a new one, atomically (ids renumbered)", attach_merge},
     {"copy", "A consistent copy of a database, complete or not there at all (e.g. scratch to a shared folder)", attach_copy},
     {"landmarks", "Landmark sets stored in the database (a lab's own marker names)", attach_landmarks},
+    {"relocate-scans", "Point the scans imported from one folder at another they were moved to (each file checked first)",
+     attach_relocate_scans},
     {"register", "Coregistration: rounds of a model of each sex built from the fits, every scan refitted with it, until they stop moving",
      attach_register},
     {"schema", "Print the schema the migrations produce (what schema/schema.sql holds)", attach_schema},

@@ -109,7 +109,7 @@ void require_scans_unchanged(const std::vector<ScannedSubject>& subjects) {
   throw_input(std::to_string(problems.size()) + " of the " + std::to_string(subjects.size()) + " scans to refit " +
               (problems.size() == 1 ? "is" : "are") +
               " missing or changed since their fit (nothing stored; the database keeps each scan's path, size and checksum from its "
-              "import: restore them there):" + list);
+              "import: restore them there, or, if they moved, bodyspace db relocate-scans DB FROM TO):" + list);
 }
 
 // Each sex's subjects, after the checks a round's models need.

@@ -158,7 +158,8 @@ TEST_CASE("db register: a round refits every scanned subject with a model of the
   CHECK_THAT(shown.output, Contains("2 (k 3)") && Contains("finished") && Contains("4 (0)") && Contains("abandoned"));
 }
 
-TEST_CASE("db register refuses too few fits for the component count, and scans missing or changed since their fit, storing nothing",
+TEST_CASE("db register refuses too few fits for the component count, and scans missing or changed since their fit, storing nothing, "
+          "until relocate-scans finds them moved",
           "[store][coregistration][errors][data]") {
   const ScannedWomen f;
   auto nothing_stored = [&] {
@@ -177,6 +178,8 @@ TEST_CASE("db register refuses too few fits for the component count, and scans m
   nothing_stored();
 
   // One scan changed (a byte appended), another gone: both named, with their subjects.
+  const std::filesystem::path kept = f.dir / "scan-2.kept";
+  std::filesystem::copy_file(f.scan(2), kept);
   { std::ofstream(f.scan(2), std::ios::app) << ' '; }
   const std::filesystem::path moved = f.scan(4).string() + ".moved";
   std::filesystem::rename(f.scan(4), moved);
@@ -186,6 +189,23 @@ TEST_CASE("db register refuses too few fits for the component count, and scans m
   CHECK_THAT(out, Contains("bytes, fitted from"));
   CHECK_THAT(out, Contains("subject 'mh8100_0004'") && Contains("not found"));
   nothing_stored();
+
+  // The scans' folder moved: relocate-scans points the database at it once every file there is
+  // the one fitted, and refuses (changing nothing) while one is not.
+  std::filesystem::rename(moved, f.scan(4));
+  const std::filesystem::path old_scans = f.dir / "scans", new_scans = f.dir / "moved-scans";
+  std::filesystem::rename(old_scans, new_scans);
+  const auto wrong = test::run_cli("db relocate-scans " + f.db + " " + old_scans.string() + " " + new_scans.string());
+  CHECK(wrong.code == 1);
+  CHECK_THAT(wrong.output, Contains("1 of the 5 scans under") && Contains("subject 'mh8100_0002'") && Contains("(nothing changed)"));
+  CHECK(test::scalar_text(f.db, "SELECT count(*) FROM scans WHERE source_path LIKE '%/moved-scans/%'") == "0");
+  std::filesystem::copy_file(kept, new_scans / "mh8100_0002" / "scan.ply", std::filesystem::copy_options::overwrite_existing);
+  const auto relocated = test::run_cli("db relocate-scans " + f.db + " " + old_scans.string() + " " + new_scans.string());
+  CHECK(relocated.code == 0);
+  CHECK_THAT(relocated.output, Contains("5 scans now under " + new_scans.lexically_normal().string()));
+  CHECK(test::scalar_text(f.db, "SELECT count(*) FROM scans WHERE source_path LIKE '%/moved-scans/%'") == "5");
+  CHECK_THAT(test::run_cli("db relocate-scans " + f.db + " " + old_scans.string() + " " + new_scans.string()).output,
+             Contains("no stored scan lies under"));
 
   CHECK_THAT(test::run_cli("db register " + f.db + " --rounds 0").output, Contains("--rounds"));
   CHECK_THAT(test::run_cli("db register " + f.db + " --show").output, Contains("no coregistration round in"));

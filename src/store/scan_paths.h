@@ -1,0 +1,23 @@
+// Scans moved since their import (a survey's folder copied to another disk, renamed): the
+// database keeps each scan's path, size and checksum, which coregistration checks before it
+// refits anything; `bodyspace db relocate-scans` points the paths under one folder at another,
+// once every file there is found to be the one that was fitted.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+
+#include "store/sqlite.h"
+
+namespace bodyspace::store {
+
+struct ScanRelocation {
+  std::int64_t relocated = 0;  ///< scans whose path now lies under the new folder
+};
+
+/// Every scan whose stored path lies under `from` (a folder, absolute or relative to the current
+/// directory) gets the same path under `to`, in one transaction, once each file there has the
+/// size and FNV-1a checksum stored at import. \throw Error(input) naming each scan that is not
+/// there or differs (nothing changed), or when no stored path lies under `from`.
+ScanRelocation relocate_scans(Connection& db, const std::filesystem::path& from, const std::filesystem::path& to);
+
+}  // namespace bodyspace::store
