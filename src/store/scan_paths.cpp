@@ -25,7 +25,9 @@ ScanRelocation relocate_scans(Connection& db, const std::filesystem::path& from,
         "SELECT sc.id, s.external_id, sc.source_path, sc.source_hash, sc.source_bytes FROM scans sc JOIN subjects s ON s.id = sc.subject_id "
         "ORDER BY sc.id");
     while (st.step("reading the scans")) {
-      const std::filesystem::path stored = std::filesystem::path(st.text(2)).lexically_normal();
+      // Imports before absolute paths were stored kept them as given (relative to where the
+      // import ran): taken here from the current directory, as db register reads them.
+      const std::filesystem::path stored = std::filesystem::absolute(st.text(2)).lexically_normal();
       const std::filesystem::path rel = stored.lexically_relative(old_root);
       if (rel.empty() || *rel.begin() == "..") continue;  // not under the old folder
       moves.push_back({st.int64(0), st.text(1), st.text(2), st.text(3), st.int64(4), (new_root / rel).lexically_normal()});
