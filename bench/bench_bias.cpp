@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app/makehuman_space.h"
+#include "bench_args.h"
 #include "fit_error_split.h"
 #include "app/parametric_fit.h"
 #include "body/data_dir.h"
@@ -71,24 +72,7 @@ Split split(const std::vector<const Person*>& people, const std::string& way, co
 constexpr const char* kUsage =
     "usage: bench_bias [--people N (8 a sex)] [--seed S (9100)] [--bumps MIN,MAX mm (0,0)] [--pose LO,HI deg (0,5)]\n"
     "                  [--space-bodies N (150)] [--components K (30)]\n";
-[[noreturn]] void usage_error(const std::string& what) {
-  std::fprintf(stderr, "bench_bias: %s\n%s", what.c_str(), kUsage);
-  std::exit(2);
-}
-// "LO,HI" with lo <= hi, both within [least, most].
-std::pair<double, double> pair_of(const char* flag, const char* text, double least, double most) {
-  double a = 0, b = 0;
-  char rest = 0;
-  if (std::sscanf(text, "%lf,%lf%c", &a, &b, &rest) != 2 || !(a >= least && b <= most && a <= b))
-    usage_error(std::string(flag) + " '" + text + "': give LO,HI with " + std::to_string(least) + " <= LO <= HI <= " + std::to_string(most));
-  return {a, b};
-}
-int count_of(const char* flag, const char* text, int least) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != 0 || v < least || v > 100000) usage_error(std::string(flag) + " '" + text + "': give a whole number >= " + std::to_string(least));
-  return static_cast<int>(v);
-}
+const bench::Usage kArgs{"bench_bias", kUsage};
 }  // namespace
 
 static int run_bench(int people, int space_bodies, int space_components, const body::OtherPersonOptions& po);
@@ -104,19 +88,19 @@ int main(int argc, char** argv) {
       std::printf("%s", kUsage);
       return 0;
     }
-    if (a + 1 >= argc) usage_error(std::string(flag) + " needs a value");
+    if (a + 1 >= argc) kArgs.error(std::string(flag) + " needs a value");
     const char* value = argv[a + 1];
-    if (!std::strcmp(flag, "--people")) people = count_of(flag, value, 1);
+    if (!std::strcmp(flag, "--people")) people = static_cast<int>(kArgs.whole_number(flag, value, 1, 100000));
     else if (!std::strcmp(flag, "--seed")) {
       char* end = nullptr;
       po.seed = std::strtoull(value, &end, 10);
-      if (end == value || *end != 0 || value[0] == '-') usage_error(std::string("--seed '") + value + "': give a whole number >= 0");
+      if (end == value || *end != 0 || value[0] == '-') kArgs.error(std::string("--seed '") + value + "': give a whole number >= 0");
     }
-    else if (!std::strcmp(flag, "--bumps")) std::tie(po.bump_min_mm, po.bump_max_mm) = pair_of(flag, value, 0, 20);
-    else if (!std::strcmp(flag, "--space-bodies")) space_bodies = count_of(flag, value, 2);
-    else if (!std::strcmp(flag, "--components")) space_components = count_of(flag, value, 1);
-    else if (!std::strcmp(flag, "--pose")) std::tie(po.pose_min_deg, po.pose_max_deg) = pair_of(flag, value, 0, 30);
-    else usage_error(std::string("unknown option '") + flag + "'");
+    else if (!std::strcmp(flag, "--bumps")) std::tie(po.bump_min_mm, po.bump_max_mm) = kArgs.pair_of(flag, value, 0, 20);
+    else if (!std::strcmp(flag, "--space-bodies")) space_bodies = static_cast<int>(kArgs.whole_number(flag, value, 2, 100000));
+    else if (!std::strcmp(flag, "--components")) space_components = static_cast<int>(kArgs.whole_number(flag, value, 1, 100000));
+    else if (!std::strcmp(flag, "--pose")) std::tie(po.pose_min_deg, po.pose_max_deg) = kArgs.pair_of(flag, value, 0, 30);
+    else kArgs.error(std::string("unknown option '") + flag + "'");
   }
   try {
     return run_bench(people, space_bodies, space_components, po);

@@ -27,6 +27,7 @@
 #include "body/other_generator.h"
 #include "common/file_util.h"
 #include "common/stopwatch.h"
+#include "bench_args.h"
 #include "fit_error_split.h"
 #include "scan/scan_files.h"
 #include "store/catalogue.h"
@@ -50,23 +51,7 @@ struct Settings {
 constexpr const char* kUsage =
     "usage: bench_coregistration [--people N (16 a sex)] [--seed S (9400)] [--rounds R (3)] [--components K (10)]\n"
     "                            [--prior template|makehuman] [--bumps MIN,MAX mm (0,0)] [--pose LO,HI deg (0,5)] [--jobs J (2)]\n";
-[[noreturn]] void usage_error(const std::string& what) {
-  std::fprintf(stderr, "bench_coregistration: %s\n%s", what.c_str(), kUsage);
-  std::exit(2);
-}
-std::pair<double, double> pair_of(const char* flag, const char* text, double least, double most) {
-  double a = 0, b = 0;
-  char rest = 0;
-  if (std::sscanf(text, "%lf,%lf%c", &a, &b, &rest) != 2 || !(a >= least && b <= most && a <= b))
-    usage_error(std::string(flag) + " '" + text + "': give LO,HI with " + std::to_string(least) + " <= LO <= HI <= " + std::to_string(most));
-  return {a, b};
-}
-long number_of(const char* flag, const char* text, long least) {
-  char* end = nullptr;
-  const long v = std::strtol(text, &end, 10);
-  if (end == text || *end != 0 || v < least || v > 1000000000) usage_error(std::string(flag) + " '" + text + "': give a whole number >= " + std::to_string(least));
-  return v;
-}
+const bench::Usage kArgs{"bench_coregistration", kUsage};
 
 Settings parse(int argc, char** argv) {
   Settings s;
@@ -78,19 +63,19 @@ Settings parse(int argc, char** argv) {
       std::printf("%s", kUsage);
       std::exit(0);
     }
-    if (a + 1 >= argc) usage_error(std::string(flag) + " needs a value");
+    if (a + 1 >= argc) kArgs.error(std::string(flag) + " needs a value");
     const char* value = argv[a + 1];
-    if (!std::strcmp(flag, "--people")) s.people = static_cast<int>(number_of(flag, value, 2));
-    else if (!std::strcmp(flag, "--seed")) s.person.seed = static_cast<std::uint64_t>(number_of(flag, value, 0));
-    else if (!std::strcmp(flag, "--rounds")) s.rounds = static_cast<int>(number_of(flag, value, 1));
-    else if (!std::strcmp(flag, "--components")) s.components = static_cast<int>(number_of(flag, value, 1));
-    else if (!std::strcmp(flag, "--jobs")) s.jobs = static_cast<int>(number_of(flag, value, 1));
-    else if (!std::strcmp(flag, "--bumps")) std::tie(s.person.bump_min_mm, s.person.bump_max_mm) = pair_of(flag, value, 0, 20);
-    else if (!std::strcmp(flag, "--pose")) std::tie(s.person.pose_min_deg, s.person.pose_max_deg) = pair_of(flag, value, 0, 30);
+    if (!std::strcmp(flag, "--people")) s.people = static_cast<int>(kArgs.whole_number(flag, value, 2, 1000000000));
+    else if (!std::strcmp(flag, "--seed")) s.person.seed = static_cast<std::uint64_t>(kArgs.whole_number(flag, value, 0, 1000000000));
+    else if (!std::strcmp(flag, "--rounds")) s.rounds = static_cast<int>(kArgs.whole_number(flag, value, 1, 1000000000));
+    else if (!std::strcmp(flag, "--components")) s.components = static_cast<int>(kArgs.whole_number(flag, value, 1, 1000000000));
+    else if (!std::strcmp(flag, "--jobs")) s.jobs = static_cast<int>(kArgs.whole_number(flag, value, 1, 1000000000));
+    else if (!std::strcmp(flag, "--bumps")) std::tie(s.person.bump_min_mm, s.person.bump_max_mm) = kArgs.pair_of(flag, value, 0, 20);
+    else if (!std::strcmp(flag, "--pose")) std::tie(s.person.pose_min_deg, s.person.pose_max_deg) = kArgs.pair_of(flag, value, 0, 30);
     else if (!std::strcmp(flag, "--prior")) {
-      if (std::strcmp(value, "template") && std::strcmp(value, "makehuman")) usage_error("--prior is template or makehuman");
+      if (std::strcmp(value, "template") && std::strcmp(value, "makehuman")) kArgs.error("--prior is template or makehuman");
       s.makehuman_prior = !std::strcmp(value, "makehuman");
-    } else usage_error(std::string("unknown option '") + flag + "'");
+    } else kArgs.error(std::string("unknown option '") + flag + "'");
   }
   return s;
 }

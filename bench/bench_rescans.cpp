@@ -30,6 +30,7 @@
 #include "fit/registration.h"
 #include "fit/registration_cache.h"
 #include "scan/virtual_scanner.h"
+#include "bench_args.h"
 
 using namespace bodyspace;
 
@@ -62,11 +63,7 @@ struct Way {
   std::vector<std::vector<double>> sds;  // per person, per measurement (m)
 };
 
-[[noreturn]] void usage_error(const std::string& what) {
-  std::fprintf(stderr, "bench_rescans: %s\nusage: bench_rescans [--people N (4 a sex)] [--seed S (9700)] [--pose LO,HI deg (0,5)]\n",
-               what.c_str());
-  std::exit(2);
-}
+const bench::Usage kArgs{"bench_rescans", "usage: bench_rescans [--people N (4 a sex)] [--seed S (9700)] [--pose LO,HI deg (0,5)]\n"};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,22 +72,13 @@ int main(int argc, char** argv) {
   po.seed = 9700;
   po.turn = false;  // the rescans' turns are the bench's own
   for (int a = 1; a < argc; a += 2) {
-    if (a + 1 >= argc) usage_error(std::string(argv[a]) + " needs a value");
-    const std::string flag = argv[a], value = argv[a + 1];
-    char* end = nullptr;
-    if (flag == "--people") {
-      people = static_cast<int>(std::strtol(value.c_str(), &end, 10));
-      if (*end || people < 1 || people > 1000) usage_error("--people '" + value + "': a whole number from 1 to 1000");
-    } else if (flag == "--seed") {
-      po.seed = std::strtoull(value.c_str(), &end, 10);
-      if (*end || value.empty() || value[0] == '-') usage_error("--seed '" + value + "': a whole number >= 0");
-    } else if (flag == "--pose") {
-      if (std::sscanf(value.c_str(), "%lf,%lf", &po.pose_min_deg, &po.pose_max_deg) != 2 || po.pose_min_deg < 0 || po.pose_max_deg > 30 ||
-          po.pose_min_deg > po.pose_max_deg)
-        usage_error("--pose '" + value + "': LO,HI degrees, 0 <= LO <= HI <= 30");
-    } else {
-      usage_error("unknown option '" + flag + "'");
-    }
+    const char* flag = argv[a];
+    if (a + 1 >= argc) kArgs.error(std::string(flag) + " needs a value");
+    const char* value = argv[a + 1];
+    if (!std::strcmp(flag, "--people")) people = static_cast<int>(kArgs.whole_number(flag, value, 1, 1000));
+    else if (!std::strcmp(flag, "--seed")) po.seed = static_cast<std::uint64_t>(kArgs.whole_number(flag, value, 0, 1000000000));
+    else if (!std::strcmp(flag, "--pose")) std::tie(po.pose_min_deg, po.pose_max_deg) = kArgs.pair_of(flag, value, 0, 30);
+    else kArgs.error(std::string("unknown option '") + flag + "'");
   }
   try {
     body::MakeHuman mh(body::find_makehuman_data());

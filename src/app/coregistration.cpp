@@ -14,7 +14,6 @@
 #include "common/blas_threads.h"
 #include "common/errors.h"
 #include "common/file_util.h"
-#include "common/hash.h"
 #include "common/parallel.h"
 #include "common/progress.h"
 #include "common/stopwatch.h"
@@ -25,6 +24,7 @@
 #include "store/catalogue.h"
 #include "store/models.h"
 #include "store/registration_rounds.h"
+#include "store/scan_paths.h"
 
 namespace bodyspace::app {
 namespace {
@@ -72,44 +72,18 @@ bool abandoned(const store::RoundRecord& r) {
   return j.is_object() && j.value("abandoned", false);
 }
 
-
-// Why the scan's file is no longer the one the fit was made from, or empty.
-std::string scan_change(const ScannedSubject& s, const std::string& bytes) {
-  if (static_cast<std::int64_t>(bytes.size()) != s.source_bytes)
-    return std::to_string(bytes.size()) + " bytes, fitted from " + std::to_string(s.source_bytes);
-  if (fnv1a64_hex(bytes) != s.source_hash) return "its bytes changed since it was fitted (FNV-1a " + s.source_hash + " then)";
-  return {};
-}
-
 // Every scan the round will read, before anything is stored: a round must not stop half-way on
 // a file that moved, and a scan that changed is another person's (or another session's) data.
 void require_scans_unchanged(const std::vector<ScannedSubject>& subjects) {
   std::vector<std::string> problems;
-  for (const ScannedSubject& s : subjects) {
-    std::string why;
-    std::error_code ec;
-    const auto status = std::filesystem::status(s.source_path, ec);
-    if (!std::filesystem::exists(status)) {
-      why = s.source_path + ": not found";
-    } else if (!std::filesystem::is_regular_file(status)) {
-      why = s.source_path + ": not a regular file";
-    } else {
-      try {
-        if (const std::string change = scan_change(s, read_file(s.source_path)); !change.empty()) why = s.source_path + ": " + change;
-      } catch (const Error& e) {
-        why = e.what();  // names the path
-      }
-    }
-    if (!why.empty()) problems.push_back("subject '" + s.external_id + "': " + why);
-  }
+  for (const ScannedSubject& s : subjects)
+    if (const std::string why = store::scan_file_change(s.source_path, s.source_bytes, s.source_hash); !why.empty())
+      problems.push_back("subject '" + s.external_id + "': " + why);
   if (problems.empty()) return;
-  std::string list;
-  for (std::size_t i = 0; i < problems.size() && i < 8; ++i) list += "\n  " + problems[i];
-  if (problems.size() > 8) list += "\n  and " + std::to_string(problems.size() - 8) + " more";
   throw_input(std::to_string(problems.size()) + " of the " + std::to_string(subjects.size()) + " scans to refit " +
               (problems.size() == 1 ? "is" : "are") +
               " missing or changed since their fit (nothing stored; the database keeps each scan's path, size and checksum from its "
-              "import: restore them there, or, if they moved, bodyspace db relocate-scans DB FROM TO):" + list);
+              "import: restore them there, or, if they moved, bodyspace db relocate-scans DB FROM TO):" + store::listed_problems(problems));
 }
 
 // Each sex's subjects, after the checks a round's models need.
@@ -243,7 +217,8 @@ Refit refit(const ScannedSubject& s, const store::TemplateRecord& tmpl, const st
   Refit out;
   try {
     const std::string bytes = read_file(s.source_path);
-    if (const std::string why = scan_change(s, bytes); !why.empty()) throw_input(s.source_path + ": " + why);
+    if (const std::string why = store::scan_bytes_change(bytes, s.source_bytes, s.source_hash); !why.empty())
+      throw_input(s.source_path + ": " + why);
     const mesh::Mesh scan = mesh::read_mesh(s.source_path);
     const std::vector<scan::Marker> markers = markers_of(s.markers_json);
     ModelFit r;
@@ -364,7 +339,8 @@ std::map<char, store::StoredModel> round_models(const store::Connection& db, con
 }
 
 // Refits the round's subjects that it has not refitted yet; then, if none is left, its report.
-RoundReport run_round(store::Connection& db, const store::RoundRecord& r, const CoregistrationOptions& o) {
+// `scans_checked`: begin_round has just checked every scan (a resumed round checks its own).
+RoundReport run_round(store::Connection& db, const store::RoundRecord& r, const CoregistrationOptions& o, bool scans_checked) {
   const SteadyTime t0 = now();
   std::vector<ScannedSubject> todo;
   {
@@ -374,7 +350,7 @@ RoundReport run_round(store::Connection& db, const store::RoundRecord& r, const 
     for (ScannedSubject& s : scanned_subjects(db))
       if (s.subject_id <= last_subject && !done.count(s.subject_id)) todo.push_back(std::move(s));
   }
-  require_scans_unchanged(todo);
+  if (!scans_checked) require_scans_unchanged(todo);
   const std::map<char, store::StoredModel> models = round_models(db, r);
   for (const ScannedSubject& s : todo)
     if (!models.count(s.sex))
@@ -460,40 +436,31 @@ std::string RoundReport::json() const {
 CoregistrationSummary coregister(store::Connection& db, const CoregistrationOptions& o) {
   validate(o);
   CoregistrationSummary out;
+  // Whether `r` (a finished round) moved the fits too little to go on; says so in `out`.
+  auto converged = [&](const RoundReport& r) {
+    if (r.movement_mean_mm >= o.until_mm) return false;
+    out.converged = true;
+    out.stopped_because = "round " + std::to_string(r.round) + " moved the fits " + fixed(r.movement_mean_mm, 2) + " mm, under --until-mm " +
+                          fixed(o.until_mm, 2);
+    return true;
+  };
   for (int run = 0; run < o.rounds; ++run) {
     const std::vector<store::RoundRecord> rounds = store::load_rounds(db);
-    std::optional<store::RoundRecord> current;
-    if (!rounds.empty() && !rounds.back().report) {
-      current = rounds.back();  // left unfinished by an earlier run
-      if (current->components != o.components)
-        out.notes.push_back("round " + std::to_string(current->round) + " resumes with the " + std::to_string(current->components) +
-                            " components it began with, not --components " + std::to_string(o.components));
-    } else {
-      if (!rounds.empty() && !abandoned(rounds.back())) {
-        const RoundReport last = round_report(db, rounds.back());
-        if (last.movement_mean_mm < o.until_mm) {
-          out.converged = true;
-          out.stopped_because = "round " + std::to_string(last.round) + " moved the fits " + fixed(last.movement_mean_mm, 2) +
-                                " mm, under --until-mm " + fixed(o.until_mm, 2);
-          return out;
-        }
-      }
-      current = begin_round(db, rounds.empty() ? 1 : rounds.back().round + 1, scanned_subjects(db), o);
-    }
-    RoundReport report = run_round(db, *current, o);
-    out.rounds.push_back(std::move(report));
+    const bool resuming = !rounds.empty() && !rounds.back().report;
+    if (resuming && rounds.back().components != o.components)
+      out.notes.push_back("round " + std::to_string(rounds.back().round) + " resumes with the " + std::to_string(rounds.back().components) +
+                          " components it began with, not --components " + std::to_string(o.components));
+    if (!resuming && !rounds.empty() && !abandoned(rounds.back()) && converged(round_report(db, rounds.back()))) return out;
+    const store::RoundRecord current =
+        resuming ? rounds.back() : begin_round(db, rounds.empty() ? 1 : rounds.back().round + 1, scanned_subjects(db), o);
+    out.rounds.push_back(run_round(db, current, o, !resuming));
     const RoundReport& done = out.rounds.back();
     if (!done.finished) {
       out.stopped_because = std::to_string(done.failures.size()) + " refits of round " + std::to_string(done.round) +
                             " failed: fix them and rerun to finish it";
       return out;
     }
-    if (done.movement_mean_mm < o.until_mm) {
-      out.converged = true;
-      out.stopped_because = "round " + std::to_string(done.round) + " moved the fits " + fixed(done.movement_mean_mm, 2) +
-                            " mm, under --until-mm " + fixed(o.until_mm, 2);
-      return out;
-    }
+    if (converged(done)) return out;
   }
   out.stopped_because = std::to_string(o.rounds) + " round" + (o.rounds == 1 ? "" : "s") + " run (--rounds)";
   return out;
